@@ -1,4 +1,4 @@
-add_library(spa_studies settings.cpp scenario.cpp runner.cpp cli.cpp command_analysis.cpp)
+add_library(spa_studies settings.cpp scenario.cpp runner.cpp progress.cpp cli.cpp command_analysis.cpp)
 target_link_libraries(spa_studies PUBLIC spa_solver spa_analysis Boost::program_options)
 
 add_executable(spa-validate spa_validate.cpp)

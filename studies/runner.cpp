@@ -83,7 +83,7 @@ Row sample(const CfdDem& sim) {
 // only on the inputs that shape it (bed, contact, magnification, rotation, seed), so it is
 // cached under a hash of exactly those: runs that differ in gas, inlet or run length share
 // one pour.
-DemSystem poured_bed(const RunSetup& r, const Settings& s, const fs::path& cache_dir) {
+DemSystem poured_bed(const RunSetup& r, const Settings& s, const fs::path& cache_dir, const RunProgress& progress) {
   std::ostringstream shape;
   for (const KeyDecl& d : scenario_schema())
     if (d.key.starts_with("bed.") || d.key.starts_with("contact.")) shape << d.key << '=' << s.text(d.key) << '\n';
@@ -94,7 +94,9 @@ DemSystem poured_bed(const RunSetup& r, const Settings& s, const fs::path& cache
     DemConfig pour = r.dem;
     pour.cohesion = CohesionConfig{};
     pour.dt = kMaxDtOverTc * HookeContact(pour.material).contact_time(0.5 * sphere_mass(r.bed.rho_p, r.bed.d));
-    DemSystem bed = pour_bed(pour, r.bed);
+    DemSystem bed = pour_bed(pour, r.bed, [&](double t, double) {
+      if (progress) progress({.pouring = true, .t = t});
+    });
     tag_half_sets(bed);
     fs::create_directories(cache_dir);
     bed.save_checkpoint(cached.string());
@@ -162,7 +164,7 @@ RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
       resumed = true;
     }
   }
-  if (!sim) sim = std::make_unique<CfdDem>(poured_bed(setup, s, fs::path(q.out_dir) / "beds"), setup.gas, setup.coupling);
+  if (!sim) sim = std::make_unique<CfdDem>(poured_bed(setup, s, fs::path(q.out_dir) / "beds", progress), setup.gas, setup.coupling);
 
   auto checkpoint = [&] {
     io::BlockWriter w(kMagic);
@@ -210,7 +212,7 @@ RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
       analysis::write_vtk_scalar((dir / name).string(), f, true);
       ++next_snapshot;
     }
-    if (progress) progress(sim->time(), setup.t_end);
+    if (progress) progress({.t = sim->time(), .t_end = setup.t_end, .dem_steps = sim->dem().steps()});
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >= q.checkpoint_wall) {
       checkpoint();
       last_checkpoint = std::chrono::steady_clock::now();
@@ -247,10 +249,19 @@ std::vector<std::string> scenario_names(const std::string& scenario_dir) {
   return names;
 }
 
-std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done) {
+std::string run_label(const RunRequest& q) {
+  std::string label = fs::path(q.scenario_file).stem().string() + " m=" + std::to_string(q.spa.m);
+  if (q.spa.mode == SpaMode::naive) label += " naive";
+  if (q.spa.rotation == RotationFrom::representative) label += " rotation=representative";
+  return label + " seed " + std::to_string(q.seed);
+}
+
+std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done, const MatrixProgress& progress) {
   std::vector<RunRequest> runs;
-  for (const std::string& name : scenario_names(m.scenario_dir))
-    for (int mag : {1, 3, 6})
+  // m = 1 runs first: they cost m^2 times more than the others, and starting the longest
+  // first keeps the workers busy to the end.
+  for (int mag : {1, 3, 6})
+    for (const std::string& name : scenario_names(m.scenario_dir))
       for (int seed = 1; seed <= m.n_seeds; ++seed) {
         RunRequest q;
         q.scenario_file = (fs::path(m.scenario_dir) / (name + ".ini")).string();
@@ -275,11 +286,13 @@ std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done) {
   std::exception_ptr failure;
   const int jobs = std::max(1, std::min<int>(m.jobs, static_cast<int>(runs.size())));
   const int threads_each = std::max(1, omp_get_max_threads() / jobs);
-  auto worker = [&] {
+  auto worker = [&](int slot) {
     omp_set_num_threads(threads_each);
     for (std::size_t k; (k = next++) < runs.size();) {
       try {
-        reports[k] = run_scenario(runs[k]);
+        reports[k] = run_scenario(runs[k], [&](const RunState& st) {
+          if (progress) progress(slot, runs[k], st);
+        });
       } catch (...) {
         std::lock_guard<std::mutex> lock(done_mutex);
         if (!failure) failure = std::current_exception();
@@ -287,12 +300,12 @@ std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done) {
         return;
       }
       std::lock_guard<std::mutex> lock(done_mutex);
-      if (done) done(runs[k], reports[k]);
+      if (done) done(slot, runs[k], reports[k]);
     }
   };
   std::vector<std::thread> pool;
-  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
-  worker();
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker, j);
+  worker(0);
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
   return reports;

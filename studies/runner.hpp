@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "solver/spa/scaling.hpp"
+#include "studies/progress.hpp"
 
 namespace spa::studies {
 
@@ -47,8 +48,8 @@ struct RunReport {
 // Set (from a signal handler) to stop every running run at its next step with a checkpoint.
 extern std::atomic<bool> g_stop_requested;
 
-// Progress: simulated time and end time (s), after each gas step.
-using RunProgress = std::function<void(double t, double t_end)>;
+// Progress: during the pour, then after each gas step.
+using RunProgress = std::function<void(const RunState&)>;
 
 RunReport run_scenario(const RunRequest& request, const RunProgress& progress = {});
 
@@ -67,10 +68,16 @@ struct MatrixRequest {
   double output_interval = 0.01;
 };
 
-// Called as each run ends (from the worker that ran it; calls are serialized).
-using RunDone = std::function<void(const RunRequest&, const RunReport&)>;
+// Called as each run ends, from the worker (slot 0..jobs-1) that ran it; serialized.
+using RunDone = std::function<void(int slot, const RunRequest&, const RunReport&)>;
+// Called by each worker as its run goes; not serialized (calls come from several workers).
+using MatrixProgress = std::function<void(int slot, const RunRequest&, const RunState&)>;
 
-std::vector<RunReport> run_matrix(const MatrixRequest& request, const RunDone& done = {});
+std::vector<RunReport> run_matrix(const MatrixRequest& request, const RunDone& done = {},
+                                  const MatrixProgress& progress = {});
+
+// "group_d_dry m=3 seed 1" (with "naive" or the rotation when they are not the default).
+std::string run_label(const RunRequest& request);
 
 // Stems of the .ini files of a folder, sorted.
 std::vector<std::string> scenario_names(const std::string& scenario_dir);

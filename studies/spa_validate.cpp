@@ -162,11 +162,17 @@ std::string preset_path(const std::string& preset) {
 
 void request_stop(int) { spa::studies::g_stop_requested = true; }
 
+// Progress lines redrawn in place on a terminal; plain periodic lines in a log or a pipe.
+bool live_progress() { return spa::studies::ProgressBoard::is_terminal(stdout); }
+constexpr const char* kProgressHelp =
+    "wall time between progress lines when the output is not a terminal, s (a terminal shows live lines)";
+
 int run_run(const std::vector<std::string>& args) {
   std::string scenario, rotation = "original", out = "results";
   spa::studies::RunRequest q;
   int m = 1;
   bool naive = false;
+  double progress_every = 10.0;
   po::options_description opts(
       "spa-validate run SCENARIO: one scenario at one magnification and seed (outputs in\n"
       "OUT/SCENARIO/<mode>_m<M>_seed<S>/: timeseries.csv, meta.json; state.ckpt while running).\n"
@@ -183,7 +189,8 @@ int run_run(const std::vector<std::string>& args) {
       ("output-interval", po::value(&q.output_interval)->default_value(q.output_interval, "0.01"),
        "simulated time between time-series rows, s")
       ("checkpoint-every", po::value(&q.checkpoint_wall)->default_value(q.checkpoint_wall, "60"),
-       "wall time between checkpoints, s (0: after every gas step)");
+       "wall time between checkpoints, s (0: after every gas step)")
+      ("progress-every", po::value(&progress_every)->default_value(progress_every, "10"), kProgressHelp);
   po::variables_map vm;
   if (!spa::studies::parse_command(args, opts, vm, "scenario", 1, po::value(&scenario))) return 0;
   if (scenario.empty()) throw spa::ParameterError("give a scenario (spa-validate list shows them)");
@@ -191,6 +198,7 @@ int run_run(const std::vector<std::string>& args) {
     throw spa::ParameterError("--rotation = '" + rotation + "'; allowed: original, representative");
   spa::require_in("--output-interval", q.output_interval, "s", spa::positive());
   spa::require_in("--checkpoint-every", q.checkpoint_wall, "s", spa::non_negative());
+  spa::require_in("--progress-every", progress_every, "s", spa::non_negative());
   q.scenario_file = scenario.find(".ini") != std::string::npos ? scenario : std::string(SPA_SCENARIO_DIR) + "/" + scenario + ".ini";
   if (!std::filesystem::exists(q.scenario_file))
     throw spa::ParameterError("no scenario '" + scenario + "' (" + q.scenario_file + " does not exist; spa-validate list shows them)");
@@ -201,20 +209,12 @@ int run_run(const std::vector<std::string>& args) {
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
 
-  // ETA from the stepping rate since the first step (the pour before it is not stepping).
-  std::chrono::steady_clock::time_point t0, last;
-  double t_first = -1.0;
-  const spa::studies::RunReport r = spa::studies::run_scenario(q, [&](double t, double t_end) {
-    const auto now = std::chrono::steady_clock::now();
-    if (t_first < 0.0) t_first = t, t0 = last = now;
-    if (now - last < std::chrono::seconds(5)) return;
-    last = now;
-    const double rate = (t - t_first) / std::chrono::duration<double>(now - t0).count();  // simulated s per s
-    std::printf("  %s %s seed %llu: t = %.3f / %.3f s, %.3g simulated s per hour, ETA %.0f s\n", scenario.c_str(),
-                q.spa.describe().c_str(), static_cast<unsigned long long>(q.seed), t, t_end, 3600.0 * rate,
-                (t_end - t) / std::max(rate, 1e-300));
-    std::fflush(stdout);
-  });
+  spa::studies::RunReport r;
+  {
+    spa::studies::ProgressBoard board(stdout, 1, live_progress(), progress_every);
+    const std::string label = spa::studies::run_label(q);
+    r = spa::studies::run_scenario(q, [&](const spa::studies::RunState& st) { board.update(0, label, st); });
+  }
   switch (r.status) {
     case spa::studies::RunStatus::skipped:
       std::printf("%s: already complete with these inputs (skipped)\n", r.dir.c_str());
@@ -233,6 +233,7 @@ int run_all(const std::vector<std::string>& args) {
   spa::studies::MatrixRequest q;
   q.scenario_dir = SPA_SCENARIO_DIR;
   std::string preset = "paper";
+  double progress_every = 10.0;
   po::options_description opts(
       "spa-validate all: every scenario x m = 1, 3, 6 x seeds; each run as `spa-validate run` (resumable,\n"
       "finished runs skipped). Presets: paper (Table 1 as printed), smoke (the pipeline in minutes, for CI)");
@@ -243,9 +244,11 @@ int run_all(const std::vector<std::string>& args) {
       ("seeds", po::value(&q.n_seeds)->default_value(1), "random initial packings per scenario and m")
       ("drag", po::value(&q.drag), "drag law for every run (spa-validate list)")
       ("cohesion", po::value(&q.cohesion), "cohesion law for the runs that have one (spa-validate list)")
-      ("set", po::value(&q.sets)->composing(), "override a scenario key in every run: --set section.key=value");
+      ("set", po::value(&q.sets)->composing(), "override a scenario key in every run: --set section.key=value")
+      ("progress-every", po::value(&progress_every)->default_value(progress_every, "10"), kProgressHelp);
   po::variables_map vm;
   if (!spa::studies::parse_command(args, opts, vm)) return 0;
+  spa::require_in("--progress-every", progress_every, "s", spa::non_negative());
   spa::require_in("--jobs", q.jobs, "", spa::Interval{1.0, 64.0, true, true});
   spa::require_in("--seeds", q.n_seeds, "", spa::Interval{1.0, 100.0, true, true});
   if (!q.drag.empty()) spa::drag::find_drag_model(q.drag);
@@ -255,18 +258,27 @@ int run_all(const std::vector<std::string>& args) {
   std::signal(SIGTERM, request_stop);
   int complete = 0, skipped = 0, interrupted = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  spa::studies::run_matrix(q, [&](const spa::studies::RunRequest& r, const spa::studies::RunReport& rep) {
-    const char* what = rep.status == spa::studies::RunStatus::completed ? "complete"
-                       : rep.status == spa::studies::RunStatus::skipped ? "skipped (already complete)"
-                                                                        : "interrupted (checkpoint written)";
-    (rep.status == spa::studies::RunStatus::completed ? complete
-     : rep.status == spa::studies::RunStatus::skipped ? skipped
-                                                      : interrupted)++;
-    std::printf("  %s: %s [%.0f s]\n", rep.dir.c_str(), what,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    std::fflush(stdout);
-    (void)r;
-  });
+  spa::studies::ProgressBoard board(stdout, q.jobs, live_progress(), progress_every);
+  spa::studies::run_matrix(
+      q,
+      [&](int slot, const spa::studies::RunRequest& r, const spa::studies::RunReport& rep) {
+        const char* what = rep.status == spa::studies::RunStatus::completed ? "complete"
+                           : rep.status == spa::studies::RunStatus::skipped ? "skipped (already complete)"
+                                                                            : "interrupted (checkpoint written)";
+        (rep.status == spa::studies::RunStatus::completed ? complete
+         : rep.status == spa::studies::RunStatus::skipped ? skipped
+                                                          : interrupted)++;
+        char line[512];
+        std::snprintf(line, sizeof line, "  %s: %s [%s, %s]", spa::studies::run_label(r).c_str(), what,
+                      rep.dir.c_str(),
+                      spa::studies::format_duration(
+                          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())
+                          .c_str());
+        board.finish(slot, line);
+      },
+      [&](int slot, const spa::studies::RunRequest& r, const spa::studies::RunState& st) {
+        board.update(slot, spa::studies::run_label(r), st);
+      });
   std::printf("matrix: %d complete, %d skipped, %d interrupted; results in %s\n", complete, skipped, interrupted,
               q.out_dir.c_str());
   return interrupted ? 130 : 0;

@@ -21,6 +21,7 @@ add_executable(spa_tests
   studies/test_commands.cpp
   studies/test_runner.cpp
   studies/test_kill.cpp
+  studies/test_progress.cpp
   analysis/test_umf.cpp
   analysis/test_mixing.cpp
   analysis/test_metrics.cpp

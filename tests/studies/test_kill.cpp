@@ -57,8 +57,9 @@ TEST(KillResume, OutputsAfterAHardKillEqualAnUninterruptedRun) {
 
   const fs::path run_dir = base / "killed/group_d_dry/spa_m6_seed1";
   const pid_t victim = spawn(command(base / "killed"));
-  // Kill once the run is stepping (its checkpoint exists), well before it ends.
-  for (int k = 0; k < 400 && !fs::exists(run_dir / "state.ckpt"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // Kill once the run is stepping (its checkpoint exists), well before it ends. The pour
+  // before it takes about a second, far longer on a loaded machine: wait up to a minute.
+  for (int k = 0; k < 6000 && !fs::exists(run_dir / "state.ckpt"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   kill(victim, SIGKILL);
   EXPECT_EQ(wait_for(victim), -SIGKILL);
