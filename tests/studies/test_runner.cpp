@@ -92,6 +92,7 @@ TEST(Runner, RunsResumesBitwiseAndSkipsFinishedRuns) {
 
 #include "analysis/csv.hpp"
 #include "analysis/vtk.hpp"
+#include "studies/scenario.hpp"
 #include "studies/settings.hpp"
 
 namespace spa::studies {
@@ -101,13 +102,17 @@ const std::string kScenarioDir = SPA_SOURCE_DIR "/studies/scenarios";
 const std::string kPresetDir = SPA_SOURCE_DIR "/studies/presets";
 
 TEST(Presets, EveryPresetValidatesForEveryScenario) {
-  for (const char* preset : {"paper", "smoke"})
+  const std::vector<std::string> presets = scenario_names(kPresetDir);  // the .ini stems
+  for (const char* shipped : {"paper", "nightly", "smoke"})
+    EXPECT_NE(std::find(presets.begin(), presets.end(), shipped), presets.end()) << shipped;
+  for (const std::string& preset : presets)
     for (const std::string& name : scenario_names(kScenarioDir)) {
       Settings s(scenario_schema());
       s.load_file(kScenarioDir + "/" + name + ".ini");
       EXPECT_NO_THROW({
         s.load_preset(kPresetDir + "/" + preset + ".ini", name, scenario_names(kScenarioDir));
         s.validate();
+        for (int m : {1, 3, 6}) make_run_setup(s, SpaScaling{.m = m}, 1);
       }) << preset << " / " << name;
     }
 }
