@@ -1,0 +1,82 @@
+#pragma once
+// A results folder (`spa-validate all --out DIR`) read back and analysed: every run's time
+// series, its u_mf from the defluidization branch, H_L(t) and the mixing breakthrough, and
+// the bubbles of its voidage snapshots at each eps_bcl. This is the one data model the
+// verdicts, the plots and the report read; nothing here knows about bands.
+//
+// Layout read: DIR/study.json (preset, models, threads; written by `all`), and for each run
+// DIR/<scenario>/spa_m<m>_seed<s>/ with meta.json, timeseries.csv, voidage_NNNN.vtk and
+// particles_NNNN.vtk (studies/runner.hpp). Runs without meta.json (unfinished) are listed
+// in `unfinished` and otherwise ignored. Analysing writes each run's bubbles.csv and
+// histogram.csv next to its snapshots (the same tables `spa-validate bubbles` writes).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/bubbles.hpp"
+#include "analysis/mixing.hpp"
+#include "analysis/umf.hpp"
+
+namespace spa::reports {
+
+// Breakthrough: H_L departs from its static value by this fraction of the static bed
+// height (2%: above the jitter of a settled bed's H_L, far below the H/4 it moves when mixed).
+constexpr double kBreakthroughMargin = 0.02;
+
+struct BubbleLevel {
+  double eps_bcl = 0.0;
+  std::vector<analysis::TrackedBubble> bubbles;  // all snapshots, with u_b where tracked
+  analysis::Histogram histogram;                 // of D_b, bin width by the bed's group
+};
+
+struct Snapshot {
+  std::string file;  // path
+  double t = 0.0;    // s
+};
+
+struct RunAnalysis {
+  std::string scenario, dir;
+  int m = 1, seed = 1;
+  // From meta.json: the run's inputs (INI text, as `spa-validate run` resolved them),
+  // revision, host, threads, wall time.
+  std::string inputs, revision, host;
+  int threads = 0;
+  double wall_s = 0.0;
+  long particles = 0;
+  // Inputs the analysis needs (from `inputs`): original d (m), densities, gas viscosity.
+  double d = 0.0, rho_p = 0.0, rho_f = 0.0, mu_f = 0.0, bed_width = 0.0;
+  // timeseries.csv
+  std::vector<double> t, u0, dP, H_L, bed_height;  // s, m/s, Pa, m, m
+  // u_mf: when the run has a defluidization branch (u0 decreases after its maximum).
+  std::vector<analysis::UmfSample> defluidization;  // the branch, binned as the fit saw it
+  std::optional<analysis::UmfFit> umf;
+  std::string umf_error;     // why there is no fit, when there is a branch
+  double umf_wen_yu = 0.0;   // Wen & Yu (1966) for the original particle, m/s
+  analysis::MixingTimes mixing;
+  std::vector<BubbleLevel> bubbles;  // one per eps_bcl of the run's inputs
+  std::vector<Snapshot> voidage, particle_snapshots;
+};
+
+struct Study {
+  std::string dir, preset, drag, cohesion, revision, host, started, finished;
+  int threads = 0, jobs = 0, seeds = 0;
+  std::vector<std::string> sets;     // --set overrides of the matrix
+  std::vector<RunAnalysis> runs;     // sorted by scenario, m, seed
+  std::vector<std::string> unfinished;  // run folders without meta.json
+
+  std::vector<std::string> scenarios() const;  // sorted, unique
+  std::vector<int> seeds_of(const std::string& scenario, int m) const;
+  const RunAnalysis* find(const std::string& scenario, int m, int seed) const;
+};
+
+// Wen & Yu (1966): Re_mf = sqrt(33.7² + 0.0408 Ar) − 33.7, Ar = d³ ρ_f (ρ_p − ρ_f) g / μ_f²,
+// u_mf = Re_mf μ_f / (ρ_f d). SI units; returns m/s.
+double wen_yu_umf(double d, double rho_p, double rho_f, double mu_f);
+
+// Reads and analyses DIR. `preset` is used when DIR has no study.json (results written
+// before it existed); otherwise study.json's wins. Throws ParameterError for a folder
+// without runs or unreadable files (naming them).
+Study analyse_study(const std::string& dir, const std::string& preset = "");
+
+}  // namespace spa::reports
