@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -172,6 +173,62 @@ std::vector<TrackedBubble> track(const std::vector<std::vector<Bubble>>& snapsho
     active = std::move(next);
   }
   return rows;
+}
+
+std::vector<BubbleLevel> analyse_snapshots(const std::vector<ScalarField>& fields, const std::vector<double>& times,
+                                           const std::vector<double>& eps_bcl, double bin_width, double max_D_b,
+                                           const BubbleOptions& options) {
+  std::vector<BubbleLevel> out;
+  for (double level : eps_bcl) {
+    std::vector<std::vector<Bubble>> snapshots;
+    for (const ScalarField& f : fields) snapshots.push_back(find_bubbles(f, level, options));
+    BubbleLevel l{.eps_bcl = level, .bubbles = track(snapshots, times), .histogram = {}};
+    std::vector<double> diameters;
+    for (const TrackedBubble& b : l.bubbles) diameters.push_back(b.D_b);
+    l.histogram = histogram(diameters, bin_width, max_D_b);
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+namespace {
+
+// Shortest text that reads back to the same double; empty for NaN (a missing value).
+std::string csv_number(double v) {
+  if (std::isnan(v)) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string bubbles_csv(const std::vector<BubbleLevel>& levels) {
+  std::string out = "snapshot,t,eps_bcl,id,track,x,y,area,D_b,u_b\n";
+  for (const BubbleLevel& l : levels) {
+    int id = 0;
+    std::size_t last_snapshot = 0;
+    for (const TrackedBubble& b : l.bubbles) {
+      if (b.snapshot != last_snapshot) id = 0, last_snapshot = b.snapshot;
+      out += std::to_string(b.snapshot) + ',' + csv_number(b.t) + ',' + csv_number(l.eps_bcl) + ',' +
+             std::to_string(id++) + ',' + std::to_string(b.track) + ',' + csv_number(b.x) + ',' + csv_number(b.y) +
+             ',' + csv_number(b.area) + ',' + csv_number(b.D_b) + ',' + csv_number(b.u_b) + '\n';
+    }
+  }
+  return out;
+}
+
+std::string histogram_csv(const std::vector<BubbleLevel>& levels) {
+  std::string out = "eps_bcl,D_b_lo,D_b_hi,count\n";
+  for (const BubbleLevel& l : levels) {
+    const Histogram& h = l.histogram;
+    for (std::size_t k = 0; k < h.counts.size(); ++k)
+      out += csv_number(l.eps_bcl) + ',' + csv_number(h.edges[k]) + ',' + csv_number(h.edges[k + 1]) + ',' +
+             std::to_string(h.counts[k]) + '\n';
+    out += csv_number(l.eps_bcl) + ',' + csv_number(h.edges.back()) + ",inf," + std::to_string(h.overflow) + '\n';
+  }
+  return out;
 }
 
 }  // namespace spa::analysis

@@ -67,6 +67,7 @@ struct BubbleOptions {
 std::vector<Bubble> find_bubbles(const ScalarField& eps, double eps_bcl, const BubbleOptions& options = {});
 
 inline constexpr double kDefaultBinWidthGroupD = 0.010;  // m
+inline constexpr double kDefaultHistogramMax = 0.2;       // m, the width of the paper's Group D bed is 0.5
 
 struct Histogram {
   std::vector<double> edges;  // counts.size() + 1 edges, m: 0, w, 2w, …
@@ -74,7 +75,8 @@ struct Histogram {
   int overflow = 0;           // D_b >= edges.back()
 };
 
-Histogram histogram(const std::vector<double>& D_b, double bin_width = kDefaultBinWidthGroupD, double max = 0.2);
+Histogram histogram(const std::vector<double>& D_b, double bin_width = kDefaultBinWidthGroupD,
+                    double max = kDefaultHistogramMax);
 
 struct TrackOptions {
   double max_distance = 1.0;  // largest centroid miss from the prediction, in D_b of the earlier bubble
@@ -94,5 +96,23 @@ struct TrackedBubble {
 // Rows ordered by snapshot, then track id. times must be strictly increasing, one per snapshot.
 std::vector<TrackedBubble> track(const std::vector<std::vector<Bubble>>& snapshots, const std::vector<double>& times,
                                  const TrackOptions& options = {});
+
+// The whole analysis of a snapshot sequence at each contour level: bubbles found, tracked
+// and binned (histogram of D_b in bins of bin_width up to max_D_b).
+struct BubbleLevel {
+  double eps_bcl = 0.0;
+  std::vector<TrackedBubble> bubbles;  // all snapshots, with u_b where tracked
+  Histogram histogram;
+};
+
+std::vector<BubbleLevel> analyse_snapshots(const std::vector<ScalarField>& fields, const std::vector<double>& times,
+                                           const std::vector<double>& eps_bcl, double bin_width, double max_D_b,
+                                           const BubbleOptions& options = {});
+
+// The tables `spa-validate bubbles` writes: bubbles.csv (snapshot, t, eps_bcl, id, track, x,
+// y, area, D_b, u_b; u_b empty when untracked) and histogram.csv (eps_bcl, D_b_lo, D_b_hi,
+// count; the overflow bin has D_b_hi = inf).
+std::string bubbles_csv(const std::vector<BubbleLevel>& levels);
+std::string histogram_csv(const std::vector<BubbleLevel>& levels);
 
 }  // namespace spa::analysis

@@ -19,6 +19,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "solver/io/atomic_file.hpp"
+#include "solver/io/json.hpp"
 #include "solver/params.hpp"
 
 namespace po = boost::program_options;
@@ -41,15 +42,6 @@ std::vector<double> parse_levels(const std::string& text) {
   return out;
 }
 
-// A JSON number; NaN and infinities (not JSON) as null.
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 int run_umf(const std::vector<std::string>& args) {
@@ -67,8 +59,8 @@ int run_umf(const std::vector<std::string>& args) {
   if (json) {
     std::printf("{\"u_mf\": %s, \"plateau_dP\": %s, \"a\": %s, \"b\": %s, \"rms_plateau\": %s, \"rms_fixed_bed\": %s, "
                 "\"n_plateau\": %zu, \"n_fixed_bed\": %zu}\n",
-                num(f.u_mf).c_str(), num(f.plateau_dP).c_str(), num(f.a).c_str(), num(f.b).c_str(),
-                num(f.rms_plateau).c_str(), num(f.rms_fixed_bed).c_str(), f.n_plateau, f.n_fixed_bed);
+                io::json_number(f.u_mf).c_str(), io::json_number(f.plateau_dP).c_str(), io::json_number(f.a).c_str(), io::json_number(f.b).c_str(),
+                io::json_number(f.rms_plateau).c_str(), io::json_number(f.rms_fixed_bed).c_str(), f.n_plateau, f.n_fixed_bed);
   } else {
     std::printf("u_mf              %.5g m/s\n", f.u_mf);
     std::printf("plateau dP        %.5g Pa  (rms residual %.3g Pa, %zu points)\n", f.plateau_dP, f.rms_plateau, f.n_plateau);
@@ -111,44 +103,29 @@ int run_bubbles(const std::vector<std::string>& args) {
     else throw ParameterError(files[k] + ": no TIME in the file; give the snapshot interval with --dt");
   }
 
-  std::ostringstream rows, hist;
-  rows << "snapshot,t,eps_bcl,id,track,x,y,area,D_b,u_b\n";
-  hist << "eps_bcl,D_b_lo,D_b_hi,count\n";
+  const std::vector<analysis::BubbleLevel> result =
+      analysis::analyse_snapshots(fields, times, eps_bcl, bin_width, analysis::kDefaultHistogramMax, bopt);
   std::ostringstream summary;
   summary << "{\"snapshots\": " << fields.size() << ", \"levels\": [";
-  for (std::size_t l = 0; l < eps_bcl.size(); ++l) {
-    std::vector<std::vector<analysis::Bubble>> snapshots;
-    for (const auto& f : fields) snapshots.push_back(analysis::find_bubbles(f, eps_bcl[l], bopt));
-    const auto tracked = analysis::track(snapshots, times);
-    std::vector<double> diameters;
-    double u_sum = 0.0;
-    int u_n = 0, id = 0;
-    std::size_t last_snapshot = 0;
-    for (const auto& b : tracked) {
-      if (b.snapshot != last_snapshot) id = 0, last_snapshot = b.snapshot;
-      rows << b.snapshot << ',' << b.t << ',' << eps_bcl[l] << ',' << id++ << ',' << b.track << ',' << b.x << ','
-           << b.y << ',' << b.area << ',' << b.D_b << ',' << (std::isfinite(b.u_b) ? num(b.u_b) : "") << '\n';
-      diameters.push_back(b.D_b);
+  for (std::size_t l = 0; l < result.size(); ++l) {
+    double d_sum = 0.0, u_sum = 0.0;
+    int u_n = 0;
+    for (const auto& b : result[l].bubbles) {
+      d_sum += b.D_b;
       if (std::isfinite(b.u_b)) u_sum += b.u_b, ++u_n;
     }
-    const analysis::Histogram h = analysis::histogram(diameters, bin_width);
-    for (std::size_t k = 0; k < h.counts.size(); ++k)
-      hist << eps_bcl[l] << ',' << h.edges[k] << ',' << h.edges[k + 1] << ',' << h.counts[k] << '\n';
-    hist << eps_bcl[l] << ',' << h.edges.back() << ",inf," << h.overflow << '\n';
-    double d_mean = 0.0;
-    for (double d : diameters) d_mean += d / static_cast<double>(diameters.size());
-    summary << (l ? ", " : "") << "{\"eps_bcl\": " << num(eps_bcl[l]) << ", \"bubbles\": " << diameters.size()
-            << ", \"mean_D_b\": " << num(diameters.empty() ? NAN : d_mean)
-            << ", \"mean_u_b\": " << num(u_n ? u_sum / u_n : NAN) << '}';
+    const std::size_t n = result[l].bubbles.size();
+    const double d_mean = n ? d_sum / static_cast<double>(n) : NAN, u_mean = u_n ? u_sum / u_n : NAN;
+    summary << (l ? ", " : "") << "{\"eps_bcl\": " << io::json_number(eps_bcl[l]) << ", \"bubbles\": " << n
+            << ", \"mean_D_b\": " << io::json_number(d_mean) << ", \"mean_u_b\": " << io::json_number(u_mean) << '}';
     if (!json)
       std::printf("eps_bcl = %.2f: %zu bubbles in %zu snapshots, mean D_b %.4g m, mean u_b %.4g m/s (%d tracked steps)\n",
-                  eps_bcl[l], diameters.size(), fields.size(), diameters.empty() ? NAN : d_mean,
-                  u_n ? u_sum / u_n : NAN, u_n);
+                  eps_bcl[l], n, fields.size(), d_mean, u_mean, u_n);
   }
   summary << "]}";
   std::filesystem::create_directories(out);
-  io::write_file_atomically((std::filesystem::path(out) / "bubbles.csv").string(), rows.str());
-  io::write_file_atomically((std::filesystem::path(out) / "histogram.csv").string(), hist.str());
+  io::write_file_atomically((std::filesystem::path(out) / "bubbles.csv").string(), analysis::bubbles_csv(result));
+  io::write_file_atomically((std::filesystem::path(out) / "histogram.csv").string(), analysis::histogram_csv(result));
   if (json) std::cout << summary.str() << '\n';
   else std::printf("wrote %s/bubbles.csv and %s/histogram.csv\n", out.c_str(), out.c_str());
   return 0;
@@ -178,15 +155,15 @@ int run_mixing(const std::vector<std::string>& args) {
   if (!vm.count("bed-height")) bed_height = 4.0 * series.front().H_L;
   require_in("--bed-height", bed_height, "m", positive());
   const analysis::MixingTimes m = analysis::mixing_times(series, margin_fraction * bed_height, bed_height);
-  auto show = [](const std::optional<double>& t) { return t ? num(*t) : std::string("null"); };
+  auto show = [](const std::optional<double>& t) { return t ? io::json_number(*t) : std::string("null"); };
   if (json) {
-    std::printf("{\"H_L0\": %s, \"mixed_level\": %s, \"t_breakthrough\": %s, \"t_mixed\": %s}\n", num(m.H_L0).c_str(),
-                num(m.mixed_level).c_str(), show(m.t_breakthrough).c_str(), show(m.t_mixed).c_str());
+    std::printf("{\"H_L0\": %s, \"mixed_level\": %s, \"t_breakthrough\": %s, \"t_mixed\": %s}\n", io::json_number(m.H_L0).c_str(),
+                io::json_number(m.mixed_level).c_str(), show(m.t_breakthrough).c_str(), show(m.t_mixed).c_str());
   } else {
     std::printf("static H_L        %.5g m (bed height %.5g m, margin %.3g m)\n", m.H_L0, bed_height,
                 margin_fraction * bed_height);
-    std::printf("breakthrough      %s\n", m.t_breakthrough ? (num(*m.t_breakthrough) + " s").c_str() : "not reached");
-    std::printf("fully mixed       %s (level %.5g m)\n", m.t_mixed ? (num(*m.t_mixed) + " s").c_str() : "not reached",
+    std::printf("breakthrough      %s\n", m.t_breakthrough ? (io::json_number(*m.t_breakthrough) + " s").c_str() : "not reached");
+    std::printf("fully mixed       %s (level %.5g m)\n", m.t_mixed ? (io::json_number(*m.t_mixed) + " s").c_str() : "not reached",
                 m.mixed_level);
   }
   return 0;
@@ -214,7 +191,7 @@ int run_metrics(const std::vector<std::string>& args) {
     const auto a = analysis::read_csv_columns(files[0], {"t", "H_L"});
     const auto r = analysis::read_csv_columns(files[1], {"t", "H_L"});
     const double e = analysis::mean_relative_error(a.values.at("t"), a.values.at("H_L"), r.values.at("t"), r.values.at("H_L"));
-    if (json) std::printf("{\"H_L_mean_relative_error\": %s}\n", num(e).c_str());
+    if (json) std::printf("{\"H_L_mean_relative_error\": %s}\n", io::json_number(e).c_str());
     else std::printf("H_L mean relative error  %.4g\n", e);
     return 0;
   }
@@ -243,9 +220,9 @@ int run_metrics(const std::vector<std::string>& args) {
       w1_u = analysis::wasserstein1(u_a.at(level), u_r.at(level));
       ks_u = analysis::ks_statistic(u_a.at(level), u_r.at(level));
     }
-    js << (first ? "" : ", ") << "{\"eps_bcl\": " << num(level) << ", \"count_ratio\": " << num(ratio)
-       << ", \"D_b_wasserstein1\": " << num(w1) << ", \"D_b_ks\": " << num(ks) << ", \"u_b_wasserstein1\": " << num(w1_u)
-       << ", \"u_b_ks\": " << num(ks_u) << '}';
+    js << (first ? "" : ", ") << "{\"eps_bcl\": " << io::json_number(level) << ", \"count_ratio\": " << io::json_number(ratio)
+       << ", \"D_b_wasserstein1\": " << io::json_number(w1) << ", \"D_b_ks\": " << io::json_number(ks) << ", \"u_b_wasserstein1\": " << io::json_number(w1_u)
+       << ", \"u_b_ks\": " << io::json_number(ks_u) << '}';
     first = false;
     if (!json)
       std::printf("eps_bcl = %.2f: count ratio %.3g, D_b W1 %.4g m KS %.3g, u_b W1 %.4g m/s KS %.3g\n", level, ratio, w1, ks,

@@ -19,6 +19,7 @@
 #include "solver/bed.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/binary_blocks.hpp"
+#include "solver/io/json.hpp"
 #include "solver/io/vtk_particles.hpp"
 
 #ifndef SPA_GIT_REVISION
@@ -49,19 +50,6 @@ std::string hex(std::uint64_t v) {
   std::ostringstream s;
   s << std::hex << v;
   return s.str();
-}
-
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out;
 }
 
 std::string now_iso() {
@@ -228,9 +216,9 @@ RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
   char host[256] = "unknown";
   ::gethostname(host, sizeof host - 1);
   std::ostringstream js;
-  js << "{\n  \"scenario\": \"" << json_escape(s.text("scenario.name")) << "\",\n  \"spa\": \"" << q.spa.describe()
+  js << "{\n  \"scenario\": \"" << io::json_escape(s.text("scenario.name")) << "\",\n  \"spa\": \"" << q.spa.describe()
      << "\",\n  \"seed\": " << q.seed << ",\n  \"input_hash\": \"" << hex(hash) << "\",\n  \"inputs\": \""
-     << json_escape(inputs) << "\",\n  \"revision\": \"" << SPA_GIT_REVISION << "\",\n  \"host\": \"" << json_escape(host)
+     << io::json_escape(inputs) << "\",\n  \"revision\": \"" << SPA_GIT_REVISION << "\",\n  \"host\": \"" << io::json_escape(host)
      << "\",\n  \"threads\": " << omp_get_max_threads() << ",\n  \"resumed\": " << (resumed ? "true" : "false")
      << ",\n  \"started\": \"" << started << "\",\n  \"finished\": \"" << now_iso() << "\",\n  \"wall_s\": "
      << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()

@@ -22,10 +22,10 @@ std::string trim(std::string s) {
   return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
 }
 
-// Line of each "section.key" in an INI file, for error messages (Boost's parser keeps none).
-std::map<std::string, int> key_lines(const std::string& path) {
+// Line of each "section.key" in INI text, for error messages (Boost's parser keeps none).
+std::map<std::string, int> key_lines(const std::string& text) {
   std::map<std::string, int> lines;
-  std::ifstream in(path);
+  std::istringstream in(text);
   std::string line, section;
   for (int n = 1; std::getline(in, line); ++n) {
     const std::string t = trim(line.substr(0, line.find('#')));
@@ -53,35 +53,34 @@ bool parse_number(const std::string& text, ValueType type, double& out) {
   return errno == 0 && end && *end == '\0';
 }
 
-struct IniValue {
-  std::string key;     // "section.key" (preset files: "scenario.section.key")
-  std::string value;   // trimmed
-  std::string origin;  // "file:line"
-};
+}  // namespace
 
-// Every assignment of an INI file, via Boost.Program_options' config-file parser, with the
-// line it stands on.
-std::vector<IniValue> read_ini(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ParameterError("cannot open '" + path + "'");
-  const auto lines = key_lines(path);
+std::vector<IniValue> read_ini_text(const std::string& text, const std::string& name) {
+  const auto lines = key_lines(text);
+  std::istringstream in(text);
   po::options_description none;
   po::parsed_options parsed(&none);
   try {
     parsed = po::parse_config_file(in, none, /*allow_unregistered=*/true);
   } catch (const po::error& e) {
-    throw ParameterError(path + ": " + e.what());
+    throw ParameterError(name + ": " + e.what());
   }
   std::vector<IniValue> out;
   for (const po::option& o : parsed.options) {
     const auto it = lines.find(o.string_key);
     out.push_back({o.string_key, o.value.empty() ? std::string() : trim(o.value.front()),
-                   path + ":" + (it == lines.end() ? std::string("?") : std::to_string(it->second))});
+                   name + ":" + (it == lines.end() ? std::string("?") : std::to_string(it->second))});
   }
   return out;
 }
 
-}  // namespace
+std::vector<IniValue> read_ini_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ParameterError("cannot open '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return read_ini_text(text.str(), path);
+}
 
 Settings::Settings(std::span<const KeyDecl> schema) : schema_(schema) {
   for (const KeyDecl& d : schema_)
@@ -117,8 +116,12 @@ void Settings::check(const KeyDecl& d, const Entry& e) const {
   }
 }
 
-void Settings::load_file(const std::string& path) {
-  for (const IniValue& v : read_ini(path)) {
+void Settings::load_file(const std::string& path) { load(read_ini_file(path)); }
+
+void Settings::load_text(const std::string& text, const std::string& name) { load(read_ini_text(text, name)); }
+
+void Settings::load(const std::vector<IniValue>& values) {
+  for (const IniValue& v : values) {
     const KeyDecl& d = decl(v.key, v.origin);
     Entry e{v.value, v.origin};
     check(d, e);
@@ -129,7 +132,7 @@ void Settings::load_file(const std::string& path) {
 void Settings::load_preset(const std::string& path, const std::string& scenario,
                            const std::vector<std::string>& scenarios) {
   std::vector<std::pair<std::string, std::string>> general, own;  // (assignment, origin)
-  for (const IniValue& v : read_ini(path)) {
+  for (const IniValue& v : read_ini_file(path)) {
     const std::string& origin = v.origin;
     const auto dot = v.key.find('.');
     const std::string target = v.key.substr(0, dot);

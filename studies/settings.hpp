@@ -27,12 +27,26 @@ struct KeyDecl {
   std::string_view description;
 };
 
+// One assignment of an INI file, with where it stands.
+struct IniValue {
+  std::string key;     // "section.key" (preset files: "scenario.section.key")
+  std::string value;   // trimmed
+  std::string origin;  // "file:line"
+};
+
+// Every assignment, via Boost.Program_options' config-file parser. `name` is the file
+// name in the origins. Throws ParameterError for a file that cannot be opened or parsed.
+std::vector<IniValue> read_ini_text(const std::string& text, const std::string& name);
+std::vector<IniValue> read_ini_file(const std::string& path);
+
 class Settings {
  public:
   explicit Settings(std::span<const KeyDecl> schema);
 
   // Reads an INI file; its values override those already set. Throws ParameterError.
   void load_file(const std::string& path);
+  // The same from INI text (e.g. the inputs a run recorded in its meta.json).
+  void load_text(const std::string& text, const std::string& name);
   // A preset file: keys <scenario>.<section>.<key> apply to that scenario, all.<section>.<key>
   // to every one (a scenario's own keys win over all.*). `scenarios` are the known names; a
   // key for any other is an error. Throws ParameterError naming file and line.
@@ -57,6 +71,7 @@ class Settings {
     std::string value;
     std::string origin;
   };
+  void load(const std::vector<IniValue>& values);
   const KeyDecl& decl(std::string_view key, const std::string& origin) const;
   void check(const KeyDecl& d, const Entry& e) const;
   const Entry& entry(std::string_view key) const;
