@@ -31,6 +31,7 @@ find_package(benchmark REQUIRED)
 
 add_subdirectory(solver)
 add_subdirectory(analysis)
+add_subdirectory(reports)
 add_subdirectory(studies)
 
 enable_testing()

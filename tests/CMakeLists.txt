@@ -27,8 +27,9 @@ add_executable(spa_tests
   analysis/test_metrics.cpp
   analysis/test_vtk.cpp
   analysis/test_bubbles.cpp
+  reports/test_plots.cpp
 )
-target_link_libraries(spa_tests PRIVATE spa_studies spa_analysis GTest::gtest_main)
+target_link_libraries(spa_tests PRIVATE spa_studies spa_analysis spa_reports GTest::gtest_main)
 target_include_directories(spa_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(spa_tests PRIVATE opencv_core opencv_imgproc)
 add_dependencies(spa_tests spa-validate)

@@ -1,0 +1,39 @@
+#pragma once
+// The nightly report's plots, drawn by gnuplot from an analysed Study. Each plot is three
+// files in out_dir besides its pictures: <id>.dat (the numbers, in the plot's units, one
+// gnuplot `index` block per curve), <id>.gp (the script that reads it and draws both
+// pictures; rerun it by hand to restyle) and <id>.gp.log (gnuplot's output).
+//
+// Ids, one per scenario with the data (the report links to them):
+//   defluidization_<scenario>  dP against u0 on the defluidization branch, Ergun fit and
+//                              plateau, u_mf of each m, Wen–Yu u_mf
+//   H_L_<scenario>             H_L(t), mean height of the lower-half particles
+//   bubble_sizes_<scenario>    histograms of D_b, one panel per eps_bcl
+//   rise_velocity_<scenario>   u_b against D_b, one panel per m, Davidson & Harrison line
+//   bed_<scenario>_<k>         particles to scale coloured by half set, at the paper's k-th
+//                              instant (k = 0, 1, …; the last snapshot when the paper has none)
+//   voidage_<scenario>         voidage map of the middle snapshot with eps_bcl contours
+// Curves are m = 1, 3, 6, each from its lowest seed. Only the struct members of Study are
+// read. Missing data drops that curve, panel or plot; an unreadable snapshot file, or
+// gnuplot failing, throws (naming the file).
+
+#include <string>
+#include <vector>
+
+#include "reports/study.hpp"
+
+namespace spa::reports {
+
+struct Plot {
+  std::string id, title, scenario, png, svg;  // png, svg: file names relative to out_dir
+};
+
+// Every plot the study's data allows, into out_dir (created).
+std::vector<Plot> draw_plots(const Study& study, const std::string& out_dir);
+
+// Two result sets overlaid (compare DIR_A DIR_B): the same ids, curves of A solid (filled
+// points) and of B dashed (open points); beds and voidage maps get one row of panels each.
+std::vector<Plot> draw_comparison_plots(const Study& a, const Study& b, const std::string& label_a,
+                                        const std::string& label_b, const std::string& out_dir);
+
+}  // namespace spa::reports
