@@ -102,6 +102,7 @@ struct Figure {
       : id(std::move(id_)), title(std::move(title_)), scenario(std::move(scenario_)) {}
   std::string id, title, scenario;
   int width = 900, height = 600;  // px; the SVG gets the same size
+  bool svg = true;                // false: PNG only (see kMaxSvgCircles)
   Data data;
   std::string body;  // gnuplot commands drawing from the variable `data`, the .dat name
 };
@@ -124,13 +125,14 @@ Plot render(const Figure& f, const fs::path& dir) {
   s << "cd " << quote(fs::absolute(dir).string()) << "\ndata = " << quote(dat) << "\nset encoding utf8\n";
   const std::string size = " size " + std::to_string(f.width) + "," + std::to_string(f.height);
   for (const auto& [terminal, ext] : {std::pair{"pngcairo", "png"}, std::pair{"svg", "svg"}}) {
+    if (std::string(ext) == "svg" && !f.svg) continue;
     s << "\nset terminal " << terminal << size << " noenhanced font 'Sans,11'\nset output "
       << quote(f.id + "." + ext) << "\nreset\n"
       << f.body << "set output\n";
   }
   write_text(dir / gp, s.str());
   run_gnuplot((dir / gp).string());
-  return Plot{f.id, f.title, f.scenario, f.id + ".png", f.id + ".svg"};
+  return Plot{f.id, f.title, f.scenario, f.id + ".png", f.svg ? f.id + ".svg" : ""};
 }
 
 // A result set; the label is empty when there is only one.
@@ -428,6 +430,10 @@ const Snapshot& nearest(const std::vector<Snapshot>& snapshots, double t) {
   });
 }
 
+// gnuplot writes about 2 kB of SVG per circle, so a bed of tens of thousands of particles
+// would be tens of MB; above this many circles a bed picture is PNG only.
+constexpr std::size_t kMaxSvgCircles = 5000;
+
 // One bed picture: the snapshot of each shown run nearest to t (its last one without t).
 Figure bed_plot(const std::vector<Source>& sources, const std::vector<Curve>& cs, const std::string& scenario,
                 std::size_t k, std::optional<double> t, const char* figure) {
@@ -445,6 +451,9 @@ Figure bed_plot(const std::vector<Source>& sources, const std::vector<Curve>& cs
       if (c.run->bed_width <= 0.0) width = std::max(width, shots.back().x[i] + shots.back().d[i] / 2);
     }
   }
+  std::size_t circles = 0;
+  for (const ParticleSnapshot& shot : shots) circles += shot.x.size();
+  f.svg = circles <= kMaxSvgCircles;
   const int rows = rows_of(sources, cs), cols = cols_of(cs);
   size_for_maps(f, rows, cols, height / std::max(width, 1e-9), kBedRight);
   f.body = multiplot(rows, cols, f.title, kBedRight) + "set size ratio -1\nset xlabel 'x (mm)'\nset ylabel 'y (mm)'\nset xrange [0:" +

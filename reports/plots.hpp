@@ -25,7 +25,7 @@
 namespace spa::reports {
 
 struct Plot {
-  std::string id, title, scenario, png, svg;  // png, svg: file names relative to out_dir
+  std::string id, title, scenario, png, svg;  // png, svg: file names relative to out_dir; svg "" when PNG only
 };
 
 // Every plot the study's data allows, into out_dir (created).

@@ -24,11 +24,11 @@ namespace spa::reports {
 // height (2%: above the jitter of a settled bed's H_L, far below the H/4 it moves when mixed).
 constexpr double kBreakthroughMargin = 0.02;
 
-struct BubbleLevel {
-  double eps_bcl = 0.0;
-  std::vector<analysis::TrackedBubble> bubbles;  // all snapshots, with u_b where tracked
-  analysis::Histogram histogram;                 // of D_b, bin width by the bed's group
-};
+// Histogram bins of D_b: the bed width / 50 (10 mm for the paper's Group D bed, as in its
+// Fig 7; 1 mm for its Group A bed), up to the bed width.
+constexpr double kBubbleBinsPerWidth = 50.0;
+
+using BubbleLevel = analysis::BubbleLevel;
 
 struct Snapshot {
   std::string file;  // path
@@ -69,6 +69,18 @@ struct Study {
   std::vector<int> seeds_of(const std::string& scenario, int m) const;
   const RunAnalysis* find(const std::string& scenario, int m, int seed) const;
 };
+
+// Every comparison metric of the study (SPEC §5), per scenario, m and seed; the SPA
+// metrics are against the same seed's m = 1 run. Names: u_mf, u_mf/Wen-Yu, u_mf error vs
+// m=1, t_breakthrough, t_mixed, H_L error vs m=1, and per eps_bcl: bubbles, bubble count
+// ratio vs m=1, D_b W1 vs m=1, D_b KS vs m=1, mean u_b; wall time.
+struct MetricRow {
+  std::string scenario;
+  int m = 1, seed = 1;
+  std::string name, units;
+  double value = 0.0;  // NaN: not measurable (e.g. no branch), +inf: never reached
+};
+std::vector<MetricRow> study_metrics(const Study& study);
 
 // Wen & Yu (1966): Re_mf = sqrt(33.7² + 0.0408 Ar) − 33.7, Ar = d³ ρ_f (ρ_p − ρ_f) g / μ_f²,
 // u_mf = Re_mf μ_f / (ρ_f d). SI units; returns m/s.

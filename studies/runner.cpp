@@ -22,9 +22,7 @@
 #include "solver/io/json.hpp"
 #include "solver/io/vtk_particles.hpp"
 
-#ifndef SPA_GIT_REVISION
-#define SPA_GIT_REVISION "unknown"
-#endif
+#include "spa_revision.hpp"
 
 namespace spa::studies {
 
@@ -218,7 +216,7 @@ RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
   std::ostringstream js;
   js << "{\n  \"scenario\": \"" << io::json_escape(s.text("scenario.name")) << "\",\n  \"spa\": \"" << q.spa.describe()
      << "\",\n  \"seed\": " << q.seed << ",\n  \"input_hash\": \"" << hex(hash) << "\",\n  \"inputs\": \""
-     << io::json_escape(inputs) << "\",\n  \"revision\": \"" << SPA_GIT_REVISION << "\",\n  \"host\": \"" << io::json_escape(host)
+     << io::json_escape(inputs) << "\",\n  \"revision\": \"" << git_revision() << "\",\n  \"host\": \"" << io::json_escape(host)
      << "\",\n  \"threads\": " << omp_get_max_threads() << ",\n  \"resumed\": " << (resumed ? "true" : "false")
      << ",\n  \"started\": \"" << started << "\",\n  \"finished\": \"" << now_iso() << "\",\n  \"wall_s\": "
      << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()
@@ -236,6 +234,8 @@ std::vector<std::string> scenario_names(const std::string& scenario_dir) {
   std::sort(names.begin(), names.end());
   return names;
 }
+
+const char* git_revision() { return SPA_GIT_REVISION; }
 
 std::string run_label(const RunRequest& q) {
   std::string label = fs::path(q.scenario_file).stem().string() + " m=" + std::to_string(q.spa.m);

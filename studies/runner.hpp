@@ -76,6 +76,9 @@ using MatrixProgress = std::function<void(int slot, const RunRequest&, const Run
 std::vector<RunReport> run_matrix(const MatrixRequest& request, const RunDone& done = {},
                                   const MatrixProgress& progress = {});
 
+// `git describe --always --dirty` of the source tree at build time.
+const char* git_revision();
+
 // "group_d_dry m=3 seed 1" (with "naive" or the rotation when they are not the default).
 std::string run_label(const RunRequest& request);
 

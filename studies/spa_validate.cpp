@@ -9,6 +9,8 @@
 #include <csignal>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <unistd.h>
 #include <iostream>
 #include <sstream>
 #include <omp.h>
@@ -19,9 +21,12 @@
 #include "solver/cohesion/cohesion_model.hpp"
 #include "solver/drag/drag_model.hpp"
 #include "studies/cli.hpp"
+#include "studies/command_report.hpp"
 #include "studies/commands.hpp"
 #include "studies/runner.hpp"
 #include "studies/settings.hpp"
+#include "solver/io/atomic_file.hpp"
+#include "solver/io/json.hpp"
 #include "solver/params.hpp"
 
 namespace po = boost::program_options;
@@ -43,7 +48,10 @@ commands:
            coordination number and bottom-wall force against weight
   list     the shipped scenarios and the drag and cohesion models
   run      one scenario at one magnification and seed: pour, fluidize, write outputs
-  all      the matrix: every scenario x m = 1, 3, 6 x seeds (--preset smoke|paper)
+  all      the matrix: every scenario x m = 1, 3, 6 x seeds, then the report
+           (--preset paper|nightly|smoke)
+  report   rebuild the report (verdicts, plots, HTML) of a results folder
+  compare  two results folders side by side (verdicts, metrics, plots overlaid)
   umf      minimum fluidization velocity from a u0, dP defluidization record (CSV)
   bubbles  bubble sizes and rise velocities from voidage snapshots (VTK)
   mixing   mixing breakthrough and fully mixed times from an H_L(t) record (CSV)
@@ -229,14 +237,42 @@ int run_run(const std::vector<std::string>& args) {
   return 0;
 }
 
+std::string iso_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+// OUT/study.json: what the matrix was asked to do, for `report` to read back.
+void write_study_json(const spa::studies::MatrixRequest& q, const std::string& preset, const std::string& started,
+                      const std::string& finished) {
+  using spa::io::json_escape;
+  char host[256] = "unknown";
+  ::gethostname(host, sizeof host - 1);
+  std::ostringstream js;
+  js << "{\n  \"preset\": \"" << json_escape(preset) << "\",\n  \"drag\": \"" << json_escape(q.drag)
+     << "\",\n  \"cohesion\": \"" << json_escape(q.cohesion) << "\",\n  \"sets\": [";
+  for (std::size_t k = 0; k < q.sets.size(); ++k) js << (k ? ", " : "") << '"' << json_escape(q.sets[k]) << '"';
+  js << "],\n  \"jobs\": " << q.jobs << ",\n  \"seeds\": " << q.n_seeds << ",\n  \"threads\": " << omp_get_max_threads()
+     << ",\n  \"host\": \"" << json_escape(host) << "\",\n  \"revision\": \"" << spa::studies::git_revision()
+     << "\",\n  \"started\": \"" << started << "\",\n  \"finished\": \"" << finished << "\"\n}\n";
+  std::filesystem::create_directories(q.out_dir);
+  spa::io::write_file_atomically((std::filesystem::path(q.out_dir) / "study.json").string(), js.str());
+}
+
 int run_all(const std::vector<std::string>& args) {
   spa::studies::MatrixRequest q;
   q.scenario_dir = SPA_SCENARIO_DIR;
-  std::string preset = "paper";
+  std::string preset = "paper", junit;
   double progress_every = 10.0;
+  bool no_report = false;
   po::options_description opts(
-      "spa-validate all: every scenario x m = 1, 3, 6 x seeds; each run as `spa-validate run` (resumable,\n"
-      "finished runs skipped). Presets: paper (Table 1 as printed), smoke (the pipeline in minutes, for CI)");
+      "spa-validate all: every scenario x m = 1, 3, 6 x seeds, each run as `spa-validate run` (resumable,\n"
+      "finished runs skipped), then the analysis, the verdicts against reference/bands.ini, the plots and\n"
+      "OUT/report/index.html. Presets: paper (Table 1 as printed; hours per run), nightly (a documented\n"
+      "reduction, under an hour on 2 cores with --jobs 2), smoke (the pipeline in about a minute, for CI).\n"
+      "Exit status: 0 no FAIL, 1 any FAIL, 2 error, 130 interrupted (checkpoints written; rerun to resume)");
   opts.add_options()("help,h", "show this help")
       ("preset", po::value(&preset)->default_value(preset), "preset name or .ini file")
       ("out", po::value(&q.out_dir)->default_value(q.out_dir), "results folder")
@@ -245,7 +281,9 @@ int run_all(const std::vector<std::string>& args) {
       ("drag", po::value(&q.drag), "drag law for every run (spa-validate list)")
       ("cohesion", po::value(&q.cohesion), "cohesion law for the runs that have one (spa-validate list)")
       ("set", po::value(&q.sets)->composing(), "override a scenario key in every run: --set section.key=value")
-      ("progress-every", po::value(&progress_every)->default_value(progress_every, "10"), kProgressHelp);
+      ("progress-every", po::value(&progress_every)->default_value(progress_every, "10"), kProgressHelp)
+      ("junit", po::value(&junit), "also write the verdicts as a JUnit XML file")
+      ("no-report", po::bool_switch(&no_report), "run the matrix only (build the report later with `report`)");
   po::variables_map vm;
   if (!spa::studies::parse_command(args, opts, vm)) return 0;
   spa::require_in("--progress-every", progress_every, "s", spa::non_negative());
@@ -258,6 +296,8 @@ int run_all(const std::vector<std::string>& args) {
   std::signal(SIGTERM, request_stop);
   int complete = 0, skipped = 0, interrupted = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::string started = iso_now();
+  write_study_json(q, preset, started, "");
   spa::studies::ProgressBoard board(stdout, q.jobs, live_progress(), progress_every);
   spa::studies::run_matrix(
       q,
@@ -281,7 +321,10 @@ int run_all(const std::vector<std::string>& args) {
       });
   std::printf("matrix: %d complete, %d skipped, %d interrupted; results in %s\n", complete, skipped, interrupted,
               q.out_dir.c_str());
-  return interrupted ? 130 : 0;
+  if (interrupted) return 130;
+  write_study_json(q, preset, started, iso_now());
+  if (no_report) return 0;
+  return spa::studies::report_and_summarize(q.out_dir, preset, junit);
 }
 
 int main(int argc, char** argv) {
@@ -300,6 +343,8 @@ int main(int argc, char** argv) {
     if (command == "bubbles") return spa::studies::run_bubbles(args);
     if (command == "mixing") return spa::studies::run_mixing(args);
     if (command == "metrics") return spa::studies::run_metrics(args);
+    if (command == "report") return spa::studies::run_report(args);
+    if (command == "compare") return spa::studies::run_compare(args);
     std::cerr << "spa-validate: unknown command '" << command << "'\n" << kUsage;
     return 2;
   } catch (const po::error& e) {

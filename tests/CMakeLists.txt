@@ -22,12 +22,14 @@ add_executable(spa_tests
   studies/test_runner.cpp
   studies/test_kill.cpp
   studies/test_progress.cpp
+  studies/test_all_report.cpp
   analysis/test_umf.cpp
   analysis/test_mixing.cpp
   analysis/test_metrics.cpp
   analysis/test_vtk.cpp
   analysis/test_bubbles.cpp
   reports/test_plots.cpp
+  reports/test_verdicts.cpp
 )
 target_link_libraries(spa_tests PRIVATE spa_studies spa_analysis spa_reports GTest::gtest_main)
 target_include_directories(spa_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,261 @@
+#include "report.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "solver/io/atomic_file.hpp"
+
+namespace spa::reports {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else if (c == '"') out += "&quot;";
+    else out += c;
+  }
+  return out;
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16 | static_cast<unsigned char>(bytes[i + 1]) << 8 |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    out += {k[v >> 18], k[(v >> 12) & 63], k[(v >> 6) & 63], k[v & 63]};
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    out += {k[v >> 18], k[(v >> 12) & 63], '=', '='};
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16 | static_cast<unsigned char>(bytes[i + 1]) << 8;
+    out += {k[v >> 18], k[(v >> 12) & 63], k[(v >> 6) & 63], '='};
+  }
+  return out;
+}
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string now_text() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
+  return buf;
+}
+
+constexpr const char* kStyle = R"(<style>
+body { font-family: sans-serif; margin: 2em; max-width: 1400px; color: #222; }
+table { border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; vertical-align: top; }
+th { background: #eee; }
+.PASS { background: #d9f2d9; } .FAIL { background: #f7d4d4; }
+.INCONCLUSIVE { background: #fbeec9; } .NOT-RUN { background: #eeeeee; color: #666; }
+figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
+pre { background: #f6f6f6; padding: 0.5em; font-size: 0.8em; overflow-x: auto; }
+.stamp td:first-child { font-weight: bold; }
+</style>
+)";
+
+// The models the runs used, from their recorded inputs.
+std::string models_of(const Study& st) {
+  std::set<std::string> drag, cohesion;
+  for (const RunAnalysis& r : st.runs) {
+    std::istringstream in(r.inputs);
+    std::string section;
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind('[', 0) == 0) section = line;
+      if (line.rfind("drag = ", 0) == 0) drag.insert(line.substr(7));
+      if (section == "[cohesion]" && line.rfind("model = ", 0) == 0) cohesion.insert(line.substr(8));
+    }
+  }
+  std::string out = "drag: ";
+  for (const std::string& d : drag) out += d + " ";
+  out += "; cohesion: ";
+  for (const std::string& c : cohesion) out += c + " ";
+  return out;
+}
+
+std::string verdict_rows(const std::vector<Verdict>& verdicts, const std::set<std::string>& plot_ids) {
+  std::ostringstream h;
+  for (const Verdict& v : verdicts) {
+    std::string measured = format_value(v.value, v.band.units);
+    if (std::isfinite(v.ci_low)) {
+      measured += std::string(" (95%: ").append(format_value(v.ci_low, "-"));
+      measured += std::string(" to ").append(format_value(v.ci_high, "-")).append(")");
+    }
+    if (v.samples.size() > 1) measured += ", " + std::to_string(v.samples.size()) + " seeds";
+    const std::string status = status_name(v.status);
+    h << "<tr class=\"" << status << "\"><td><b>" << status << "</b></td><td>" << html_escape(v.band.id)
+      << "</td><td>" << html_escape(v.band.scenario) << "</td><td>" << v.m << "</td><td>"
+      << html_escape(v.band.quantity) << (v.band.eps_bcl ? " at ε<sub>bcl</sub> = " : "")
+      << (v.band.eps_bcl ? format_value(*v.band.eps_bcl, "-") : "")
+      << "</td><td>" << html_escape(measured) << "</td><td>" << html_escape(v.band.describe())
+      << (v.band.units == "-" ? "" : " ") << (v.band.units == "-" ? "" : html_escape(v.band.units)) << "</td><td>"
+      << html_escape(v.band.paper)
+      << "</td><td>" << html_escape(v.band.source) << "</td><td>" << html_escape(v.note) << "</td><td>"
+      << (plot_ids.count(v.plot) ? "<a href=\"#" : "") << (plot_ids.count(v.plot) ? v.plot + "\">plot</a>" : "")
+      << "</td></tr>\n";
+  }
+  return h.str();
+}
+
+constexpr const char* kVerdictHeader =
+    "<tr><th>verdict</th><th>band</th><th>scenario</th><th>m</th><th>quantity</th><th>ours</th><th>band</th>"
+    "<th>paper</th><th>source</th><th>note</th><th></th></tr>\n";
+
+std::string figures(const std::vector<Plot>& plots, const std::string& plot_dir, const std::string& link_prefix) {
+  std::ostringstream h;
+  for (const Plot& p : plots) {
+    h << "<figure id=\"" << html_escape(p.id) << "\"><img alt=\"" << html_escape(p.title)
+      << "\" src=\"data:image/png;base64," << base64(read_bytes(fs::path(plot_dir) / p.png)) << "\"><figcaption>"
+      << html_escape(p.title);
+    if (!p.svg.empty()) h << " — <a href=\"" << html_escape(link_prefix + p.svg) << "\">SVG</a>";
+    h << "</figcaption></figure>\n";
+  }
+  return h.str();
+}
+
+std::string metric_key(const MetricRow& r) {
+  return r.scenario + "|" + std::to_string(r.m) + "|" + std::to_string(r.seed) + "|" + r.name;
+}
+
+}  // namespace
+
+std::string report_html(const Study& st, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
+                        const std::vector<MetricRow>& metrics, const std::string& plot_dir) {
+  std::map<Status, int> count;
+  for (const Verdict& v : verdicts) ++count[v.status];
+  std::set<std::string> ids;
+  for (const Plot& p : plots) ids.insert(p.id);
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>spa-validate report: " << html_escape(st.preset)
+    << "</title>\n" << kStyle << "</head><body>\n<h1>spa-validate: does SPA at m = 3 and 6 reproduce m = 1?</h1>\n";
+  h << "<table class=\"stamp\">"
+    << "<tr><td>results</td><td>" << html_escape(fs::absolute(st.dir).string()) << "</td></tr>"
+    << "<tr><td>preset</td><td>" << html_escape(st.preset) << "</td></tr>"
+    << "<tr><td>revision</td><td>" << html_escape(st.revision) << "</td></tr>"
+    << "<tr><td>report written</td><td>" << now_text() << "</td></tr>"
+    << "<tr><td>runs</td><td>" << html_escape(st.started) << (st.finished.empty() ? "" : " to " + html_escape(st.finished))
+    << "</td></tr><tr><td>host</td><td>" << html_escape(st.host) << "</td></tr>"
+    << "<tr><td>threads</td><td>" << st.threads << (st.jobs ? " (" + std::to_string(st.jobs) + " jobs)" : "")
+    << "</td></tr><tr><td>seeds</td><td>" << st.seeds << "</td></tr>"
+    << "<tr><td>models</td><td>" << html_escape(models_of(st)) << "</td></tr>";
+  std::string sets;
+  for (const std::string& s : st.sets) sets += s + " ";
+  if (!sets.empty()) h << "<tr><td>--set</td><td>" << html_escape(sets) << "</td></tr>";
+  h << "</table>\n<p><b>" << count[Status::pass] << " PASS, " << count[Status::fail] << " FAIL, "
+    << count[Status::inconclusive] << " INCONCLUSIVE, " << count[Status::not_run] << " NOT-RUN</b> of "
+    << verdicts.size() << " verdicts (bands: reference/bands.ini; a verdict per band and m).</p>\n";
+  if (!st.unfinished.empty()) {
+    h << "<p>Unfinished runs (not analysed): ";
+    for (const std::string& u : st.unfinished) h << html_escape(u) << " ";
+    h << "</p>\n";
+  }
+  h << "<h2>Verdicts</h2>\n<table>" << kVerdictHeader << verdict_rows(verdicts, ids) << "</table>\n";
+  h << "<h2>Plots</h2>\n" << figures(plots, plot_dir, "plots/");
+  h << "<h2>Metrics</h2>\n<p>SPA metrics are against the same seed's m = 1 run; n/a: not measurable, +inf: not "
+       "reached within the run.</p>\n<table><tr><th>scenario</th><th>m</th><th>seed</th><th>metric</th><th>value</th></tr>\n";
+  for (const MetricRow& r : metrics)
+    h << "<tr><td>" << html_escape(r.scenario) << "</td><td>" << r.m << "</td><td>" << r.seed << "</td><td>"
+      << html_escape(r.name) << "</td><td>" << html_escape(format_value(r.value, r.units)) << "</td></tr>\n";
+  h << "</table>\n<h2>Runs and their inputs</h2>\n";
+  for (const RunAnalysis& r : st.runs) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%s, m = %d, seed %d: %ld particles, %.0f s wall on %d thread(s), revision %s",
+                  r.scenario.c_str(), r.m, r.seed, r.particles, r.wall_s, r.threads, r.revision.c_str());
+    h << "<details><summary>" << html_escape(line) << "</summary><pre>" << html_escape(r.inputs) << "</pre></details>\n";
+  }
+  h << "</body></html>\n";
+  return h.str();
+}
+
+ReportResult build_report(const ReportRequest& q) {
+  const Study st = analyse_study(q.results_dir, q.preset);
+  const std::vector<Band> bands = load_bands(q.bands_file.empty() ? default_bands_file() : q.bands_file);
+  ReportResult out;
+  out.verdicts = evaluate(bands, st);
+  out.exit_status = exit_status(out.verdicts);
+  const fs::path dir = fs::path(q.results_dir) / "report", plot_dir = dir / "plots";
+  fs::create_directories(plot_dir);
+  const std::vector<Plot> plots = draw_plots(st, plot_dir.string());
+  out.verdicts_json = (dir / "verdicts.json").string();
+  io::write_file_atomically(out.verdicts_json, verdicts_json(out.verdicts, st));
+  if (!q.junit_file.empty()) io::write_file_atomically(q.junit_file, junit_xml(out.verdicts, "spa-validate " + st.preset));
+  out.html = (dir / "index.html").string();
+  io::write_file_atomically(out.html, report_html(st, out.verdicts, plots, study_metrics(st), plot_dir.string()));
+  return out;
+}
+
+CompareResult build_comparison(const CompareRequest& q) {
+  const Study a = analyse_study(q.dir_a, q.preset), b = analyse_study(q.dir_b, q.preset);
+  const std::vector<Band> bands = load_bands(q.bands_file.empty() ? default_bands_file() : q.bands_file);
+  CompareResult out;
+  out.a = evaluate(bands, a);
+  out.b = evaluate(bands, b);
+  out.metrics_a = study_metrics(a);
+  out.metrics_b = study_metrics(b);
+  const std::string name_a = fs::path(q.dir_a).lexically_normal().filename().string(),
+                    name_b = fs::path(q.dir_b).lexically_normal().filename().string();
+  const fs::path dir = q.out_dir.empty() ? fs::path(q.dir_a) / ("compare_" + name_b) : fs::path(q.out_dir);
+  const fs::path plot_dir = dir / "plots";
+  fs::create_directories(plot_dir);
+  const std::vector<Plot> plots = draw_comparison_plots(a, b, "A: " + name_a, "B: " + name_b, plot_dir.string());
+
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>spa-validate compare</title>\n" << kStyle
+    << "</head><body>\n<h1>spa-validate: A against B</h1>\n<table class=\"stamp\"><tr><td>A</td><td>"
+    << html_escape(fs::absolute(q.dir_a).string()) << " (preset " << html_escape(a.preset) << ", " << html_escape(models_of(a))
+    << ", revision " << html_escape(a.revision) << ")</td></tr><tr><td>B</td><td>" << html_escape(fs::absolute(q.dir_b).string())
+    << " (preset " << html_escape(b.preset) << ", " << html_escape(models_of(b)) << ", revision " << html_escape(b.revision)
+    << ")</td></tr><tr><td>written</td><td>" << now_text() << "</td></tr></table>\n";
+  h << "<h2>Verdicts</h2>\n<table><tr><th>band</th><th>scenario</th><th>m</th><th>A</th><th>A value</th><th>B</th>"
+       "<th>B value</th><th>band</th><th>paper</th></tr>\n";
+  for (std::size_t k = 0; k < out.a.size() && k < out.b.size(); ++k) {
+    const Verdict &va = out.a[k], &vb = out.b[k];
+    h << "<tr><td>" << html_escape(va.band.id) << "</td><td>" << html_escape(va.band.scenario) << "</td><td>" << va.m
+      << "</td><td class=\"" << status_name(va.status) << "\">" << status_name(va.status) << "</td><td>"
+      << html_escape(format_value(va.value, va.band.units)) << "</td><td class=\"" << status_name(vb.status) << "\">"
+      << status_name(vb.status) << "</td><td>" << html_escape(format_value(vb.value, vb.band.units)) << "</td><td>"
+      << html_escape(va.band.describe()) << "</td><td>" << html_escape(va.band.paper) << "</td></tr>\n";
+  }
+  h << "</table>\n<h2>Metrics</h2>\n<table><tr><th>scenario</th><th>m</th><th>seed</th><th>metric</th><th>A</th><th>B</th></tr>\n";
+  std::map<std::string, std::pair<const MetricRow*, const MetricRow*>> rows;
+  std::vector<std::string> order;
+  for (const MetricRow& r : out.metrics_a) order.push_back(metric_key(r)), rows[metric_key(r)].first = &r;
+  for (const MetricRow& r : out.metrics_b) {
+    if (!rows.count(metric_key(r))) order.push_back(metric_key(r));
+    rows[metric_key(r)].second = &r;
+  }
+  for (const std::string& key : order) {
+    const auto [ra, rb] = rows[key];
+    const MetricRow& any = ra ? *ra : *rb;
+    h << "<tr><td>" << html_escape(any.scenario) << "</td><td>" << any.m << "</td><td>" << any.seed << "</td><td>"
+      << html_escape(any.name) << "</td><td>" << (ra ? html_escape(format_value(ra->value, ra->units)) : "absent")
+      << "</td><td>" << (rb ? html_escape(format_value(rb->value, rb->units)) : "absent") << "</td></tr>\n";
+  }
+  h << "</table>\n<h2>Plots (A solid, B dashed)</h2>\n" << figures(plots, plot_dir.string(), "plots/") << "</body></html>\n";
+  out.html = (dir / "index.html").string();
+  io::write_file_atomically(out.html, h.str());
+  return out;
+}
+
+}  // namespace spa::reports

@@ -1,0 +1,49 @@
+#pragma once
+// The nightly report: a results folder analysed (study.hpp), every band judged
+// (verdicts.hpp), the plots drawn (plots.hpp), and one HTML page that opens offline (the
+// PNGs are embedded, the SVGs linked). Written into DIR/report/: index.html, verdicts.json,
+// plots/. `compare` puts two result sets side by side the same way.
+
+#include <string>
+#include <vector>
+
+#include "plots.hpp"
+#include "study.hpp"
+#include "verdicts.hpp"
+
+namespace spa::reports {
+
+struct ReportRequest {
+  std::string results_dir;
+  std::string preset;      // used only when the folder has no study.json
+  std::string bands_file;  // "" = reference/bands.ini
+  std::string junit_file;  // "" = none
+};
+
+struct ReportResult {
+  std::string html, verdicts_json;  // paths written
+  std::vector<Verdict> verdicts;
+  int exit_status = 0;              // exit_status(verdicts)
+};
+
+ReportResult build_report(const ReportRequest& request);
+
+struct CompareRequest {
+  std::string dir_a, dir_b, out_dir;  // out_dir "" = DIR_A/compare_<name of B>
+  std::string preset;                 // for folders without study.json
+  std::string bands_file;
+};
+
+struct CompareResult {
+  std::string html;
+  std::vector<Verdict> a, b;
+  std::vector<MetricRow> metrics_a, metrics_b;
+};
+
+CompareResult build_comparison(const CompareRequest& request);
+
+// The page, from its parts (what build_report writes; tests call it on constructed data).
+std::string report_html(const Study& study, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
+                        const std::vector<MetricRow>& metrics, const std::string& plot_dir);
+
+}  // namespace spa::reports

@@ -1,0 +1,326 @@
+#include "verdicts.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <optional>
+#include <sstream>
+
+#include "analysis/metrics.hpp"
+#include "solver/io/json.hpp"
+
+namespace spa::reports {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A measurement on one seed: a value, or why there is none.
+struct Measured {
+  enum Kind { ok, missing, unmeasurable } kind = ok;
+  double value = 0.0;
+  std::string why;
+};
+
+Measured missing(const std::string& why) { return {Measured::missing, 0.0, why}; }
+Measured unmeasurable(const std::string& why) { return {Measured::unmeasurable, 0.0, why}; }
+
+const BubbleLevel* level_of(const RunAnalysis& r, double eps) {
+  for (const BubbleLevel& l : r.bubbles)
+    if (std::abs(l.eps_bcl - eps) < 1e-9) return &l;
+  return nullptr;
+}
+
+std::vector<double> diameters(const BubbleLevel& l) {
+  std::vector<double> d;
+  for (const auto& b : l.bubbles) d.push_back(b.D_b);
+  return d;
+}
+
+std::string label(const RunAnalysis& r) { return "m = " + std::to_string(r.m); }
+
+// u_mf of a run, or why not.
+Measured umf_of(const RunAnalysis& r) {
+  if (r.umf) return {Measured::ok, r.umf->u_mf, ""};
+  if (r.defluidization.empty()) return unmeasurable(label(r) + " has no defluidization branch");
+  return unmeasurable("u_mf fit at " + label(r) + ": " + r.umf_error);
+}
+
+// Breakthrough time, +inf when the bed never broke through within the run.
+double breakthrough(const RunAnalysis& r) { return r.mixing.t_breakthrough.value_or(kInf); }
+
+Measured measure(const Band& b, int m, int seed, const Study& st) {
+  const RunAnalysis* run = st.find(b.scenario, m, seed);
+  if (!run) return missing("no run of " + b.scenario + " at m = " + std::to_string(m));
+  auto need = [&](int other) -> const RunAnalysis* { return st.find(b.scenario, other, seed); };
+  const std::string& q = b.quantity;
+  if (q == "umf" || q == "umf_over_wen_yu") {
+    Measured u = umf_of(*run);
+    if (u.kind == Measured::ok && q == "umf_over_wen_yu") u.value /= run->umf_wen_yu;
+    return u;
+  }
+  if (q == "umf_wen_yu") return {Measured::ok, run->umf_wen_yu, ""};
+  if (q == "umf_relative_to_m1") {
+    const RunAnalysis* ref = need(1);
+    if (!ref) return missing("no run of " + b.scenario + " at m = 1");
+    const Measured u = umf_of(*run), u1 = umf_of(*ref);
+    if (u.kind != Measured::ok) return u;
+    if (u1.kind != Measured::ok) return u1;
+    return {Measured::ok, analysis::relative_error(u.value, u1.value), ""};
+  }
+  if (q == "H_L_mean_relative_error") {
+    const RunAnalysis* ref = need(1);
+    if (!ref) return missing("no run of " + b.scenario + " at m = 1");
+    return {Measured::ok, analysis::mean_relative_error(run->t, run->H_L, ref->t, ref->H_L), ""};
+  }
+  if (q == "breakthrough_delay") {
+    const int previous = m == 6 ? 3 : 1;
+    const RunAnalysis* ref = need(previous);
+    if (!ref) return missing("no run of " + b.scenario + " at m = " + std::to_string(previous));
+    const double t = breakthrough(*run), t_prev = breakthrough(*ref);
+    if (std::isinf(t) && std::isinf(t_prev))
+      return unmeasurable("neither m = " + std::to_string(previous) + " nor m = " + std::to_string(m) +
+                          " broke through within the run");
+    return {Measured::ok, t - t_prev, ""};
+  }
+  const double eps = b.eps_bcl.value_or(kNaN);
+  char eps_text[32];
+  std::snprintf(eps_text, sizeof eps_text, "eps_bcl = %g", eps);
+  if (q == "bubble_area_median") {
+    const BubbleLevel* l = level_of(*run, eps);
+    if (!l) return unmeasurable(label(*run) + " has no bubble analysis at " + eps_text);
+    std::vector<std::pair<double, double>> by_size;  // (D_b, area)
+    double total = 0.0;
+    for (const auto& bub : l->bubbles) by_size.emplace_back(bub.D_b, bub.area), total += bub.area;
+    if (by_size.empty()) return unmeasurable(label(*run) + ": no bubbles at " + eps_text);
+    std::sort(by_size.begin(), by_size.end());
+    double below = 0.0;
+    for (const auto& [d, a] : by_size)
+      if ((below += a) >= 0.5 * total) return {Measured::ok, d, ""};
+    return {Measured::ok, by_size.back().first, ""};
+  }
+  if (q == "bubble_w1_ratio_to_m6") {
+    const RunAnalysis *ref = need(1), *six = need(6);
+    if (!ref) return missing("no run of " + b.scenario + " at m = 1");
+    if (!six) return missing("no run of " + b.scenario + " at m = 6");
+    const BubbleLevel *l = level_of(*run, eps), *l1 = level_of(*ref, eps), *l6 = level_of(*six, eps);
+    if (!l || !l1 || !l6) return unmeasurable(std::string("no bubble analysis at ") + eps_text);
+    const std::vector<double> d = diameters(*l), d1 = diameters(*l1), d6 = diameters(*l6);
+    if (d1.empty()) return unmeasurable(std::string("no bubbles in the original bed at ") + eps_text);
+    // A bed without bubbles is as far from the original as can be.
+    const double w = d.empty() ? kInf : analysis::wasserstein1(d, d1);
+    const double w6 = d6.empty() ? kInf : analysis::wasserstein1(d6, d1);
+    if (std::isinf(w) && std::isinf(w6)) return unmeasurable(std::string("no bubbles in the SPA beds at ") + eps_text);
+    if (w6 == 0.0) return {Measured::ok, w == 0.0 ? 1.0 : kInf, ""};
+    return {Measured::ok, std::isinf(w6) ? 0.0 : w / w6, ""};
+  }
+  return unmeasurable("unknown quantity " + q);
+}
+
+std::string plot_for(const Band& b) {
+  if (b.quantity.rfind("umf", 0) == 0) return "defluidization_" + b.scenario;
+  if (b.quantity.rfind("bubble", 0) == 0) return "bubble_sizes_" + b.scenario;
+  return "H_L_" + b.scenario;
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else if (c == '"') out += "&quot;";
+    else out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* status_name(Status s) {
+  switch (s) {
+    case Status::pass: return "PASS";
+    case Status::fail: return "FAIL";
+    case Status::inconclusive: return "INCONCLUSIVE";
+    case Status::not_run: return "NOT-RUN";
+  }
+  return "?";
+}
+
+double t_quantile_975(int dof) {
+  static const double table[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                                 2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                                 2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  if (dof < 1) return kNaN;
+  if (dof <= 30) return table[dof - 1];
+  return 1.960 + 2.4 / dof;  // within 0.1% of the exact quantile beyond 30 degrees of freedom
+}
+
+Verdict judge(const Band& band, int m, const std::vector<double>& samples) {
+  Verdict v;
+  v.band = band;
+  v.m = m;
+  v.samples = samples;
+  v.value = v.ci_low = v.ci_high = kNaN;
+  v.plot = plot_for(band);
+  if (samples.empty()) {
+    v.status = Status::not_run;
+    return v;
+  }
+  const bool finite = std::all_of(samples.begin(), samples.end(), [](double x) { return std::isfinite(x); });
+  const double n = static_cast<double>(samples.size());
+  v.value = std::accumulate(samples.begin(), samples.end(), 0.0) / n;
+  if (samples.size() == 1) {
+    v.status = band.contains(samples[0]) ? Status::pass : Status::fail;
+    return v;
+  }
+  if (!finite) {
+    const auto inside = std::count_if(samples.begin(), samples.end(), [&](double x) { return band.contains(x); });
+    v.status = inside == static_cast<long>(samples.size()) ? Status::pass : inside == 0 ? Status::fail : Status::inconclusive;
+    if (v.status == Status::inconclusive) v.note = "seeds disagree (" + std::to_string(inside) + " of " +
+                                                   std::to_string(samples.size()) + " inside the band)";
+    return v;
+  }
+  double ss = 0.0;
+  for (double x : samples) ss += (x - v.value) * (x - v.value);
+  const double half = t_quantile_975(static_cast<int>(samples.size()) - 1) * std::sqrt(ss / (n - 1.0)) / std::sqrt(n);
+  v.ci_low = v.value - half;
+  v.ci_high = v.value + half;
+  if (band.contains(v.ci_low) && band.contains(v.ci_high)) v.status = Status::pass;
+  else if (v.ci_high < band.low || v.ci_low > band.high) v.status = Status::fail;
+  else {
+    v.status = Status::inconclusive;
+    v.note = "the 95% interval of the mean straddles the band's edge: more seeds would decide";
+  }
+  return v;
+}
+
+std::vector<Verdict> evaluate(const std::vector<Band>& bands, const Study& st) {
+  std::vector<Verdict> out;
+  for (const Band& b : bands)
+    for (int m : b.m) {
+      if (!b.applies_to(st.preset)) {
+        Verdict v = judge(b, m, {});
+        std::string presets;
+        for (const std::string& p : b.presets) presets += (presets.empty() ? "" : ", ") + p;
+        v.note = "applies to the preset(s) " + presets + ", not " + st.preset;
+        out.push_back(std::move(v));
+        continue;
+      }
+      std::vector<double> samples;
+      std::vector<int> seeds;
+      std::string missing_why, unmeasurable_why;
+      for (int seed : st.seeds_of(b.scenario, m)) {
+        const Measured x = measure(b, m, seed, st);
+        if (x.kind == Measured::ok) samples.push_back(x.value), seeds.push_back(seed);
+        else if (x.kind == Measured::missing) missing_why = x.why;
+        else unmeasurable_why = x.why;
+      }
+      Verdict v = judge(b, m, samples);
+      v.seeds = seeds;
+      if (samples.empty()) {
+        if (!unmeasurable_why.empty()) {
+          v.status = Status::inconclusive;
+          v.note = "not measurable: " + unmeasurable_why;
+        } else {
+          v.note = missing_why.empty() ? "no run of " + b.scenario + " at m = " + std::to_string(m) : missing_why;
+        }
+      } else if (!unmeasurable_why.empty() || !missing_why.empty()) {
+        v.note += (v.note.empty() ? "" : "; ") + std::string("some seeds left out: ") +
+                  (unmeasurable_why.empty() ? missing_why : unmeasurable_why);
+      }
+      out.push_back(std::move(v));
+    }
+  return out;
+}
+
+std::string format_value(double v, const std::string& units) {
+  if (std::isnan(v)) return "n/a";
+  if (std::isinf(v)) return v > 0 ? "+inf" : "-inf";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return units == "-" || units.empty() ? std::string(buf) : std::string(buf) + " " + units;
+}
+
+std::string verdicts_json(const std::vector<Verdict>& verdicts, const Study& st) {
+  using io::json_escape, io::json_number;
+  std::ostringstream js;
+  js << "{\n  \"results\": \"" << json_escape(st.dir) << "\",\n  \"preset\": \"" << json_escape(st.preset)
+     << "\",\n  \"revision\": \"" << json_escape(st.revision) << "\",\n  \"exit_status\": " << exit_status(verdicts)
+     << ",\n  \"verdicts\": [";
+  for (std::size_t k = 0; k < verdicts.size(); ++k) {
+    const Verdict& v = verdicts[k];
+    js << (k ? "," : "") << "\n    {\"band\": \"" << json_escape(v.band.id) << "\", \"quantity\": \""
+       << json_escape(v.band.quantity) << "\", \"scenario\": \"" << json_escape(v.band.scenario) << "\", \"m\": " << v.m
+       << ", \"eps_bcl\": " << (v.band.eps_bcl ? json_number(*v.band.eps_bcl) : "null") << ", \"status\": \""
+       << status_name(v.status) << "\", \"value\": " << json_number(v.value) << ", \"ci\": [" << json_number(v.ci_low)
+       << ", " << json_number(v.ci_high) << "], \"samples\": [";
+    for (std::size_t s = 0; s < v.samples.size(); ++s)
+      js << (s ? ", " : "") << (std::isinf(v.samples[s]) ? (v.samples[s] > 0 ? "\"+inf\"" : "\"-inf\"") : json_number(v.samples[s]));
+    js << "], \"seeds\": [";
+    for (std::size_t s = 0; s < v.seeds.size(); ++s) js << (s ? ", " : "") << v.seeds[s];
+    js << "], \"low\": " << json_number(v.band.low) << ", \"high\": " << json_number(v.band.high) << ", \"band_text\": \""
+       << json_escape(v.band.describe()) << "\", \"units\": \"" << json_escape(v.band.units) << "\", \"paper\": \""
+       << json_escape(v.band.paper) << "\", \"source\": \"" << json_escape(v.band.source) << "\", \"note\": \""
+       << json_escape(v.note) << "\", \"plot\": \"" << json_escape(v.plot) << "\"}";
+  }
+  js << "\n  ]\n}\n";
+  return js.str();
+}
+
+std::string junit_xml(const std::vector<Verdict>& verdicts, const std::string& suite_name) {
+  int failures = 0, skipped = 0;
+  for (const Verdict& v : verdicts) {
+    failures += v.status == Status::fail;
+    skipped += v.status == Status::not_run || v.status == Status::inconclusive;
+  }
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"" << xml_escape(suite_name)
+    << "\" tests=\"" << verdicts.size() << "\" failures=\"" << failures << "\" errors=\"0\" skipped=\"" << skipped
+    << "\">\n";
+  for (const Verdict& v : verdicts) {
+    const std::string detail = "measured " + format_value(v.value, v.band.units) + ", band " + v.band.describe() +
+                               ", paper: " + v.band.paper + " (" + v.band.source + ")" +
+                               (v.note.empty() ? "" : "; " + v.note);
+    x << "    <testcase classname=\"" << xml_escape(v.band.scenario) << "\" name=\"" << xml_escape(v.band.id)
+      << " m=" << v.m << "\"";
+    if (v.status == Status::pass) {
+      x << "/>\n";
+      continue;
+    }
+    x << ">\n      ";
+    if (v.status == Status::fail) x << "<failure message=\"" << xml_escape(detail) << "\"/>";
+    else x << "<skipped message=\"" << status_name(v.status) << ": " << xml_escape(detail) << "\"/>";
+    x << "\n    </testcase>\n";
+  }
+  x << "  </testsuite>\n</testsuites>\n";
+  return x.str();
+}
+
+std::string verdict_table(const std::vector<Verdict>& verdicts) {
+  std::ostringstream t;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-12s %-30s %-20s %2s  %-22s %-16s %s\n", "verdict", "band", "scenario", "m",
+                "measured", "band", "paper");
+  t << line;
+  for (const Verdict& v : verdicts) {
+    std::string measured = format_value(v.value, v.band.units);
+    if (std::isfinite(v.ci_low))
+      measured += " [" + format_value(v.ci_low, "-") + ", " + format_value(v.ci_high, "-") + "]";
+    std::snprintf(line, sizeof line, "%-12s %-30s %-20s %2d  %-22s %-16s %s\n", status_name(v.status),
+                  v.band.id.c_str(), v.band.scenario.c_str(), v.m, measured.c_str(), v.band.describe().c_str(),
+                  v.band.paper.c_str());
+    t << line;
+    if (!v.note.empty() && v.status != Status::not_run) t << "             " << v.note << '\n';
+  }
+  return t.str();
+}
+
+int exit_status(const std::vector<Verdict>& verdicts) {
+  return std::any_of(verdicts.begin(), verdicts.end(), [](const Verdict& v) { return v.status == Status::fail; }) ? 1 : 0;
+}
+
+}  // namespace spa::reports

@@ -1,0 +1,58 @@
+#pragma once
+// Verdicts: every band of reference/bands.ini checked on a study, per magnification.
+//
+//   PASS          the measured value (one seed) or its 95% confidence interval (several
+//                 seeds: mean ± t_{0.975, n−1} s / sqrt(n), Student's t) lies in the band
+//   FAIL          the value, or the whole interval, lies outside the band
+//   INCONCLUSIVE  the interval straddles an edge of the band (more seeds would decide), or
+//                 the runs exist but the quantity cannot be measured from them (e.g. no
+//                 bubbles in the original bed) — the note says which
+//   NOT-RUN       the band does not apply to this preset, or the runs it needs are absent
+//
+// Edges belong to the band. With a sample that is infinite (a bed that never broke
+// through), the mean is meaningless: then each seed is judged alone, and the verdict is
+// PASS or FAIL when all seeds agree, INCONCLUSIVE otherwise.
+// Exit status of a nightly job: 1 when any verdict is FAIL, else 0 (NOT-RUN and
+// INCONCLUSIVE are reported, not failed: a paper-scale band is NOT-RUN at every nightly).
+
+#include <string>
+#include <vector>
+
+#include "bands.hpp"
+#include "study.hpp"
+
+namespace spa::reports {
+
+enum class Status { pass, fail, inconclusive, not_run };
+const char* status_name(Status s);  // "PASS", "FAIL", "INCONCLUSIVE", "NOT-RUN"
+
+struct Verdict {
+  Band band;
+  int m = 1;
+  Status status = Status::not_run;
+  std::vector<int> seeds;        // the seeds measured
+  std::vector<double> samples;   // one per seed
+  double value = 0.0;            // mean of the samples (NaN when none)
+  double ci_low = 0.0, ci_high = 0.0;  // 95% interval of the mean; NaN for fewer than 2 finite samples
+  std::string note;              // why, when not a plain PASS/FAIL
+  std::string plot;              // plot id (reports/plots.hpp) that shows the quantity
+};
+
+// The pure decision on already measured samples (what the tests exercise).
+Verdict judge(const Band& band, int m, const std::vector<double>& samples);
+
+// Every band at every m: measured on the study and judged.
+std::vector<Verdict> evaluate(const std::vector<Band>& bands, const Study& study);
+
+// Two-sided 95% Student t quantile for `dof` degrees of freedom (dof >= 1).
+double t_quantile_975(int dof);
+
+// Outputs: the machine-readable list, a JUnit file (one test case per band and m;
+// FAIL → <failure>, NOT-RUN and INCONCLUSIVE → <skipped>), and the printed table.
+std::string verdicts_json(const std::vector<Verdict>& verdicts, const Study& study);
+std::string junit_xml(const std::vector<Verdict>& verdicts, const std::string& suite_name);
+std::string verdict_table(const std::vector<Verdict>& verdicts);
+std::string format_value(double v, const std::string& units);  // "0.0123", "+inf", "n/a"
+int exit_status(const std::vector<Verdict>& verdicts);
+
+}  // namespace spa::reports

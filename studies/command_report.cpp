@@ -1,0 +1,72 @@
+#include "command_report.hpp"
+
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <map>
+
+#include "cli.hpp"
+#include "reports/report.hpp"
+#include "solver/params.hpp"
+
+namespace po = boost::program_options;
+
+namespace spa::studies {
+
+int report_and_summarize(const std::string& results_dir, const std::string& preset, const std::string& junit_file,
+                         const std::string& bands_file) {
+  std::printf("analysing %s and drawing the plots...\n", results_dir.c_str());
+  std::fflush(stdout);
+  const reports::ReportResult r =
+      reports::build_report({.results_dir = results_dir, .preset = preset, .bands_file = bands_file, .junit_file = junit_file});
+  std::printf("\n%s\n", reports::verdict_table(r.verdicts).c_str());
+  std::map<reports::Status, int> n;
+  for (const reports::Verdict& v : r.verdicts) ++n[v.status];
+  std::printf("report: %s\nverdicts: %s%s%s\n", r.html.c_str(), r.verdicts_json.c_str(),
+              junit_file.empty() ? "" : "\nJUnit: ", junit_file.c_str());
+  std::printf("summary: %d PASS, %d FAIL, %d INCONCLUSIVE, %d NOT-RUN -> exit status %d\n", n[reports::Status::pass],
+              n[reports::Status::fail], n[reports::Status::inconclusive], n[reports::Status::not_run], r.exit_status);
+  return r.exit_status;
+}
+
+int run_report(const std::vector<std::string>& args) {
+  std::string dir, preset, junit, bands;
+  po::options_description opts(
+      "spa-validate report DIR: rebuild the report of a results folder from its outputs (no run is started):\n"
+      "analysis, verdicts against reference/bands.ini, plots, DIR/report/index.html and verdicts.json.\n"
+      "Exit status: 0 no FAIL, 1 any FAIL, 2 error");
+  opts.add_options()("help,h", "show this help")
+      ("preset", po::value(&preset), "preset the runs used, when DIR has no study.json")
+      ("junit", po::value(&junit), "also write the verdicts as a JUnit XML file")
+      ("bands", po::value(&bands), "band file (default: reference/bands.ini)");
+  po::variables_map vm;
+  if (!parse_command(args, opts, vm, "dir", 1, po::value(&dir))) return 0;
+  if (dir.empty()) throw ParameterError("give the results folder (see --help)");
+  return report_and_summarize(dir, preset, junit, bands);
+}
+
+int run_compare(const std::vector<std::string>& args) {
+  std::vector<std::string> dirs;
+  reports::CompareRequest q;
+  po::options_description opts(
+      "spa-validate compare DIR_A DIR_B: two result sets side by side (say, the default drag and a new\n"
+      "one): every verdict, every metric, the plots overlaid (A solid, B dashed), in OUT/index.html");
+  opts.add_options()("help,h", "show this help")
+      ("out", po::value(&q.out_dir), "output folder (default: DIR_A/compare_<name of DIR_B>)")
+      ("preset", po::value(&q.preset), "preset of folders without study.json")
+      ("bands", po::value(&q.bands_file), "band file (default: reference/bands.ini)");
+  po::variables_map vm;
+  if (!parse_command(args, opts, vm, "dirs", 2, po::value(&dirs))) return 0;
+  if (dirs.size() != 2) throw ParameterError("give two results folders (see --help)");
+  q.dir_a = dirs[0];
+  q.dir_b = dirs[1];
+  const reports::CompareResult r = reports::build_comparison(q);
+  std::printf("%-30s %-20s %2s  %-14s %-14s\n", "band", "scenario", "m", "A", "B");
+  for (std::size_t k = 0; k < r.a.size() && k < r.b.size(); ++k)
+    std::printf("%-30s %-20s %2d  %-14s %-14s%s\n", r.a[k].band.id.c_str(), r.a[k].band.scenario.c_str(), r.a[k].m,
+                reports::status_name(r.a[k].status), reports::status_name(r.b[k].status),
+                r.a[k].status != r.b[k].status ? "  <- differs" : "");
+  std::printf("comparison: %s\n", r.html.c_str());
+  return 0;
+}
+
+}  // namespace spa::studies

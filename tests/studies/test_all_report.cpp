@@ -1,0 +1,79 @@
+// The nightly job end to end on the smoke preset, through the executable: `all` runs the
+// matrix, analyses it, judges every band, draws the plots and writes the report, JUnit and
+// verdicts; `report` rebuilds the same verdicts from the outputs alone; `compare` puts two
+// result sets side by side; a missing folder is an error (status 2).
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "reports/bands.hpp"
+#include "spawn.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using spa::testing::spawn;
+using spa::testing::wait_for;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
+  const fs::path base = fs::temp_directory_path() / ("spa_all_report_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const fs::path out = base / "results", junit = base / "junit.xml";
+  const int status = wait_for(spawn({SPA_CLI_PATH, "all", "--preset", "smoke", "--out", out.string(), "--junit",
+                                     junit.string()},
+                                    (base / "all.log").string()));
+  const std::string log = read(base / "all.log");
+  ASSERT_TRUE(status == 0 || status == 1) << "0: no FAIL, 1: some band FAILs; got " << status << "\n" << log;
+  EXPECT_NE(log.find("report: " + (out / "report/index.html").string()), std::string::npos) << log;
+  EXPECT_NE(log.find("summary: "), std::string::npos);
+
+  const std::string html = read(out / "report/index.html"), verdicts = read(out / "report/verdicts.json");
+  ASSERT_FALSE(html.empty());
+  for (const spa::reports::Band& b : spa::reports::load_bands(spa::reports::default_bands_file())) {
+    EXPECT_NE(html.find(">" + b.id + "<"), std::string::npos) << b.id;
+    EXPECT_NE(verdicts.find("\"band\": \"" + b.id + "\""), std::string::npos) << b.id;
+  }
+  EXPECT_NE(verdicts.find("\"preset\": \"smoke\""), std::string::npos);
+  EXPECT_NE(verdicts.find("\"exit_status\": " + std::to_string(status)), std::string::npos);
+  const std::string xml = read(junit);
+  EXPECT_EQ(xml.rfind("<?xml", 0), 0u);
+  EXPECT_NE(xml.find("<testsuite name=\"spa-validate smoke\""), std::string::npos);
+  EXPECT_NE(xml.find("</testsuites>"), std::string::npos);
+  for (const char* plot : {"defluidization_group_d_dry", "H_L_group_d_dry", "H_L_group_a_homogeneous",
+                           "bubble_sizes_group_d_dry", "bed_group_d_dry_0", "voidage_group_d_dry"}) {
+    const std::string png = read(out / "report/plots" / (std::string(plot) + ".png"));
+    EXPECT_GT(png.size(), 1000u) << plot;
+    EXPECT_EQ(png.rfind("\x89PNG", 0), 0u) << plot;
+    EXPECT_NE(html.find("id=\"" + std::string(plot) + "\""), std::string::npos) << plot;
+  }
+
+  // The report again, from the outputs alone: the same verdicts.
+  ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string()}, (base / "report.log").string())), status)
+      << read(base / "report.log");
+  EXPECT_EQ(read(out / "report/verdicts.json"), verdicts);
+
+  ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "compare", out.string(), out.string(), "--out", (base / "cmp").string()},
+                           (base / "compare.log").string())),
+            0)
+      << read(base / "compare.log");
+  EXPECT_NE(read(base / "cmp/index.html").find("A against B"), std::string::npos);
+  EXPECT_EQ(read(base / "compare.log").find("<- differs"), std::string::npos) << "a set against itself";
+
+  EXPECT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", (base / "nothing").string()}, (base / "missing.log").string())), 2);
+  EXPECT_NE(read(base / "missing.log").find("does not exist"), std::string::npos);
+  fs::remove_all(base);
+}
+
+}  // namespace
