@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "reports/markup.hpp"
 #include "solver/io/atomic_file.hpp"
 
 namespace spa::reports {
@@ -17,17 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
 
 std::string base64(const std::string& bytes) {
   static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -104,14 +94,14 @@ std::string verdict_rows(const std::vector<Verdict>& verdicts, const std::set<st
     }
     if (v.samples.size() > 1) measured += ", " + std::to_string(v.samples.size()) + " seeds";
     const std::string status = status_name(v.status);
-    h << "<tr class=\"" << status << "\"><td><b>" << status << "</b></td><td>" << html_escape(v.band.id)
-      << "</td><td>" << html_escape(v.band.scenario) << "</td><td>" << v.m << "</td><td>"
-      << html_escape(v.band.quantity) << (v.band.eps_bcl ? " at ε<sub>bcl</sub> = " : "")
+    h << "<tr class=\"" << status << "\"><td><b>" << status << "</b></td><td>" << escape_markup(v.band.id)
+      << "</td><td>" << escape_markup(v.band.scenario) << "</td><td>" << v.m << "</td><td>"
+      << escape_markup(v.band.quantity) << (v.band.eps_bcl ? " at ε<sub>bcl</sub> = " : "")
       << (v.band.eps_bcl ? format_value(*v.band.eps_bcl, "-") : "")
-      << "</td><td>" << html_escape(measured) << "</td><td>" << html_escape(v.band.describe())
-      << (v.band.units == "-" ? "" : " ") << (v.band.units == "-" ? "" : html_escape(v.band.units)) << "</td><td>"
-      << html_escape(v.band.paper)
-      << "</td><td>" << html_escape(v.band.source) << "</td><td>" << html_escape(v.note) << "</td><td>"
+      << "</td><td>" << escape_markup(measured) << "</td><td>" << escape_markup(v.band.describe())
+      << (v.band.units == "-" ? "" : " ") << (v.band.units == "-" ? "" : escape_markup(v.band.units)) << "</td><td>"
+      << escape_markup(v.band.paper)
+      << "</td><td>" << escape_markup(v.band.source) << "</td><td>" << escape_markup(v.note) << "</td><td>"
       << (plot_ids.count(v.plot) ? "<a href=\"#" : "") << (plot_ids.count(v.plot) ? v.plot + "\">plot</a>" : "")
       << "</td></tr>\n";
   }
@@ -125,10 +115,10 @@ constexpr const char* kVerdictHeader =
 std::string figures(const std::vector<Plot>& plots, const std::string& plot_dir, const std::string& link_prefix) {
   std::ostringstream h;
   for (const Plot& p : plots) {
-    h << "<figure id=\"" << html_escape(p.id) << "\"><img alt=\"" << html_escape(p.title)
+    h << "<figure id=\"" << escape_markup(p.id) << "\"><img alt=\"" << escape_markup(p.title)
       << "\" src=\"data:image/png;base64," << base64(read_bytes(fs::path(plot_dir) / p.png)) << "\"><figcaption>"
-      << html_escape(p.title);
-    if (!p.svg.empty()) h << " — <a href=\"" << html_escape(link_prefix + p.svg) << "\">SVG</a>";
+      << escape_markup(p.title);
+    if (!p.svg.empty()) h << " — <a href=\"" << escape_markup(link_prefix + p.svg) << "\">SVG</a>";
     h << "</figcaption></figure>\n";
   }
   return h.str();
@@ -147,27 +137,27 @@ std::string report_html(const Study& st, const std::vector<Verdict>& verdicts, c
   std::set<std::string> ids;
   for (const Plot& p : plots) ids.insert(p.id);
   std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>spa-validate report: " << html_escape(st.preset)
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>spa-validate report: " << escape_markup(st.preset)
     << "</title>\n" << kStyle << "</head><body>\n<h1>spa-validate: does SPA at m = 3 and 6 reproduce m = 1?</h1>\n";
   h << "<table class=\"stamp\">"
-    << "<tr><td>results</td><td>" << html_escape(fs::absolute(st.dir).string()) << "</td></tr>"
-    << "<tr><td>preset</td><td>" << html_escape(st.preset) << "</td></tr>"
-    << "<tr><td>revision</td><td>" << html_escape(st.revision) << "</td></tr>"
+    << "<tr><td>results</td><td>" << escape_markup(fs::absolute(st.dir).string()) << "</td></tr>"
+    << "<tr><td>preset</td><td>" << escape_markup(st.preset) << "</td></tr>"
+    << "<tr><td>revision</td><td>" << escape_markup(st.revision) << "</td></tr>"
     << "<tr><td>report written</td><td>" << now_text() << "</td></tr>"
-    << "<tr><td>runs</td><td>" << html_escape(st.started) << (st.finished.empty() ? "" : " to " + html_escape(st.finished))
-    << "</td></tr><tr><td>host</td><td>" << html_escape(st.host) << "</td></tr>"
+    << "<tr><td>runs</td><td>" << escape_markup(st.started) << (st.finished.empty() ? "" : " to " + escape_markup(st.finished))
+    << "</td></tr><tr><td>host</td><td>" << escape_markup(st.host) << "</td></tr>"
     << "<tr><td>threads</td><td>" << st.threads << (st.jobs ? " (" + std::to_string(st.jobs) + " jobs)" : "")
     << "</td></tr><tr><td>seeds</td><td>" << st.seeds << "</td></tr>"
-    << "<tr><td>models</td><td>" << html_escape(models_of(st)) << "</td></tr>";
+    << "<tr><td>models</td><td>" << escape_markup(models_of(st)) << "</td></tr>";
   std::string sets;
   for (const std::string& s : st.sets) sets += s + " ";
-  if (!sets.empty()) h << "<tr><td>--set</td><td>" << html_escape(sets) << "</td></tr>";
+  if (!sets.empty()) h << "<tr><td>--set</td><td>" << escape_markup(sets) << "</td></tr>";
   h << "</table>\n<p><b>" << count[Status::pass] << " PASS, " << count[Status::fail] << " FAIL, "
     << count[Status::inconclusive] << " INCONCLUSIVE, " << count[Status::not_run] << " NOT-RUN</b> of "
     << verdicts.size() << " verdicts (bands: reference/bands.ini; a verdict per band and m).</p>\n";
   if (!st.unfinished.empty()) {
     h << "<p>Unfinished runs (not analysed): ";
-    for (const std::string& u : st.unfinished) h << html_escape(u) << " ";
+    for (const std::string& u : st.unfinished) h << escape_markup(u) << " ";
     h << "</p>\n";
   }
   h << "<h2>Verdicts</h2>\n<table>" << kVerdictHeader << verdict_rows(verdicts, ids) << "</table>\n";
@@ -175,14 +165,14 @@ std::string report_html(const Study& st, const std::vector<Verdict>& verdicts, c
   h << "<h2>Metrics</h2>\n<p>SPA metrics are against the same seed's m = 1 run; n/a: not measurable, +inf: not "
        "reached within the run.</p>\n<table><tr><th>scenario</th><th>m</th><th>seed</th><th>metric</th><th>value</th></tr>\n";
   for (const MetricRow& r : metrics)
-    h << "<tr><td>" << html_escape(r.scenario) << "</td><td>" << r.m << "</td><td>" << r.seed << "</td><td>"
-      << html_escape(r.name) << "</td><td>" << html_escape(format_value(r.value, r.units)) << "</td></tr>\n";
+    h << "<tr><td>" << escape_markup(r.scenario) << "</td><td>" << r.m << "</td><td>" << r.seed << "</td><td>"
+      << escape_markup(r.name) << "</td><td>" << escape_markup(format_value(r.value, r.units)) << "</td></tr>\n";
   h << "</table>\n<h2>Runs and their inputs</h2>\n";
   for (const RunAnalysis& r : st.runs) {
     char line[256];
     std::snprintf(line, sizeof line, "%s, m = %d, seed %d: %ld particles, %.0f s wall on %d thread(s), revision %s",
                   r.scenario.c_str(), r.m, r.seed, r.particles, r.wall_s, r.threads, r.revision.c_str());
-    h << "<details><summary>" << html_escape(line) << "</summary><pre>" << html_escape(r.inputs) << "</pre></details>\n";
+    h << "<details><summary>" << escape_markup(line) << "</summary><pre>" << escape_markup(r.inputs) << "</pre></details>\n";
   }
   h << "</body></html>\n";
   return h.str();
@@ -223,19 +213,19 @@ CompareResult build_comparison(const CompareRequest& q) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>spa-validate compare</title>\n" << kStyle
     << "</head><body>\n<h1>spa-validate: A against B</h1>\n<table class=\"stamp\"><tr><td>A</td><td>"
-    << html_escape(fs::absolute(q.dir_a).string()) << " (preset " << html_escape(a.preset) << ", " << html_escape(models_of(a))
-    << ", revision " << html_escape(a.revision) << ")</td></tr><tr><td>B</td><td>" << html_escape(fs::absolute(q.dir_b).string())
-    << " (preset " << html_escape(b.preset) << ", " << html_escape(models_of(b)) << ", revision " << html_escape(b.revision)
+    << escape_markup(fs::absolute(q.dir_a).string()) << " (preset " << escape_markup(a.preset) << ", " << escape_markup(models_of(a))
+    << ", revision " << escape_markup(a.revision) << ")</td></tr><tr><td>B</td><td>" << escape_markup(fs::absolute(q.dir_b).string())
+    << " (preset " << escape_markup(b.preset) << ", " << escape_markup(models_of(b)) << ", revision " << escape_markup(b.revision)
     << ")</td></tr><tr><td>written</td><td>" << now_text() << "</td></tr></table>\n";
   h << "<h2>Verdicts</h2>\n<table><tr><th>band</th><th>scenario</th><th>m</th><th>A</th><th>A value</th><th>B</th>"
        "<th>B value</th><th>band</th><th>paper</th></tr>\n";
   for (std::size_t k = 0; k < out.a.size() && k < out.b.size(); ++k) {
     const Verdict &va = out.a[k], &vb = out.b[k];
-    h << "<tr><td>" << html_escape(va.band.id) << "</td><td>" << html_escape(va.band.scenario) << "</td><td>" << va.m
+    h << "<tr><td>" << escape_markup(va.band.id) << "</td><td>" << escape_markup(va.band.scenario) << "</td><td>" << va.m
       << "</td><td class=\"" << status_name(va.status) << "\">" << status_name(va.status) << "</td><td>"
-      << html_escape(format_value(va.value, va.band.units)) << "</td><td class=\"" << status_name(vb.status) << "\">"
-      << status_name(vb.status) << "</td><td>" << html_escape(format_value(vb.value, vb.band.units)) << "</td><td>"
-      << html_escape(va.band.describe()) << "</td><td>" << html_escape(va.band.paper) << "</td></tr>\n";
+      << escape_markup(format_value(va.value, va.band.units)) << "</td><td class=\"" << status_name(vb.status) << "\">"
+      << status_name(vb.status) << "</td><td>" << escape_markup(format_value(vb.value, vb.band.units)) << "</td><td>"
+      << escape_markup(va.band.describe()) << "</td><td>" << escape_markup(va.band.paper) << "</td></tr>\n";
   }
   h << "</table>\n<h2>Metrics</h2>\n<table><tr><th>scenario</th><th>m</th><th>seed</th><th>metric</th><th>A</th><th>B</th></tr>\n";
   std::map<std::string, std::pair<const MetricRow*, const MetricRow*>> rows;
@@ -248,9 +238,9 @@ CompareResult build_comparison(const CompareRequest& q) {
   for (const std::string& key : order) {
     const auto [ra, rb] = rows[key];
     const MetricRow& any = ra ? *ra : *rb;
-    h << "<tr><td>" << html_escape(any.scenario) << "</td><td>" << any.m << "</td><td>" << any.seed << "</td><td>"
-      << html_escape(any.name) << "</td><td>" << (ra ? html_escape(format_value(ra->value, ra->units)) : "absent")
-      << "</td><td>" << (rb ? html_escape(format_value(rb->value, rb->units)) : "absent") << "</td></tr>\n";
+    h << "<tr><td>" << escape_markup(any.scenario) << "</td><td>" << any.m << "</td><td>" << any.seed << "</td><td>"
+      << escape_markup(any.name) << "</td><td>" << (ra ? escape_markup(format_value(ra->value, ra->units)) : "absent")
+      << "</td><td>" << (rb ? escape_markup(format_value(rb->value, rb->units)) : "absent") << "</td></tr>\n";
   }
   h << "</table>\n<h2>Plots (A solid, B dashed)</h2>\n" << figures(plots, plot_dir.string(), "plots/") << "</body></html>\n";
   out.html = (dir / "index.html").string();

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "analysis/metrics.hpp"
+#include "reports/markup.hpp"
 #include "solver/io/json.hpp"
 
 namespace spa::reports {
@@ -126,17 +127,6 @@ std::string plot_for(const Band& b) {
   return "H_L_" + b.scenario;
 }
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -278,22 +268,22 @@ std::string junit_xml(const std::vector<Verdict>& verdicts, const std::string& s
     skipped += v.status == Status::not_run || v.status == Status::inconclusive;
   }
   std::ostringstream x;
-  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"" << xml_escape(suite_name)
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"" << escape_markup(suite_name)
     << "\" tests=\"" << verdicts.size() << "\" failures=\"" << failures << "\" errors=\"0\" skipped=\"" << skipped
     << "\">\n";
   for (const Verdict& v : verdicts) {
     const std::string detail = "measured " + format_value(v.value, v.band.units) + ", band " + v.band.describe() +
                                ", paper: " + v.band.paper + " (" + v.band.source + ")" +
                                (v.note.empty() ? "" : "; " + v.note);
-    x << "    <testcase classname=\"" << xml_escape(v.band.scenario) << "\" name=\"" << xml_escape(v.band.id)
+    x << "    <testcase classname=\"" << escape_markup(v.band.scenario) << "\" name=\"" << escape_markup(v.band.id)
       << " m=" << v.m << "\"";
     if (v.status == Status::pass) {
       x << "/>\n";
       continue;
     }
     x << ">\n      ";
-    if (v.status == Status::fail) x << "<failure message=\"" << xml_escape(detail) << "\"/>";
-    else x << "<skipped message=\"" << status_name(v.status) << ": " << xml_escape(detail) << "\"/>";
+    if (v.status == Status::fail) x << "<failure message=\"" << escape_markup(detail) << "\"/>";
+    else x << "<skipped message=\"" << status_name(v.status) << ": " << escape_markup(detail) << "\"/>";
     x << "\n    </testcase>\n";
   }
   x << "  </testsuite>\n</testsuites>\n";

@@ -1,6 +1,6 @@
-// spa-validate: the command line. Until the study runner lands, its main job is `demo`:
-// pour and settle the 30,000-particle Group D SPA bed (d' = 3 mm in 0.5 m x 1.5 m) and
-// report whether it is a physical static bed; `list` shows what the registries hold.
+// spa-validate: the command line. Its main job is `all`: the study matrix, its analysis,
+// the verdicts against the paper's bands and the report; `run` is one run of it, `report`
+// and `compare` work on finished results, the analysis commands on any solver's files.
 
 #include <boost/program_options.hpp>
 #include <algorithm>
@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <ctime>
 #include <unistd.h>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <omp.h>
@@ -46,7 +47,7 @@ constexpr const char* kUsage = R"(usage: spa-validate <command> [options]
 commands:
   demo     pour and settle a DEM bed and report height, packing fraction,
            coordination number and bottom-wall force against weight
-  list     the shipped scenarios and the drag and cohesion models
+  list     the shipped scenarios, presets, drag and cohesion models
   run      one scenario at one magnification and seed: pour, fluidize, write outputs
   all      the matrix: every scenario x m = 1, 3, 6 x seeds, then the report
            (--preset paper|nightly|smoke)
@@ -149,6 +150,15 @@ int run_list(const std::vector<std::string>& args) {
     s.load_file(f.string());
     std::printf("  %-22s %s\n", s.text("scenario.name").c_str(), s.text("scenario.description").c_str());
   }
+  // A preset's description is its first line, "# <name>: <what it is>".
+  std::cout << "presets (" << SPA_PRESET_DIR << ", --preset):\n";
+  for (const std::string& name : spa::studies::scenario_names(SPA_PRESET_DIR)) {
+    std::ifstream in(std::string(SPA_PRESET_DIR) + "/" + name + ".ini");
+    std::string first;
+    std::getline(in, first);
+    const auto colon = first.find(": ");
+    std::printf("  %-22s %s\n", name.c_str(), colon == std::string::npos ? "" : first.substr(colon + 2).c_str());
+  }
   std::cout << "drag models (coupling.drag):\n";
   for (const auto& m : spa::drag::drag_models())
     std::printf("  %-22s %s [%s]\n", std::string(m.name).c_str(), std::string(m.description).c_str(),
@@ -164,7 +174,7 @@ std::string preset_path(const std::string& preset) {
   if (preset.empty()) return {};
   const std::string path = preset.find(".ini") != std::string::npos ? preset : std::string(SPA_PRESET_DIR) + "/" + preset + ".ini";
   if (!std::filesystem::exists(path))
-    throw spa::ParameterError("no preset '" + preset + "' (" + path + " does not exist; shipped: paper, smoke)");
+    throw spa::ParameterError("no preset '" + preset + "' (" + path + " does not exist; spa-validate list shows the shipped ones)");
   return path;
 }
 

@@ -55,4 +55,4 @@ set_tests_properties(cli.demo_rejects_bad_restitution PROPERTIES
   PASS_REGULAR_EXPRESSION "e \\(restitution coefficient\\) = 1.5 is outside the allowed range \\(0, 1\\]")
 add_test(NAME cli.list_shows_scenarios_and_models COMMAND spa-validate list)
 set_tests_properties(cli.list_shows_scenarios_and_models PROPERTIES
-  PASS_REGULAR_EXPRESSION "group_a_bubbling.*group_d_wet.*ergun_wen_yu.*di_felice.*liquid_bridge_mikami")
+  PASS_REGULAR_EXPRESSION "group_a_bubbling.*group_d_wet.*nightly.*paper.*smoke.*ergun_wen_yu.*di_felice.*liquid_bridge_mikami")
