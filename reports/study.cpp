@@ -129,9 +129,11 @@ RunAnalysis analyse_run(const fs::path& dir, const std::string& scenario, int m,
     }
   }
 
+  // Mixing on H_L / H_bed: an expanding bed lifts H_L and H_bed together, which is not
+  // mixing; the ratio starts near 1/4 and reaches 1/2 when the lower half is spread over the bed.
   std::vector<analysis::MixingSample> mixing(c.rows);
-  for (std::size_t k = 0; k < c.rows; ++k) mixing[k] = {r.t[k], r.H_L[k]};
-  r.mixing = analysis::mixing_times(mixing, kBreakthroughMargin * r.bed_height.front(), r.bed_height.front());
+  for (std::size_t k = 0; k < c.rows; ++k) mixing[k] = {r.t[k], r.H_L[k] / r.bed_height[k]};
+  r.mixing = analysis::mixing_times_to_level(mixing, kBreakthroughMargin, 0.5);
 
   r.voidage = snapshots(dir, "voidage");
   r.particle_snapshots = snapshots(dir, "particles");

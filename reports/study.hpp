@@ -20,8 +20,11 @@
 
 namespace spa::reports {
 
-// Breakthrough: H_L departs from its static value by this fraction of the static bed
-// height (2%: above the jitter of a settled bed's H_L, far below the H/4 it moves when mixed).
+// Mixing is measured on H_L / H_bed (H_bed: the bed height at the same instant), which is
+// ≈ 1/4 in the static bed and 1/2 when mixed, and which bed expansion alone leaves alone
+// (H_L itself rises by several % as a Group A bed expands homogeneously, long before any
+// lower-half particle breaks through). Breakthrough: the ratio departs from its static value
+// by this much (8% of the way to mixed); fully mixed: it reaches 1/2.
 constexpr double kBreakthroughMargin = 0.02;
 
 // Histogram bins of D_b: the bed width / 50 (10 mm for the paper's Group D bed, as in its
@@ -53,7 +56,7 @@ struct RunAnalysis {
   std::optional<analysis::UmfFit> umf;
   std::string umf_error;     // why there is no fit, when there is a branch
   double umf_wen_yu = 0.0;   // Wen & Yu (1966) for the original particle, m/s
-  analysis::MixingTimes mixing;
+  analysis::MixingTimes mixing;     // of H_L / H_bed (see kBreakthroughMargin)
   std::vector<BubbleLevel> bubbles;  // one per eps_bcl of the run's inputs
   std::vector<Snapshot> voidage, particle_snapshots;
 };

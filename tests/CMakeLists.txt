@@ -30,6 +30,7 @@ add_executable(spa_tests
   analysis/test_bubbles.cpp
   reports/test_plots.cpp
   reports/test_verdicts.cpp
+  reports/test_study.cpp
 )
 target_link_libraries(spa_tests PRIVATE spa_studies spa_analysis spa_reports GTest::gtest_main)
 target_include_directories(spa_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,73 @@
+// A results folder read back: a constructed run folder (meta.json with the run's inputs,
+// timeseries.csv with a known defluidization curve and H_L history) gives the u_mf of the
+// curve, Wen-Yu from the recorded inputs, and a breakthrough from H_L / H_bed that bed
+// expansion alone does not trigger; unfinished runs are listed, not analysed.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "reports/study.hpp"
+#include "solver/io/json.hpp"
+#include "solver/params.hpp"
+#include "studies/settings.hpp"
+
+namespace spa::reports {
+namespace {
+
+namespace fs = std::filesystem;
+
+// u0: up to 1.2 m/s, hold, down to 0 at t = 5 s; dP = min(a u0 + b u0², W) with
+// u_mf = 0.7 m/s; the bed doubles its height at t = 0.5 s (expansion, H_L/H unchanged);
+// H_L / H then rises from 0.25 to 0.5 between t_mix and t_mix + 1.
+void write_run(const fs::path& dir, double t_mix) {
+  fs::create_directories(dir);
+  studies::Settings s(studies::scenario_schema());
+  s.load_file(SPA_SOURCE_DIR "/studies/scenarios/group_d_dry.ini");
+  std::ofstream(dir / "meta.json") << "{\n  \"inputs\": \"" << io::json_escape(s.write())
+                                   << "\",\n  \"revision\": \"abc\",\n  \"threads\": 1,\n  \"wall_s\": 12.5\n}\n";
+  const double a = 1500.0, b = 900.0, u_mf = 0.7, W = a * u_mf + b * u_mf * u_mf;
+  std::ofstream csv(dir / "timeseries.csv");
+  csv << "t,u0,dP,H_L,bed_height\n";
+  for (int k = 0; k <= 500; ++k) {
+    const double t = 0.01 * k;
+    const double u0 = t < 1.0 ? 1.2 * t : t < 3.0 ? 1.2 : 1.2 * (5.0 - t) / 2.0;
+    const double H = t < 0.5 ? 0.4 : 0.8;
+    const double ratio = 0.25 + 0.25 * std::clamp(t - t_mix, 0.0, 1.0);
+    csv << t << ',' << u0 << ',' << std::min(a * u0 + b * u0 * u0, W) << ',' << ratio * H << ',' << H << '\n';
+  }
+}
+
+TEST(Study, ReadsRunsAndMeasuresWhatTheyHold) {
+  const fs::path base = fs::temp_directory_path() / ("spa_study_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  write_run(base / "group_d_dry/spa_m1_seed1", 1.0);
+  write_run(base / "group_d_dry/spa_m3_seed1", 2.0);
+  fs::create_directories(base / "group_d_dry/spa_m6_seed1");  // still running: no meta.json
+
+  EXPECT_THROW(analyse_study(base.string()), ParameterError) << "no study.json and no preset";
+  const Study st = analyse_study(base.string(), "nightly");
+  EXPECT_EQ(st.preset, "nightly");
+  ASSERT_EQ(st.runs.size(), 2u);
+  ASSERT_EQ(st.unfinished.size(), 1u);
+  const RunAnalysis* m1 = st.find("group_d_dry", 1, 1);
+  ASSERT_TRUE(m1 && m1->umf) << (m1 ? m1->umf_error : "no run");
+  EXPECT_NEAR(m1->umf->u_mf, 0.7, 0.7 * 0.01);
+  EXPECT_NEAR(m1->umf_wen_yu, 0.576, 0.002) << "from the recorded inputs: d = 1 mm, 2650 kg/m^3, air";
+  EXPECT_DOUBLE_EQ(m1->wall_s, 12.5);
+  // Expansion at 0.5 s doubles H_L but not H_L / H_bed: breakthrough only once mixing starts
+  // (0.02 above 0.25 is 8% of the way, at t_mix + 0.08).
+  ASSERT_TRUE(m1->mixing.t_breakthrough);
+  EXPECT_NEAR(*m1->mixing.t_breakthrough, 1.08, 0.011);
+  ASSERT_TRUE(st.find("group_d_dry", 3, 1)->mixing.t_breakthrough);
+  EXPECT_NEAR(*st.find("group_d_dry", 3, 1)->mixing.t_breakthrough, 2.08, 0.011);
+  EXPECT_EQ(st.seeds_of("group_d_dry", 3), std::vector<int>{1});
+  EXPECT_TRUE(st.seeds_of("group_d_dry", 6).empty());
+  fs::remove_all(base);
+}
+
+}  // namespace
+}  // namespace spa::reports
