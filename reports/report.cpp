@@ -186,10 +186,11 @@ ReportResult build_report(const ReportRequest& q) {
   out.exit_status = exit_status(out.verdicts);
   const fs::path dir = fs::path(q.results_dir) / "report", plot_dir = dir / "plots";
   fs::create_directories(plot_dir);
-  const std::vector<Plot> plots = draw_plots(st, plot_dir.string());
+  // Verdicts first: a plot that cannot be drawn must not cost the nightly job its verdicts.
   out.verdicts_json = (dir / "verdicts.json").string();
   io::write_file_atomically(out.verdicts_json, verdicts_json(out.verdicts, st));
   if (!q.junit_file.empty()) io::write_file_atomically(q.junit_file, junit_xml(out.verdicts, "spa-validate " + st.preset));
+  const std::vector<Plot> plots = draw_plots(st, plot_dir.string());
   out.html = (dir / "index.html").string();
   io::write_file_atomically(out.html, report_html(st, out.verdicts, plots, study_metrics(st), plot_dir.string()));
   return out;
