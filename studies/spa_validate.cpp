@@ -281,7 +281,7 @@ int run_all(const std::vector<std::string>& args) {
       "spa-validate all: every scenario x m = 1, 3, 6 x seeds, each run as `spa-validate run` (resumable,\n"
       "finished runs skipped), then the analysis, the verdicts against reference/bands.ini, the plots and\n"
       "OUT/report/index.html. Presets: paper (Table 1 as printed; hours per run), nightly (a documented\n"
-      "reduction, under an hour on 2 cores with --jobs 2), smoke (the pipeline in about a minute, for CI).\n"
+      "reduction, under an hour on 2 cores with --jobs 2), smoke (the pipeline in well under a minute, for CI).\n"
       "Exit status: 0 no FAIL, 1 any FAIL, 2 error, 130 interrupted (checkpoints written; rerun to resume)");
   opts.add_options()("help,h", "show this help")
       ("preset", po::value(&preset)->default_value(preset), "preset name or .ini file")
