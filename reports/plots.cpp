@@ -314,11 +314,6 @@ std::vector<double> levels_with_bubbles(const std::vector<Curve>& cs) {
         levels.push_back(l.eps_bcl);
   return levels;
 }
-const BubbleLevel* level_of(const RunAnalysis& r, double eps_bcl) {
-  for (const BubbleLevel& l : r.bubbles)
-    if (l.eps_bcl == eps_bcl) return &l;
-  return nullptr;
-}
 
 int grid_cols(std::size_t panels) { return static_cast<int>(std::min<std::size_t>(panels, 3)); }
 int grid_rows(std::size_t panels) { return static_cast<int>((panels + 2) / 3); }
@@ -339,7 +334,7 @@ std::optional<Figure> bubble_size_plot(const std::vector<Source>& sources, const
     double x_max = 0.0;
     for (std::size_t slot = 0; slot < cs.size(); ++slot) {
       const Curve& c = cs[slot];
-      const BubbleLevel* level = level_of(*c.run, levels[p]);
+      const BubbleLevel* level = c.run->level(levels[p]);
       if (!level || !has_histogram(*level)) continue;
       const analysis::Histogram& h = level->histogram;
       const int k = f.data.block(label(sources, c, m_text(c)) + ", eps_bcl = " + num(levels[p]) +

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,6 +10,7 @@
 
 #include "reports/markup.hpp"
 #include "solver/io/atomic_file.hpp"
+#include "studies/runner.hpp"
 
 namespace spa::reports {
 
@@ -43,13 +43,6 @@ std::string read_bytes(const fs::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::string now_text() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
-  return buf;
 }
 
 constexpr const char* kStyle = R"(<style>
@@ -143,7 +136,7 @@ std::string report_html(const Study& st, const std::vector<Verdict>& verdicts, c
     << "<tr><td>results</td><td>" << escape_markup(fs::absolute(st.dir).string()) << "</td></tr>"
     << "<tr><td>preset</td><td>" << escape_markup(st.preset) << "</td></tr>"
     << "<tr><td>revision</td><td>" << escape_markup(st.revision) << "</td></tr>"
-    << "<tr><td>report written</td><td>" << now_text() << "</td></tr>"
+    << "<tr><td>report written</td><td>" << studies::now_iso() << "</td></tr>"
     << "<tr><td>runs</td><td>" << escape_markup(st.started) << (st.finished.empty() ? "" : " to " + escape_markup(st.finished))
     << "</td></tr><tr><td>host</td><td>" << escape_markup(st.host) << "</td></tr>"
     << "<tr><td>threads</td><td>" << st.threads << (st.jobs ? " (" + std::to_string(st.jobs) + " jobs)" : "")
@@ -217,7 +210,7 @@ CompareResult build_comparison(const CompareRequest& q) {
     << escape_markup(fs::absolute(q.dir_a).string()) << " (preset " << escape_markup(a.preset) << ", " << escape_markup(models_of(a))
     << ", revision " << escape_markup(a.revision) << ")</td></tr><tr><td>B</td><td>" << escape_markup(fs::absolute(q.dir_b).string())
     << " (preset " << escape_markup(b.preset) << ", " << escape_markup(models_of(b)) << ", revision " << escape_markup(b.revision)
-    << ")</td></tr><tr><td>written</td><td>" << now_text() << "</td></tr></table>\n";
+    << ")</td></tr><tr><td>written</td><td>" << studies::now_iso() << "</td></tr></table>\n";
   h << "<h2>Verdicts</h2>\n<table><tr><th>band</th><th>scenario</th><th>m</th><th>A</th><th>A value</th><th>B</th>"
        "<th>B value</th><th>band</th><th>paper</th></tr>\n";
   for (std::size_t k = 0; k < out.a.size() && k < out.b.size(); ++k) {

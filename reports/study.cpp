@@ -28,6 +28,18 @@ double wen_yu_umf(double d, double rho_p, double rho_f, double mu_f) {
   return re_mf * mu_f / (rho_f * d);
 }
 
+const BubbleLevel* RunAnalysis::level(double eps_bcl) const {
+  for (const BubbleLevel& l : bubbles)
+    if (std::abs(l.eps_bcl - eps_bcl) < 1e-9) return &l;
+  return nullptr;
+}
+
+std::vector<double> diameters(const BubbleLevel& level) {
+  std::vector<double> d;
+  for (const auto& b : level.bubbles) d.push_back(b.D_b);
+  return d;
+}
+
 std::vector<std::string> Study::scenarios() const {
   std::set<std::string> names;
   for (const RunAnalysis& r : runs) names.insert(r.scenario);
@@ -123,7 +135,7 @@ RunAnalysis analyse_run(const fs::path& dir, const std::string& scenario, int m,
     if (r.defluidization.size() > analysis::UmfOptions{}.max_points)
       r.defluidization = analysis::bin_by_u0(r.defluidization, analysis::UmfOptions{}.max_points);
     try {
-      r.umf = analysis::fit_umf(series);
+      r.umf = analysis::fit_umf_curve(r.defluidization);
     } catch (const ParameterError& e) {
       r.umf_error = e.what();
     }
@@ -225,19 +237,16 @@ std::vector<MetricRow> study_metrics(const Study& st) {
     for (const BubbleLevel& l : r.bubbles) {
       char eps[16];
       std::snprintf(eps, sizeof eps, " at %.2g", l.eps_bcl);
-      std::vector<double> d, d1;
+      const std::vector<double> d = diameters(l);
       double u_sum = 0.0;
       int u_n = 0;
-      for (const auto& b : l.bubbles) {
-        d.push_back(b.D_b);
+      for (const auto& b : l.bubbles)
         if (std::isfinite(b.u_b)) u_sum += b.u_b, ++u_n;
-      }
       add(std::string("bubbles") + eps, "-", static_cast<double>(d.size()));
       add(std::string("mean u_b") + eps, "m/s", u_n ? u_sum / u_n : nan);
       if (!ref) continue;
-      for (const BubbleLevel& l1 : ref->bubbles)
-        if (std::abs(l1.eps_bcl - l.eps_bcl) < 1e-9)
-          for (const auto& b : l1.bubbles) d1.push_back(b.D_b);
+      const BubbleLevel* l1 = ref->level(l.eps_bcl);
+      const std::vector<double> d1 = l1 ? diameters(*l1) : std::vector<double>{};
       const bool both = !d.empty() && !d1.empty();
       add(std::string("bubble count ratio vs m=1") + eps, "-",
           d1.empty() ? nan : static_cast<double>(d.size()) / static_cast<double>(d1.size()));

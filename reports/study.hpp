@@ -59,7 +59,13 @@ struct RunAnalysis {
   analysis::MixingTimes mixing;     // of H_L / H_bed (see kBreakthroughMargin)
   std::vector<BubbleLevel> bubbles;  // one per eps_bcl of the run's inputs
   std::vector<Snapshot> voidage, particle_snapshots;
+
+  // The bubbles at eps_bcl (to 1e-9), or nullptr when the run was not analysed at it.
+  const BubbleLevel* level(double eps_bcl) const;
 };
+
+// D_b of every bubble of a level, m.
+std::vector<double> diameters(const BubbleLevel& level);
 
 struct Study {
   std::string dir, preset, drag, cohesion, revision, host, started, finished;

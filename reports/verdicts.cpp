@@ -29,18 +29,6 @@ struct Measured {
 Measured missing(const std::string& why) { return {Measured::missing, 0.0, why}; }
 Measured unmeasurable(const std::string& why) { return {Measured::unmeasurable, 0.0, why}; }
 
-const BubbleLevel* level_of(const RunAnalysis& r, double eps) {
-  for (const BubbleLevel& l : r.bubbles)
-    if (std::abs(l.eps_bcl - eps) < 1e-9) return &l;
-  return nullptr;
-}
-
-std::vector<double> diameters(const BubbleLevel& l) {
-  std::vector<double> d;
-  for (const auto& b : l.bubbles) d.push_back(b.D_b);
-  return d;
-}
-
 std::string label(const RunAnalysis& r) { return "m = " + std::to_string(r.m); }
 
 // u_mf of a run, or why not.
@@ -91,7 +79,7 @@ Measured measure(const Band& b, int m, int seed, const Study& st) {
   char eps_text[32];
   std::snprintf(eps_text, sizeof eps_text, "eps_bcl = %g", eps);
   if (q == "bubble_area_median") {
-    const BubbleLevel* l = level_of(*run, eps);
+    const BubbleLevel* l = run->level(eps);
     if (!l) return unmeasurable(label(*run) + " has no bubble analysis at " + eps_text);
     std::vector<std::pair<double, double>> by_size;  // (D_b, area)
     double total = 0.0;
@@ -107,7 +95,7 @@ Measured measure(const Band& b, int m, int seed, const Study& st) {
     const RunAnalysis *ref = need(1), *six = need(6);
     if (!ref) return missing("no run of " + b.scenario + " at m = 1");
     if (!six) return missing("no run of " + b.scenario + " at m = 6");
-    const BubbleLevel *l = level_of(*run, eps), *l1 = level_of(*ref, eps), *l6 = level_of(*six, eps);
+    const BubbleLevel *l = run->level(eps), *l1 = ref->level(eps), *l6 = six->level(eps);
     if (!l || !l1 || !l6) return unmeasurable(std::string("no bubble analysis at ") + eps_text);
     const std::vector<double> d = diameters(*l), d1 = diameters(*l1), d6 = diameters(*l6);
     if (d1.empty()) return unmeasurable(std::string("no bubbles in the original bed at ") + eps_text);

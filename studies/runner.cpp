@@ -50,13 +50,6 @@ std::string hex(std::uint64_t v) {
   return s.str();
 }
 
-std::string now_iso() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
-
 Row sample(const CfdDem& sim) {
   const Particles& p = sim.dem().particles();
   const double h_l = analysis::lower_half_mean_height(p.y, p.tag);
@@ -211,12 +204,10 @@ RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
   for (const Row& r : rows) csv << r.t << ',' << r.u0 << ',' << r.dP << ',' << r.H_L << ',' << r.bed_height << '\n';
   io::write_file_atomically(series.string(), csv.str());
 
-  char host[256] = "unknown";
-  ::gethostname(host, sizeof host - 1);
   std::ostringstream js;
   js << "{\n  \"scenario\": \"" << io::json_escape(s.text("scenario.name")) << "\",\n  \"spa\": \"" << q.spa.describe()
      << "\",\n  \"seed\": " << q.seed << ",\n  \"input_hash\": \"" << hex(hash) << "\",\n  \"inputs\": \""
-     << io::json_escape(inputs) << "\",\n  \"revision\": \"" << git_revision() << "\",\n  \"host\": \"" << io::json_escape(host)
+     << io::json_escape(inputs) << "\",\n  \"revision\": \"" << git_revision() << "\",\n  \"host\": \"" << io::json_escape(host_name())
      << "\",\n  \"threads\": " << omp_get_max_threads() << ",\n  \"resumed\": " << (resumed ? "true" : "false")
      << ",\n  \"started\": \"" << started << "\",\n  \"finished\": \"" << now_iso() << "\",\n  \"wall_s\": "
      << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()
@@ -236,6 +227,19 @@ std::vector<std::string> scenario_names(const std::string& scenario_dir) {
 }
 
 const char* git_revision() { return SPA_GIT_REVISION; }
+
+std::string now_iso() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string host_name() {
+  char host[256] = "unknown";
+  ::gethostname(host, sizeof host - 1);
+  return host;
+}
 
 std::string run_label(const RunRequest& q) {
   std::string label = fs::path(q.scenario_file).stem().string() + " m=" + std::to_string(q.spa.m);

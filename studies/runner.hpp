@@ -78,6 +78,10 @@ std::vector<RunReport> run_matrix(const MatrixRequest& request, const RunDone& d
 
 // `git describe --always --dirty` of the source tree at build time.
 const char* git_revision();
+// UTC now as 2026-12-12T13:26:18Z, and this machine's name: the stamps of meta.json,
+// study.json and the report.
+std::string now_iso();
+std::string host_name();
 
 // "group_d_dry m=3 seed 1" (with "naive" or the rotation when they are not the default).
 std::string run_label(const RunRequest& request);

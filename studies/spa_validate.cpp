@@ -9,8 +9,6 @@
 #include <csignal>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
-#include <unistd.h>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -247,25 +245,16 @@ int run_run(const std::vector<std::string>& args) {
   return 0;
 }
 
-std::string iso_now() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
-
 // OUT/study.json: what the matrix was asked to do, for `report` to read back.
 void write_study_json(const spa::studies::MatrixRequest& q, const std::string& preset, const std::string& started,
                       const std::string& finished) {
   using spa::io::json_escape;
-  char host[256] = "unknown";
-  ::gethostname(host, sizeof host - 1);
   std::ostringstream js;
   js << "{\n  \"preset\": \"" << json_escape(preset) << "\",\n  \"drag\": \"" << json_escape(q.drag)
      << "\",\n  \"cohesion\": \"" << json_escape(q.cohesion) << "\",\n  \"sets\": [";
   for (std::size_t k = 0; k < q.sets.size(); ++k) js << (k ? ", " : "") << '"' << json_escape(q.sets[k]) << '"';
   js << "],\n  \"jobs\": " << q.jobs << ",\n  \"seeds\": " << q.n_seeds << ",\n  \"threads\": " << omp_get_max_threads()
-     << ",\n  \"host\": \"" << json_escape(host) << "\",\n  \"revision\": \"" << spa::studies::git_revision()
+     << ",\n  \"host\": \"" << json_escape(spa::studies::host_name()) << "\",\n  \"revision\": \"" << spa::studies::git_revision()
      << "\",\n  \"started\": \"" << started << "\",\n  \"finished\": \"" << finished << "\"\n}\n";
   std::filesystem::create_directories(q.out_dir);
   spa::io::write_file_atomically((std::filesystem::path(q.out_dir) / "study.json").string(), js.str());
@@ -306,7 +295,7 @@ int run_all(const std::vector<std::string>& args) {
   std::signal(SIGTERM, request_stop);
   int complete = 0, skipped = 0, interrupted = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string started = iso_now();
+  const std::string started = spa::studies::now_iso();
   write_study_json(q, preset, started, "");
   spa::studies::ProgressBoard board(stdout, q.jobs, live_progress(), progress_every);
   spa::studies::run_matrix(
@@ -332,7 +321,7 @@ int run_all(const std::vector<std::string>& args) {
   std::printf("matrix: %d complete, %d skipped, %d interrupted; results in %s\n", complete, skipped, interrupted,
               q.out_dir.c_str());
   if (interrupted) return 130;
-  write_study_json(q, preset, started, iso_now());
+  write_study_json(q, preset, started, spa::studies::now_iso());
   if (no_report) return 0;
   return spa::studies::report_and_summarize(q.out_dir, preset, junit);
 }
