@@ -29,10 +29,13 @@ find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 
+# The layers, each linking only the one below: solver <- analysis <- studies <- reports <- app
+# (tests/layers/test_layers.cpp checks the #include lines against this order).
 add_subdirectory(solver)
 add_subdirectory(analysis)
-add_subdirectory(reports)
 add_subdirectory(studies)
+add_subdirectory(reports)
+add_subdirectory(app)
 
 enable_testing()
 add_subdirectory(tests)

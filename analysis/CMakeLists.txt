@@ -1,14 +1,21 @@
-# Analysis works on files and fields, whatever solver wrote them; it uses the solver
-# library only for its checked-parameter errors.
+# Analysis turns files into numbers, whatever solver wrote them: the file formats (CSV, INI,
+# JSON, VTK grids and particles, the run folder), u_mf, mixing, bubbles, comparison metrics,
+# correlations and the analysis of a finished study. It uses the solver library only for
+# its checked-parameter errors, constants and the particle arrays it writes.
 add_library(spa_analysis
   csv.cpp
+  ini.cpp
+  json.cpp
   umf.cpp
   mixing.cpp
   metrics.cpp
   vtk.cpp
+  vtk_particles.cpp
   bubbles.cpp
+  run_record.cpp
+  study.cpp
 )
 target_include_directories(spa_analysis PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(spa_analysis PUBLIC spa_solver PRIVATE opencv_core opencv_imgproc)
+target_link_libraries(spa_analysis PUBLIC spa_solver PRIVATE Boost::program_options opencv_core opencv_imgproc)
 # OpenCV 4.6's headers trip -Wpedantic/-Wdeprecated-enum under C++20; they are not ours.
 target_include_directories(spa_analysis SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

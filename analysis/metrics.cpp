@@ -1,5 +1,7 @@
 #include "metrics.hpp"
 
+#include <limits>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -138,6 +140,13 @@ double ks_statistic(std::span<const double> a, std::span<const double> b) {
 double count_ratio(std::size_t n_a, std::size_t n_b) {
   if (n_b == 0) fail("count_ratio: the reference count n_b is 0");
   return static_cast<double>(n_a) / static_cast<double>(n_b);
+}
+
+SampleComparison compare_samples(std::span<const double> test, std::span<const double> ref) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  if (ref.empty()) return {nan, nan, nan};
+  if (test.empty()) return {0.0, nan, nan};
+  return {count_ratio(test.size(), ref.size()), wasserstein1(test, ref), ks_statistic(test, ref)};
 }
 
 }  // namespace spa::analysis

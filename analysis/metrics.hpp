@@ -41,4 +41,12 @@ double ks_statistic(std::span<const double> a, std::span<const double> b);
 // n_a / n_b; throws for n_b = 0.
 double count_ratio(std::size_t n_a, std::size_t n_b);
 
+// A sample (say, the D_b of an SPA bed at one eps_bcl) against its reference (the original
+// bed's): the count ratio (NaN for an empty reference), W1 and KS (NaN when either is empty).
+// The one place the study's metrics and `spa-validate metrics` compute them.
+struct SampleComparison {
+  double count_ratio, wasserstein1, ks;
+};
+SampleComparison compare_samples(std::span<const double> test, std::span<const double> ref);
+
 }  // namespace spa::analysis

@@ -4,18 +4,8 @@
 // it applies to, and the passage of the paper it comes from. The file is data; this reads
 // and validates it, with errors naming the file, line and key.
 //
-// Quantities (per seed; "m = 1" is the same seed's original bed):
-//   umf_relative_to_m1        (u_mf(m) − u_mf(1)) / u_mf(1)                               -
-//   umf_over_wen_yu           u_mf(m) / u_mf of Wen & Yu (1966) for the original particle -
-//   umf                       u_mf(m), from the defluidization branch                     m/s
-//   umf_wen_yu                Wen & Yu's u_mf for the scenario's particle and gas          m/s
-//   H_L_mean_relative_error   mean |H_L(m) − H_L(1)| / H_L(1) over the common time range  -
-//   breakthrough_delay        t_b(m) − t_b(previous m of 1, 3, 6); a bed that never breaks
-//                             through within the run counts as t_b = +inf                 s
-//   bubble_w1_ratio_to_m6     W1(D_b at m, D_b at 1) / W1(D_b at 6, D_b at 1) at eps_bcl:
-//                             below 1 when m is closer to the original than m = 6 is       -
-//   bubble_area_median        D_b below and above which half the bubble area lies, at
-//                             eps_bcl, over all snapshots                                 m
+// The quantities a band can name, with their units and meaning, are the table in
+// quantities.cpp.
 
 #include <limits>
 #include <optional>
@@ -23,14 +13,6 @@
 #include <vector>
 
 namespace spa::reports {
-
-struct QuantityInfo {
-  const char* name;
-  const char* units;
-  bool needs_eps_bcl;
-  const char* description;
-};
-const std::vector<QuantityInfo>& quantities();
 
 struct Band {
   std::string id, quantity, scenario, units, paper, source;

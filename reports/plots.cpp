@@ -15,17 +15,15 @@
 
 #include "analysis/vtk.hpp"
 #include "reports/gnuplot.hpp"
-#include "reports/particles_vtk.hpp"
+#include "analysis/correlations.hpp"
+#include "analysis/vtk_particles.hpp"
+#include "solver/constants.hpp"
+#include "solver/spa/scaling.hpp"
 
 namespace spa::reports {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The magnifications the paper compares in every figure.
-constexpr std::array<int, 3> kShownM = {1, 3, 6};
-
-constexpr double kGravity = 9.81;  // m/s², as the solver's default (solver/dem.hpp)
 
 // Instants of the paper's bed snapshot figures. A scenario not listed gets its last snapshot.
 struct PaperInstants {
@@ -137,7 +135,7 @@ Plot render(const Figure& f, const fs::path& dir) {
 
 // A result set; the label is empty when there is only one.
 struct Source {
-  const Study* study;
+  const analysis::Study* study;
   std::string label;
 };
 
@@ -145,17 +143,17 @@ struct Source {
 struct Curve {
   std::size_t source;
   int m;
-  const RunAnalysis* run;
+  const analysis::RunAnalysis* run;
 };
 
 // The shown runs of a scenario that pass `has_data`, by source then m.
 std::vector<Curve> curves(const std::vector<Source>& sources, const std::string& scenario,
-                          const std::function<bool(const RunAnalysis&)>& has_data) {
+                          const std::function<bool(const analysis::RunAnalysis&)>& has_data) {
   std::vector<Curve> out;
   for (std::size_t s = 0; s < sources.size(); ++s) {
-    for (int m : kShownM) {
-      const RunAnalysis* best = nullptr;
-      for (const RunAnalysis& r : sources[s].study->runs)
+    for (int m : kPaperMagnifications) {
+      const analysis::RunAnalysis* best = nullptr;
+      for (const analysis::RunAnalysis& r : sources[s].study->runs)
         if (r.scenario == scenario && r.m == m && (!best || r.seed < best->seed)) best = &r;
       if (best && has_data(*best)) out.push_back({s, m, best});
     }
@@ -220,13 +218,13 @@ std::string shared_key(bool first_panel) {
 std::vector<std::string> scenarios_of(const std::vector<Source>& sources) {
   std::set<std::string> names;
   for (const Source& s : sources)
-    for (const RunAnalysis& r : s.study->runs) names.insert(r.scenario);
+    for (const analysis::RunAnalysis& r : s.study->runs) names.insert(r.scenario);
   return {names.begin(), names.end()};
 }
 
 std::optional<Figure> defluidization_plot(const std::vector<Source>& sources, const std::string& scenario) {
   const std::vector<Curve> cs =
-      curves(sources, scenario, [](const RunAnalysis& r) { return !r.defluidization.empty(); });
+      curves(sources, scenario, [](const analysis::RunAnalysis& r) { return !r.defluidization.empty(); });
   if (cs.empty()) return std::nullopt;
   double max_dP = 0.0;
   for (const Curve& c : cs) {
@@ -281,7 +279,7 @@ std::optional<Figure> defluidization_plot(const std::vector<Source>& sources, co
 }
 
 std::optional<Figure> mixing_plot(const std::vector<Source>& sources, const std::string& scenario) {
-  const std::vector<Curve> cs = curves(sources, scenario, [](const RunAnalysis& r) {
+  const std::vector<Curve> cs = curves(sources, scenario, [](const analysis::RunAnalysis& r) {
     return !r.H_L.empty() && !r.t.empty();
   });
   if (cs.empty()) return std::nullopt;
@@ -299,7 +297,7 @@ std::optional<Figure> mixing_plot(const std::vector<Source>& sources, const std:
   return f;
 }
 
-bool has_histogram(const BubbleLevel& l) {
+bool has_histogram(const analysis::BubbleLevel& l) {
   const analysis::Histogram& h = l.histogram;
   return h.edges.size() == h.counts.size() + 1 && std::any_of(h.counts.begin(), h.counts.end(), [](int n) { return n > 0; });
 }
@@ -309,7 +307,7 @@ bool has_histogram(const BubbleLevel& l) {
 std::vector<double> levels_with_bubbles(const std::vector<Curve>& cs) {
   std::vector<double> levels;
   for (const Curve& c : cs)
-    for (const BubbleLevel& l : c.run->bubbles)
+    for (const analysis::BubbleLevel& l : c.run->bubbles)
       if (has_histogram(l) && std::find(levels.begin(), levels.end(), l.eps_bcl) == levels.end())
         levels.push_back(l.eps_bcl);
   return levels;
@@ -319,7 +317,7 @@ int grid_cols(std::size_t panels) { return static_cast<int>(std::min<std::size_t
 int grid_rows(std::size_t panels) { return static_cast<int>((panels + 2) / 3); }
 
 std::optional<Figure> bubble_size_plot(const std::vector<Source>& sources, const std::string& scenario) {
-  const std::vector<Curve> cs = curves(sources, scenario, [](const RunAnalysis& r) { return !r.bubbles.empty(); });
+  const std::vector<Curve> cs = curves(sources, scenario, [](const analysis::RunAnalysis& r) { return !r.bubbles.empty(); });
   const std::vector<double> levels = levels_with_bubbles(cs);
   if (levels.empty()) return std::nullopt;
   Figure f{"bubble_sizes_" + scenario, scenario + ": bubble size distribution, all snapshots" + title_suffix(sources),
@@ -334,7 +332,7 @@ std::optional<Figure> bubble_size_plot(const std::vector<Source>& sources, const
     double x_max = 0.0;
     for (std::size_t slot = 0; slot < cs.size(); ++slot) {
       const Curve& c = cs[slot];
-      const BubbleLevel* level = c.run->level(levels[p]);
+      const analysis::BubbleLevel* level = c.run->level(levels[p]);
       if (!level || !has_histogram(*level)) continue;
       const analysis::Histogram& h = level->histogram;
       const int k = f.data.block(label(sources, c, m_text(c)) + ", eps_bcl = " + num(levels[p]) +
@@ -359,8 +357,8 @@ std::optional<Figure> bubble_size_plot(const std::vector<Source>& sources, const
   return f;
 }
 
-bool has_rise_velocity(const RunAnalysis& r) {
-  for (const BubbleLevel& l : r.bubbles)
+bool has_rise_velocity(const analysis::RunAnalysis& r) {
+  for (const analysis::BubbleLevel& l : r.bubbles)
     for (const analysis::TrackedBubble& b : l.bubbles)
       if (std::isfinite(b.u_b)) return true;
   return false;
@@ -375,7 +373,7 @@ std::optional<Figure> rise_velocity_plot(const std::vector<Source>& sources, con
   Figure f{"rise_velocity_" + scenario, scenario + ": bubble rise velocity" + title_suffix(sources), scenario};
   f.width = 450 * static_cast<int>(ms.size()) + 100;
   f.height = 600 + 25 * static_cast<int>(sources.size() * 2);
-  f.body = "g = " + num(kGravity) + "\n# Davidson & Harrison (1963), D_b in mm\ndavidson(D) = 0.711*sqrt(g*D/1000.0)\n" +
+  f.body = "g = " + num(kGravity) + "\n# Davidson & Harrison (1963), D_b in mm\ndavidson(D) = " + num(analysis::kDavidsonHarrison) + "*sqrt(g*D/1000.0)\n" +
            multiplot(1, static_cast<int>(ms.size()), f.title);
   for (int m : ms) {
     std::vector<std::string> elements;
@@ -383,7 +381,7 @@ std::optional<Figure> rise_velocity_plot(const std::vector<Source>& sources, con
     for (const Curve& c : cs) {
       if (c.m != m) continue;
       for (std::size_t l = 0; l < c.run->bubbles.size(); ++l) {
-        const BubbleLevel& level = c.run->bubbles[l];
+        const analysis::BubbleLevel& level = c.run->bubbles[l];
         std::vector<const analysis::TrackedBubble*> tracked;
         for (const analysis::TrackedBubble& b : level.bubbles)
           if (std::isfinite(b.u_b)) tracked.push_back(&b);
@@ -398,7 +396,7 @@ std::optional<Figure> rise_velocity_plot(const std::vector<Source>& sources, con
                                    label(sources, c, "ε_bcl = " + num(level.eps_bcl))));
       }
     }
-    elements.push_back("davidson(x) lc rgb 'black' lw 2 title '0.711 sqrt(g D_b), Davidson & Harrison (1963)'");
+    elements.push_back("davidson(x) lc rgb 'black' lw 2 title '" + num(analysis::kDavidsonHarrison) + " sqrt(g D_b), Davidson & Harrison (1963)'");
     f.body += "set grid\nset key below Left reverse\nset xlabel 'D_b (mm)'\nset ylabel 'u_b (m/s)'\nset title " +
               quote("m = " + std::to_string(m)) + "\nset xrange [0:" + num(1.1 * d_max) + "]\n" +
               plot_command(elements);
@@ -419,8 +417,8 @@ int cols_of(const std::vector<Curve>& cs) {
   return std::max(per_source[0], per_source[1]);
 }
 
-const Snapshot& nearest(const std::vector<Snapshot>& snapshots, double t) {
-  return *std::min_element(snapshots.begin(), snapshots.end(), [t](const Snapshot& a, const Snapshot& b) {
+const analysis::Snapshot& nearest(const std::vector<analysis::Snapshot>& snapshots, double t) {
+  return *std::min_element(snapshots.begin(), snapshots.end(), [t](const analysis::Snapshot& a, const analysis::Snapshot& b) {
     return std::abs(a.t - t) < std::abs(b.t - t);
   });
 }
@@ -435,11 +433,11 @@ Figure bed_plot(const std::vector<Source>& sources, const std::vector<Curve>& cs
   const std::string when = t ? "t = " + num(*t) + " s (" + figure + " of the paper)" : "last snapshot";
   Figure f{"bed_" + scenario + "_" + std::to_string(k), scenario + ": bed at " + when + title_suffix(sources),
            scenario};
-  std::vector<ParticleSnapshot> shots;
+  std::vector<analysis::ParticleSnapshot> shots;
   double width = 0.0, height = 0.0;  // m
   for (const Curve& c : cs) {
-    const std::vector<Snapshot>& all = c.run->particle_snapshots;
-    shots.push_back(read_particles_vtk(t ? nearest(all, *t).file : all.back().file));
+    const std::vector<analysis::Snapshot>& all = c.run->particle_snapshots;
+    shots.push_back(analysis::read_particles_vtk(t ? nearest(all, *t).file : all.back().file));
     width = std::max(width, c.run->bed_width);
     for (std::size_t i = 0; i < shots.back().x.size(); ++i) {
       height = std::max(height, shots.back().y[i] + shots.back().d[i] / 2);
@@ -447,14 +445,14 @@ Figure bed_plot(const std::vector<Source>& sources, const std::vector<Curve>& cs
     }
   }
   std::size_t circles = 0;
-  for (const ParticleSnapshot& shot : shots) circles += shot.x.size();
+  for (const analysis::ParticleSnapshot& shot : shots) circles += shot.x.size();
   f.svg = circles <= kMaxSvgCircles;
   const int rows = rows_of(sources, cs), cols = cols_of(cs);
   size_for_maps(f, rows, cols, height / std::max(width, 1e-9), kBedRight);
   f.body = multiplot(rows, cols, f.title, kBedRight) + "set size ratio -1\nset xlabel 'x (mm)'\nset ylabel 'y (mm)'\nset xrange [0:" +
            num(width * 1e3) + "]\nset yrange [0:" + num(height * 1e3 * 1.02) + "]\n";
   for (std::size_t p = 0; p < cs.size(); ++p) {
-    const ParticleSnapshot& s = shots[p];
+    const analysis::ParticleSnapshot& s = shots[p];
     std::vector<std::string> elements;
     for (int half : {0, 1}) {
       const int b = f.data.block(label(sources, cs[p], m_text(cs[p])) + (half == 0 ? ": lower" : ": upper") +
@@ -475,7 +473,7 @@ Figure bed_plot(const std::vector<Source>& sources, const std::vector<Curve>& cs
 
 std::vector<Figure> bed_plots(const std::vector<Source>& sources, const std::string& scenario) {
   const std::vector<Curve> cs =
-      curves(sources, scenario, [](const RunAnalysis& r) { return !r.particle_snapshots.empty(); });
+      curves(sources, scenario, [](const analysis::RunAnalysis& r) { return !r.particle_snapshots.empty(); });
   if (cs.empty()) return {};
   const auto paper = std::find_if(paper_instants().begin(), paper_instants().end(),
                                   [&](const PaperInstants& p) { return p.scenario == scenario; });
@@ -490,7 +488,7 @@ std::vector<Figure> bed_plots(const std::vector<Source>& sources, const std::str
 }
 
 std::optional<Figure> voidage_plot(const std::vector<Source>& sources, const std::string& scenario) {
-  const std::vector<Curve> cs = curves(sources, scenario, [](const RunAnalysis& r) { return !r.voidage.empty(); });
+  const std::vector<Curve> cs = curves(sources, scenario, [](const analysis::RunAnalysis& r) { return !r.voidage.empty(); });
   if (cs.empty()) return std::nullopt;
   Figure f{"voidage_" + scenario, scenario + ": voidage of the middle snapshot, contours at ε_bcl" +
                                       title_suffix(sources),
@@ -561,11 +559,11 @@ std::vector<Plot> draw(const std::vector<Source>& sources, const std::string& ou
 
 }  // namespace
 
-std::vector<Plot> draw_plots(const Study& study, const std::string& out_dir) {
+std::vector<Plot> draw_plots(const analysis::Study& study, const std::string& out_dir) {
   return draw({{&study, ""}}, out_dir);
 }
 
-std::vector<Plot> draw_comparison_plots(const Study& a, const Study& b, const std::string& label_a,
+std::vector<Plot> draw_comparison_plots(const analysis::Study& a, const analysis::Study& b, const std::string& label_a,
                                         const std::string& label_b, const std::string& out_dir) {
   return draw({{&a, label_a}, {&b, label_b}}, out_dir);
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The nightly report's plots, drawn by gnuplot from an analysed Study. Each plot is three
+// The nightly report's plots, drawn by gnuplot from an analysed Study (analysis/study.hpp). Each plot is three
 // files in out_dir besides its pictures: <id>.dat (the numbers, in the plot's units, one
 // gnuplot `index` block per curve), <id>.gp (the script that reads it and draws both
 // pictures; rerun it by hand to restyle) and <id>.gp.log (gnuplot's output).
@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "reports/study.hpp"
+#include "analysis/study.hpp"
 
 namespace spa::reports {
 
@@ -29,11 +29,11 @@ struct Plot {
 };
 
 // Every plot the study's data allows, into out_dir (created).
-std::vector<Plot> draw_plots(const Study& study, const std::string& out_dir);
+std::vector<Plot> draw_plots(const analysis::Study& study, const std::string& out_dir);
 
 // Two result sets overlaid (compare DIR_A DIR_B): the same ids, curves of A solid (filled
 // points) and of B dashed (open points); beds and voidage maps get one row of panels each.
-std::vector<Plot> draw_comparison_plots(const Study& a, const Study& b, const std::string& label_a,
+std::vector<Plot> draw_comparison_plots(const analysis::Study& a, const analysis::Study& b, const std::string& label_a,
                                         const std::string& label_b, const std::string& out_dir);
 
 }  // namespace spa::reports

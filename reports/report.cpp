@@ -10,7 +10,7 @@
 
 #include "reports/markup.hpp"
 #include "solver/io/atomic_file.hpp"
-#include "studies/runner.hpp"
+#include "analysis/run_record.hpp"
 
 namespace spa::reports {
 
@@ -59,9 +59,9 @@ pre { background: #f6f6f6; padding: 0.5em; font-size: 0.8em; overflow-x: auto; }
 )";
 
 // The models the runs used, from their recorded inputs.
-std::string models_of(const Study& st) {
+std::string models_of(const analysis::Study& st) {
   std::set<std::string> drag, cohesion;
-  for (const RunAnalysis& r : st.runs) {
+  for (const analysis::RunAnalysis& r : st.runs) {
     std::istringstream in(r.inputs);
     std::string section;
     for (std::string line; std::getline(in, line);) {
@@ -117,14 +117,14 @@ std::string figures(const std::vector<Plot>& plots, const std::string& plot_dir,
   return h.str();
 }
 
-std::string metric_key(const MetricRow& r) {
+std::string metric_key(const analysis::MetricRow& r) {
   return r.scenario + "|" + std::to_string(r.m) + "|" + std::to_string(r.seed) + "|" + r.name;
 }
 
 }  // namespace
 
-std::string report_html(const Study& st, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
-                        const std::vector<MetricRow>& metrics, const std::string& plot_dir) {
+std::string report_html(const analysis::Study& st, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
+                        const std::vector<analysis::MetricRow>& metrics, const std::string& plot_dir) {
   std::map<Status, int> count;
   for (const Verdict& v : verdicts) ++count[v.status];
   std::set<std::string> ids;
@@ -136,7 +136,7 @@ std::string report_html(const Study& st, const std::vector<Verdict>& verdicts, c
     << "<tr><td>results</td><td>" << escape_markup(fs::absolute(st.dir).string()) << "</td></tr>"
     << "<tr><td>preset</td><td>" << escape_markup(st.preset) << "</td></tr>"
     << "<tr><td>revision</td><td>" << escape_markup(st.revision) << "</td></tr>"
-    << "<tr><td>report written</td><td>" << studies::now_iso() << "</td></tr>"
+    << "<tr><td>report written</td><td>" << analysis::now_iso() << "</td></tr>"
     << "<tr><td>runs</td><td>" << escape_markup(st.started) << (st.finished.empty() ? "" : " to " + escape_markup(st.finished))
     << "</td></tr><tr><td>host</td><td>" << escape_markup(st.host) << "</td></tr>"
     << "<tr><td>threads</td><td>" << st.threads << (st.jobs ? " (" + std::to_string(st.jobs) + " jobs)" : "")
@@ -157,11 +157,11 @@ std::string report_html(const Study& st, const std::vector<Verdict>& verdicts, c
   h << "<h2>Plots</h2>\n" << figures(plots, plot_dir, "plots/");
   h << "<h2>Metrics</h2>\n<p>SPA metrics are against the same seed's m = 1 run; n/a: not measurable, +inf: not "
        "reached within the run.</p>\n<table><tr><th>scenario</th><th>m</th><th>seed</th><th>metric</th><th>value</th></tr>\n";
-  for (const MetricRow& r : metrics)
+  for (const analysis::MetricRow& r : metrics)
     h << "<tr><td>" << escape_markup(r.scenario) << "</td><td>" << r.m << "</td><td>" << r.seed << "</td><td>"
       << escape_markup(r.name) << "</td><td>" << escape_markup(format_value(r.value, r.units)) << "</td></tr>\n";
   h << "</table>\n<h2>Runs and their inputs</h2>\n";
-  for (const RunAnalysis& r : st.runs) {
+  for (const analysis::RunAnalysis& r : st.runs) {
     char line[256];
     std::snprintf(line, sizeof line, "%s, m = %d, seed %d: %ld particles, %.0f s wall on %d thread(s), revision %s",
                   r.scenario.c_str(), r.m, r.seed, r.particles, r.wall_s, r.threads, r.revision.c_str());
@@ -172,7 +172,7 @@ std::string report_html(const Study& st, const std::vector<Verdict>& verdicts, c
 }
 
 ReportResult build_report(const ReportRequest& q) {
-  const Study st = analyse_study(q.results_dir, q.preset);
+  const analysis::Study st = analysis::analyse_study(q.results_dir, q.preset);
   const std::vector<Band> bands = load_bands(q.bands_file.empty() ? default_bands_file() : q.bands_file);
   ReportResult out;
   out.verdicts = evaluate(bands, st);
@@ -185,18 +185,18 @@ ReportResult build_report(const ReportRequest& q) {
   if (!q.junit_file.empty()) io::write_file_atomically(q.junit_file, junit_xml(out.verdicts, "spa-validate " + st.preset));
   const std::vector<Plot> plots = draw_plots(st, plot_dir.string());
   out.html = (dir / "index.html").string();
-  io::write_file_atomically(out.html, report_html(st, out.verdicts, plots, study_metrics(st), plot_dir.string()));
+  io::write_file_atomically(out.html, report_html(st, out.verdicts, plots, analysis::study_metrics(st), plot_dir.string()));
   return out;
 }
 
 CompareResult build_comparison(const CompareRequest& q) {
-  const Study a = analyse_study(q.dir_a, q.preset), b = analyse_study(q.dir_b, q.preset);
+  const analysis::Study a = analysis::analyse_study(q.dir_a, q.preset), b = analysis::analyse_study(q.dir_b, q.preset);
   const std::vector<Band> bands = load_bands(q.bands_file.empty() ? default_bands_file() : q.bands_file);
   CompareResult out;
   out.a = evaluate(bands, a);
   out.b = evaluate(bands, b);
-  out.metrics_a = study_metrics(a);
-  out.metrics_b = study_metrics(b);
+  out.metrics_a = analysis::study_metrics(a);
+  out.metrics_b = analysis::study_metrics(b);
   const std::string name_a = fs::path(q.dir_a).lexically_normal().filename().string(),
                     name_b = fs::path(q.dir_b).lexically_normal().filename().string();
   const fs::path dir = q.out_dir.empty() ? fs::path(q.dir_a) / ("compare_" + name_b) : fs::path(q.out_dir);
@@ -210,7 +210,7 @@ CompareResult build_comparison(const CompareRequest& q) {
     << escape_markup(fs::absolute(q.dir_a).string()) << " (preset " << escape_markup(a.preset) << ", " << escape_markup(models_of(a))
     << ", revision " << escape_markup(a.revision) << ")</td></tr><tr><td>B</td><td>" << escape_markup(fs::absolute(q.dir_b).string())
     << " (preset " << escape_markup(b.preset) << ", " << escape_markup(models_of(b)) << ", revision " << escape_markup(b.revision)
-    << ")</td></tr><tr><td>written</td><td>" << studies::now_iso() << "</td></tr></table>\n";
+    << ")</td></tr><tr><td>written</td><td>" << analysis::now_iso() << "</td></tr></table>\n";
   h << "<h2>Verdicts</h2>\n<table><tr><th>band</th><th>scenario</th><th>m</th><th>A</th><th>A value</th><th>B</th>"
        "<th>B value</th><th>band</th><th>paper</th></tr>\n";
   for (std::size_t k = 0; k < out.a.size() && k < out.b.size(); ++k) {
@@ -222,16 +222,16 @@ CompareResult build_comparison(const CompareRequest& q) {
       << escape_markup(va.band.describe()) << "</td><td>" << escape_markup(va.band.paper) << "</td></tr>\n";
   }
   h << "</table>\n<h2>Metrics</h2>\n<table><tr><th>scenario</th><th>m</th><th>seed</th><th>metric</th><th>A</th><th>B</th></tr>\n";
-  std::map<std::string, std::pair<const MetricRow*, const MetricRow*>> rows;
+  std::map<std::string, std::pair<const analysis::MetricRow*, const analysis::MetricRow*>> rows;
   std::vector<std::string> order;
-  for (const MetricRow& r : out.metrics_a) order.push_back(metric_key(r)), rows[metric_key(r)].first = &r;
-  for (const MetricRow& r : out.metrics_b) {
+  for (const analysis::MetricRow& r : out.metrics_a) order.push_back(metric_key(r)), rows[metric_key(r)].first = &r;
+  for (const analysis::MetricRow& r : out.metrics_b) {
     if (!rows.count(metric_key(r))) order.push_back(metric_key(r));
     rows[metric_key(r)].second = &r;
   }
   for (const std::string& key : order) {
     const auto [ra, rb] = rows[key];
-    const MetricRow& any = ra ? *ra : *rb;
+    const analysis::MetricRow& any = ra ? *ra : *rb;
     h << "<tr><td>" << escape_markup(any.scenario) << "</td><td>" << any.m << "</td><td>" << any.seed << "</td><td>"
       << escape_markup(any.name) << "</td><td>" << (ra ? escape_markup(format_value(ra->value, ra->units)) : "absent")
       << "</td><td>" << (rb ? escape_markup(format_value(rb->value, rb->units)) : "absent") << "</td></tr>\n";

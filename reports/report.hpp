@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "plots.hpp"
-#include "study.hpp"
+#include "analysis/study.hpp"
 #include "verdicts.hpp"
 
 namespace spa::reports {
@@ -37,13 +37,13 @@ struct CompareRequest {
 struct CompareResult {
   std::string html;
   std::vector<Verdict> a, b;
-  std::vector<MetricRow> metrics_a, metrics_b;
+  std::vector<analysis::MetricRow> metrics_a, metrics_b;
 };
 
 CompareResult build_comparison(const CompareRequest& request);
 
 // The page, from its parts (what build_report writes; tests call it on constructed data).
-std::string report_html(const Study& study, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
-                        const std::vector<MetricRow>& metrics, const std::string& plot_dir);
+std::string report_html(const analysis::Study& study, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
+                        const std::vector<analysis::MetricRow>& metrics, const std::string& plot_dir);
 
 }  // namespace spa::reports

@@ -8,113 +8,17 @@
 #include <optional>
 #include <sstream>
 
-#include "analysis/metrics.hpp"
 #include "reports/markup.hpp"
-#include "solver/io/json.hpp"
+#include "reports/quantities.hpp"
+#include "analysis/json.hpp"
 
 namespace spa::reports {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// A measurement on one seed: a value, or why there is none.
-struct Measured {
-  enum Kind { ok, missing, unmeasurable } kind = ok;
-  double value = 0.0;
-  std::string why;
-};
-
-Measured missing(const std::string& why) { return {Measured::missing, 0.0, why}; }
-Measured unmeasurable(const std::string& why) { return {Measured::unmeasurable, 0.0, why}; }
-
-std::string label(const RunAnalysis& r) { return "m = " + std::to_string(r.m); }
-
-// u_mf of a run, or why not.
-Measured umf_of(const RunAnalysis& r) {
-  if (r.umf) return {Measured::ok, r.umf->u_mf, ""};
-  if (r.defluidization.empty()) return unmeasurable(label(r) + " has no defluidization branch");
-  return unmeasurable("u_mf fit at " + label(r) + ": " + r.umf_error);
-}
-
-// Breakthrough time, +inf when the bed never broke through within the run.
-double breakthrough(const RunAnalysis& r) { return r.mixing.t_breakthrough.value_or(kInf); }
-
-Measured measure(const Band& b, int m, int seed, const Study& st) {
-  const RunAnalysis* run = st.find(b.scenario, m, seed);
-  if (!run) return missing("no run of " + b.scenario + " at m = " + std::to_string(m));
-  auto need = [&](int other) -> const RunAnalysis* { return st.find(b.scenario, other, seed); };
-  const std::string& q = b.quantity;
-  if (q == "umf" || q == "umf_over_wen_yu") {
-    Measured u = umf_of(*run);
-    if (u.kind == Measured::ok && q == "umf_over_wen_yu") u.value /= run->umf_wen_yu;
-    return u;
-  }
-  if (q == "umf_wen_yu") return {Measured::ok, run->umf_wen_yu, ""};
-  if (q == "umf_relative_to_m1") {
-    const RunAnalysis* ref = need(1);
-    if (!ref) return missing("no run of " + b.scenario + " at m = 1");
-    const Measured u = umf_of(*run), u1 = umf_of(*ref);
-    if (u.kind != Measured::ok) return u;
-    if (u1.kind != Measured::ok) return u1;
-    return {Measured::ok, analysis::relative_error(u.value, u1.value), ""};
-  }
-  if (q == "H_L_mean_relative_error") {
-    const RunAnalysis* ref = need(1);
-    if (!ref) return missing("no run of " + b.scenario + " at m = 1");
-    return {Measured::ok, analysis::mean_relative_error(run->t, run->H_L, ref->t, ref->H_L), ""};
-  }
-  if (q == "breakthrough_delay") {
-    const int previous = m == 6 ? 3 : 1;
-    const RunAnalysis* ref = need(previous);
-    if (!ref) return missing("no run of " + b.scenario + " at m = " + std::to_string(previous));
-    const double t = breakthrough(*run), t_prev = breakthrough(*ref);
-    if (std::isinf(t) && std::isinf(t_prev))
-      return unmeasurable("neither m = " + std::to_string(previous) + " nor m = " + std::to_string(m) +
-                          " broke through within the run");
-    return {Measured::ok, t - t_prev, ""};
-  }
-  const double eps = b.eps_bcl.value_or(kNaN);
-  char eps_text[32];
-  std::snprintf(eps_text, sizeof eps_text, "eps_bcl = %g", eps);
-  if (q == "bubble_area_median") {
-    const BubbleLevel* l = run->level(eps);
-    if (!l) return unmeasurable(label(*run) + " has no bubble analysis at " + eps_text);
-    std::vector<std::pair<double, double>> by_size;  // (D_b, area)
-    double total = 0.0;
-    for (const auto& bub : l->bubbles) by_size.emplace_back(bub.D_b, bub.area), total += bub.area;
-    if (by_size.empty()) return unmeasurable(label(*run) + ": no bubbles at " + eps_text);
-    std::sort(by_size.begin(), by_size.end());
-    double below = 0.0;
-    for (const auto& [d, a] : by_size)
-      if ((below += a) >= 0.5 * total) return {Measured::ok, d, ""};
-    return {Measured::ok, by_size.back().first, ""};
-  }
-  if (q == "bubble_w1_ratio_to_m6") {
-    const RunAnalysis *ref = need(1), *six = need(6);
-    if (!ref) return missing("no run of " + b.scenario + " at m = 1");
-    if (!six) return missing("no run of " + b.scenario + " at m = 6");
-    const BubbleLevel *l = run->level(eps), *l1 = ref->level(eps), *l6 = six->level(eps);
-    if (!l || !l1 || !l6) return unmeasurable(std::string("no bubble analysis at ") + eps_text);
-    const std::vector<double> d = diameters(*l), d1 = diameters(*l1), d6 = diameters(*l6);
-    if (d1.empty()) return unmeasurable(std::string("no bubbles in the original bed at ") + eps_text);
-    // A bed without bubbles is as far from the original as can be.
-    const double w = d.empty() ? kInf : analysis::wasserstein1(d, d1);
-    const double w6 = d6.empty() ? kInf : analysis::wasserstein1(d6, d1);
-    if (std::isinf(w) && std::isinf(w6)) return unmeasurable(std::string("no bubbles in the SPA beds at ") + eps_text);
-    if (w6 == 0.0) return {Measured::ok, w == 0.0 ? 1.0 : kInf, ""};
-    return {Measured::ok, std::isinf(w6) ? 0.0 : w / w6, ""};
-  }
-  return unmeasurable("unknown quantity " + q);
-}
-
-std::string plot_for(const Band& b) {
-  if (b.quantity.rfind("umf", 0) == 0) return "defluidization_" + b.scenario;
-  if (b.quantity.rfind("bubble", 0) == 0) return "bubble_sizes_" + b.scenario;
-  return "H_L_" + b.scenario;
-}
-
+std::string plot_for(const Band& b) { return std::string(find_quantity(b.quantity).plot) + "_" + b.scenario; }
 
 }  // namespace
 
@@ -176,7 +80,7 @@ Verdict judge(const Band& band, int m, const std::vector<double>& samples) {
   return v;
 }
 
-std::vector<Verdict> evaluate(const std::vector<Band>& bands, const Study& st) {
+std::vector<Verdict> evaluate(const std::vector<Band>& bands, const analysis::Study& st) {
   std::vector<Verdict> out;
   for (const Band& b : bands)
     for (int m : b.m) {
@@ -192,7 +96,7 @@ std::vector<Verdict> evaluate(const std::vector<Band>& bands, const Study& st) {
       std::vector<int> seeds;
       std::string missing_why, unmeasurable_why;
       for (int seed : st.seeds_of(b.scenario, m)) {
-        const Measured x = measure(b, m, seed, st);
+        const Measured x = find_quantity(b.quantity).measure(b, m, seed, st);
         if (x.kind == Measured::ok) samples.push_back(x.value), seeds.push_back(seed);
         else if (x.kind == Measured::missing) missing_why = x.why;
         else unmeasurable_why = x.why;
@@ -223,8 +127,8 @@ std::string format_value(double v, const std::string& units) {
   return units == "-" || units.empty() ? std::string(buf) : std::string(buf) + " " + units;
 }
 
-std::string verdicts_json(const std::vector<Verdict>& verdicts, const Study& st) {
-  using io::json_escape, io::json_number;
+std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::Study& st) {
+  using analysis::json_escape, analysis::json_number;
   std::ostringstream js;
   js << "{\n  \"results\": \"" << json_escape(st.dir) << "\",\n  \"preset\": \"" << json_escape(st.preset)
      << "\",\n  \"revision\": \"" << json_escape(st.revision) << "\",\n  \"exit_status\": " << exit_status(verdicts)

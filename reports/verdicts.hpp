@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "bands.hpp"
-#include "study.hpp"
+#include "analysis/study.hpp"
 
 namespace spa::reports {
 
@@ -42,14 +42,14 @@ struct Verdict {
 Verdict judge(const Band& band, int m, const std::vector<double>& samples);
 
 // Every band at every m: measured on the study and judged.
-std::vector<Verdict> evaluate(const std::vector<Band>& bands, const Study& study);
+std::vector<Verdict> evaluate(const std::vector<Band>& bands, const analysis::Study& study);
 
 // Two-sided 95% Student t quantile for `dof` degrees of freedom (dof >= 1).
 double t_quantile_975(int dof);
 
 // Outputs: the machine-readable list, a JUnit file (one test case per band and m;
 // FAIL → <failure>, NOT-RUN and INCONCLUSIVE → <skipped>), and the printed table.
-std::string verdicts_json(const std::vector<Verdict>& verdicts, const Study& study);
+std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::Study& study);
 std::string junit_xml(const std::vector<Verdict>& verdicts, const std::string& suite_name);
 std::string verdict_table(const std::vector<Verdict>& verdicts);
 std::string format_value(double v, const std::string& units);  // "0.0123", "+inf", "n/a"

@@ -8,8 +8,6 @@ add_library(spa_solver
   io/atomic_file.cpp
   io/binary_blocks.cpp
   io/checkpoint.cpp
-  io/json.cpp
-  io/vtk_particles.cpp
   fluid/gas_phase.cpp
   drag/drag_model.cpp
   coupling/weights.cpp

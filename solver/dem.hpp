@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "cohesion/cohesion_model.hpp"
+#include "constants.hpp"
 #include "contact/hooke.hpp"
 #include "neighbor_list.hpp"
 #include "params.hpp"
@@ -61,7 +62,7 @@ struct DemConfig {
   double width = 0.5;       // box width W, m (walls at x = 0 and x = W)
   double height = 1.5;      // box height H, m (walls at y = 0 and y = H)
   ContactMaterial material;
-  double gx = 0.0, gy = -9.81;  // gravity, m/s^2
+  double gx = 0.0, gy = -kGravity;  // gravity, m/s^2
   double dt = 1e-5;             // time step, s
   double skin_over_d = 0.3;     // Verlet skin as a fraction of the largest diameter, -
   CohesionConfig cohesion{};

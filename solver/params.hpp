@@ -42,4 +42,24 @@ inline constexpr Interval finite() { return {}; }
 // NaN is never inside any interval.
 void require_in(std::string_view name, double value, std::string_view unit, const Interval& range);
 
+// One parameter of a law, declared once next to the law: its name (the scenario key in the
+// law's section), unit, allowed range and meaning, and the member of the law's parameter
+// struct that holds it. The default is that member's initializer, so the scenario schema
+// (studies/scenario.cpp) and the law's own validation both read them from here.
+template <class Params>
+struct ParamDecl {
+  std::string_view name;
+  std::string_view unit;  // SI, "" when dimensionless
+  double Params::*field;
+  Interval range;
+  std::string_view description;
+};
+
+// require_in for every declared parameter, named "<name> (<description>)".
+template <class Params, class Decls>
+void require_params(const Params& p, const Decls& decls) {
+  for (const ParamDecl<Params>& d : decls)
+    require_in(std::string(d.name) + " (" + std::string(d.description) + ")", p.*d.field, d.unit, d.range);
+}
+
 }  // namespace spa

@@ -1,11 +1,7 @@
-add_library(spa_studies settings.cpp scenario.cpp runner.cpp progress.cpp cli.cpp command_analysis.cpp)
-target_link_libraries(spa_studies PUBLIC spa_solver spa_analysis Boost::program_options)
-
-add_executable(spa-validate spa_validate.cpp command_report.cpp)
-target_link_libraries(spa-validate PRIVATE spa_studies spa_reports)
-target_compile_definitions(spa-validate PRIVATE SPA_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/studies/scenarios"
-                                                 SPA_PRESET_DIR="${PROJECT_SOURCE_DIR}/studies/presets")
-set_target_properties(spa-validate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_library(spa_studies settings.cpp scenario.cpp runner.cpp progress.cpp)
+target_link_libraries(spa_studies PUBLIC spa_analysis)
+target_compile_definitions(spa_studies PUBLIC SPA_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/studies/scenarios"
+                                              SPA_PRESET_DIR="${PROJECT_SOURCE_DIR}/studies/presets")
 
 # The revision stamped into meta.json and the report, refreshed at every build (not only
 # at configure time), with -dirty for uncommitted changes.

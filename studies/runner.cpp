@@ -1,26 +1,22 @@
 #include "runner.hpp"
 
 #include <omp.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <exception>
 #include <mutex>
 #include <thread>
-#include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "analysis/mixing.hpp"
+#include "analysis/run_record.hpp"
 #include "analysis/vtk.hpp"
+#include "analysis/vtk_particles.hpp"
 #include "scenario.hpp"
 #include "solver/bed.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/binary_blocks.hpp"
-#include "solver/io/json.hpp"
-#include "solver/io/vtk_particles.hpp"
 
 #include "spa_revision.hpp"
 
@@ -33,9 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 constexpr const char* kMagic = "spa-validate run checkpoint v1";
 
-struct Row {
-  double t, u0, dP, H_L, bed_height;
-};
+using Row = analysis::TimeseriesRow;
 
 // FNV-1a: a stable hash of the run's inputs (std::hash is not stable across builds).
 std::uint64_t fnv1a(const std::string& s) {
@@ -90,132 +84,186 @@ DemSystem poured_bed(const RunSetup& r, const Settings& s, const fs::path& cache
 
 }  // namespace
 
-RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
-  Settings s(scenario_schema());
+namespace {
+
+// When the voidage and particle snapshots are due, and the analysis grid they use.
+struct SnapshotSchedule {
+  double start = 0.0, span = 0.0, particle_interval = 0.0;  // s
+  std::int64_t count = 0;
+  int nx = 1, ny = 1;  // analysis grid cells
+
+  // snapshot_count instants evenly over [snapshot_start, snapshot_start + snapshot_span].
+  double time(std::int64_t k) const {
+    return count > 1 ? start + span * static_cast<double>(k) / static_cast<double>(count - 1) : start;
+  }
+};
+
+// What a request resolves to before anything runs: the settings, the solver set-up, the
+// input text and its hash, and the run folder.
+struct RunPlan {
+  Settings settings{scenario_schema()};
+  RunSetup setup;
+  std::string inputs;
+  std::uint64_t hash = 0;
+  fs::path dir;
+  SnapshotSchedule snapshots;
+};
+
+RunPlan plan_run(const RunRequest& q) {
+  RunPlan p;
+  Settings& s = p.settings;
   s.load_file(q.scenario_file);
   if (!q.preset_file.empty())
     s.load_preset(q.preset_file, s.text("scenario.name"), scenario_names(fs::path(q.scenario_file).parent_path().string()));
   for (const std::string& a : q.sets) s.set(a);
   s.validate();
-  const RunSetup setup = make_run_setup(s, q.spa, q.seed);
-  const std::string inputs = s.write() + "\n# " + q.spa.describe() + " seed=" + std::to_string(q.seed) +
-                             " output_interval=" + std::to_string(q.output_interval) + "\n";
-  const std::uint64_t hash = fnv1a(inputs);
+  p.setup = make_run_setup(s, q.spa, q.seed);
+  p.inputs = s.write() + "\n# " + q.spa.describe() + " seed=" + std::to_string(q.seed) +
+             " output_interval=" + std::to_string(q.output_interval) + "\n";
+  p.hash = fnv1a(p.inputs);
+  p.dir = fs::path(q.out_dir) / s.text("scenario.name") /
+          analysis::run_folder_name(q.spa.mode == SpaMode::naive, q.spa.m, q.seed);
+  SnapshotSchedule& sn = p.snapshots;
+  sn.start = s.real("analysis.snapshot_start");
+  sn.span = s.real("analysis.snapshot_span");
+  sn.count = s.integer("analysis.snapshot_count");
+  sn.particle_interval = s.real("analysis.particle_interval");
+  const double cell = s.real("analysis.cell_over_d") * p.setup.bed.d;
+  sn.nx = std::max(1, static_cast<int>(p.setup.dem.width / cell));
+  sn.ny = std::max(1, static_cast<int>(p.setup.dem.height / cell));
+  return p;
+}
 
-  const fs::path dir = fs::path(q.out_dir) / s.text("scenario.name") /
-                       ((q.spa.mode == SpaMode::spa ? "spa_m" : "naive_m") + std::to_string(q.spa.m) + "_seed" +
-                        std::to_string(q.seed));
-  fs::create_directories(dir);
-  const fs::path meta = dir / "meta.json", ckpt = dir / "state.ckpt", series = dir / "timeseries.csv";
-  if (fs::exists(meta)) {
-    std::ifstream in(meta);
-    std::stringstream text;
-    text << in.rdbuf();
-    if (text.str().find("\"input_hash\": \"" + hex(hash) + "\"") != std::string::npos)
-      return {RunStatus::skipped, dir.string()};
-  }
-
-  const auto wall0 = std::chrono::steady_clock::now();
-  const std::string started = now_iso();
+// A run in progress: the coupled system, the rows so far and the next outputs due; this is
+// what a checkpoint holds besides the solver's state.
+struct RunProgressState {
   std::unique_ptr<CfdDem> sim;
   std::vector<Row> rows;
   double next_output = 0.0;
   std::int64_t next_snapshot = 0, next_particles = 0;
-  const double particle_interval = s.real("analysis.particle_interval");
-  // Voidage snapshots for the bubble analysis: snapshot_count instants evenly over
-  // [snapshot_start, snapshot_start + snapshot_span], on the analysis grid.
-  const double snap_start = s.real("analysis.snapshot_start"), snap_span = s.real("analysis.snapshot_span");
-  const std::int64_t snap_count = s.integer("analysis.snapshot_count");
-  auto snapshot_time = [&](std::int64_t k) {
-    return snap_count > 1 ? snap_start + snap_span * static_cast<double>(k) / static_cast<double>(snap_count - 1) : snap_start;
-  };
-  const double cell = s.real("analysis.cell_over_d") * setup.bed.d;
-  const int ax = std::max(1, static_cast<int>(setup.dem.width / cell)), ay = std::max(1, static_cast<int>(setup.dem.height / cell));
   bool resumed = false;
+};
+
+void write_checkpoint(const RunPlan& p, const RunProgressState& st) {
+  io::BlockWriter w(kMagic);
+  st.sim->write_blocks(w);
+  w.add_scalar("runner.input_hash", p.hash);
+  w.add("runner.rows", st.rows);
+  w.add_scalar("runner.next_output", st.next_output);
+  w.add_scalar("runner.next_snapshot", st.next_snapshot);
+  w.add_scalar("runner.next_particles", st.next_particles);
+  w.write_atomically((p.dir / "state.ckpt").string());
+}
+
+// From the run folder's checkpoint when it has this input hash, else from a poured bed.
+RunProgressState resume_or_start(const RunPlan& p, const RunRequest& q, const RunProgress& progress) {
+  RunProgressState st;
+  const fs::path ckpt = p.dir / "state.ckpt";
   if (fs::exists(ckpt)) {
     const io::BlockReader r(ckpt.string(), kMagic);
-    if (r.get_scalar<std::uint64_t>("runner.input_hash") == hash) {
-      sim = CfdDem::from_blocks(r, setup.gas, setup.coupling);
-      rows = r.get<Row>("runner.rows");
-      next_output = r.get_scalar<double>("runner.next_output");
-      next_snapshot = r.get_scalar<std::int64_t>("runner.next_snapshot");
-      next_particles = r.get_scalar<std::int64_t>("runner.next_particles");
-      resumed = true;
+    if (r.get_scalar<std::uint64_t>("runner.input_hash") == p.hash) {
+      st.sim = CfdDem::from_blocks(r, p.setup.gas, p.setup.coupling);
+      st.rows = r.get<Row>("runner.rows");
+      st.next_output = r.get_scalar<double>("runner.next_output");
+      st.next_snapshot = r.get_scalar<std::int64_t>("runner.next_snapshot");
+      st.next_particles = r.get_scalar<std::int64_t>("runner.next_particles");
+      st.resumed = true;
+      return st;
     }
   }
-  if (!sim) sim = std::make_unique<CfdDem>(poured_bed(setup, s, fs::path(q.out_dir) / "beds", progress), setup.gas, setup.coupling);
+  st.sim = std::make_unique<CfdDem>(poured_bed(p.setup, p.settings, fs::path(q.out_dir) / "beds", progress), p.setup.gas,
+                                    p.setup.coupling);
+  return st;
+}
 
-  auto checkpoint = [&] {
-    io::BlockWriter w(kMagic);
-    sim->write_blocks(w);
-    w.add_scalar("runner.input_hash", hash);
-    w.add("runner.rows", rows);
-    w.add_scalar("runner.next_output", next_output);
-    w.add_scalar("runner.next_snapshot", next_snapshot);
-    w.add_scalar("runner.next_particles", next_particles);
-    w.write_atomically(ckpt.string());
-  };
+analysis::ScalarField voidage_snapshot(const RunPlan& p, const CfdDem& sim) {
+  const SnapshotSchedule& sn = p.snapshots;
+  const DemConfig& dem = p.setup.dem;
+  analysis::ScalarField f;
+  f.nx = sn.nx;
+  f.ny = sn.ny;
+  f.dx = dem.width / sn.nx;
+  f.dy = dem.height / sn.ny;
+  f.x0 = 0.5 * f.dx;
+  f.y0 = 0.5 * f.dy;
+  f.name = "voidage";
+  f.time = sim.time();
+  f.values = voidage_on_grid(sim.dem().particles(), dem.width, dem.height, sn.nx, sn.ny, p.setup.bed.d);
+  return f;
+}
+
+// The outputs due after a gas step: a time-series row, a particle snapshot, a voidage snapshot.
+void record_due_outputs(const RunPlan& p, const RunRequest& q, RunProgressState& st) {
+  const CfdDem& sim = *st.sim;
+  if (sim.time() >= st.next_output - 1e-12) {
+    st.rows.push_back(sample(sim));
+    st.next_output += q.output_interval;
+  }
+  const SnapshotSchedule& sn = p.snapshots;
+  if (sim.time() >= static_cast<double>(st.next_particles) * sn.particle_interval - 1e-12) {
+    analysis::write_particles_vtk((p.dir / analysis::snapshot_file_name("particles", st.next_particles)).string(),
+                                  sim.dem().particles(), q.spa.m, sim.time());
+    ++st.next_particles;
+  }
+  if (st.next_snapshot < sn.count && sim.time() >= sn.time(st.next_snapshot) - 1e-12) {
+    analysis::write_vtk_scalar((p.dir / analysis::snapshot_file_name("voidage", st.next_snapshot)).string(),
+                               voidage_snapshot(p, sim), true);
+    ++st.next_snapshot;
+  }
+}
+
+// timeseries.csv and meta.json of a finished run; the checkpoint is no longer needed.
+void record_finished(const RunPlan& p, const RunRequest& q, const RunProgressState& st, const std::string& started,
+                     double wall_s) {
+  io::write_file_atomically((p.dir / "timeseries.csv").string(), analysis::timeseries_csv(st.rows));
+  const analysis::RunMeta meta{.scenario = p.settings.text("scenario.name"),
+                               .spa = q.spa.describe(),
+                               .input_hash = hex(p.hash),
+                               .inputs = p.inputs,
+                               .revision = git_revision(),
+                               .host = analysis::host_name(),
+                               .started = started,
+                               .finished = analysis::now_iso(),
+                               .seed = q.seed,
+                               .threads = omp_get_max_threads(),
+                               .resumed = st.resumed,
+                               .wall_s = wall_s,
+                               .dem_steps = st.sim->dem().steps(),
+                               .particles = static_cast<long>(st.sim->dem().particles().size())};
+  io::write_file_atomically((p.dir / "meta.json").string(), analysis::meta_json(meta));
+  fs::remove(p.dir / "state.ckpt");
+}
+
+}  // namespace
+
+RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
+  const RunPlan p = plan_run(q);
+  fs::create_directories(p.dir);
+  if (analysis::meta_has_input_hash((p.dir / "meta.json").string(), hex(p.hash))) return {RunStatus::skipped, p.dir.string()};
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::string started = analysis::now_iso();
+  RunProgressState st = resume_or_start(p, q, progress);
   auto last_checkpoint = std::chrono::steady_clock::now();
+  const double t_end = p.setup.t_end;
   std::int64_t gas_steps = 0;
   // A small tolerance so that t_end is reached despite the round-off of summed steps.
-  while (sim->time() < setup.t_end - 1e-9 * setup.t_end) {
+  while (st.sim->time() < t_end - 1e-9 * t_end) {
     if (g_stop_requested || gas_steps == q.stop_after_gas_steps) {
-      checkpoint();
-      return {RunStatus::interrupted, dir.string(), resumed};
+      write_checkpoint(p, st);
+      return {RunStatus::interrupted, p.dir.string(), st.resumed};
     }
-    sim->step();
+    st.sim->step();
     ++gas_steps;
-    if (sim->time() >= next_output - 1e-12) {
-      rows.push_back(sample(*sim));
-      next_output += q.output_interval;
-    }
-    if (sim->time() >= static_cast<double>(next_particles) * particle_interval - 1e-12) {
-      char name[32];
-      std::snprintf(name, sizeof name, "particles_%04lld.vtk", static_cast<long long>(next_particles));
-      io::write_particles_vtk((dir / name).string(), sim->dem().particles(), q.spa.m, sim->time());
-      ++next_particles;
-    }
-    if (next_snapshot < snap_count && sim->time() >= snapshot_time(next_snapshot) - 1e-12) {
-      analysis::ScalarField f;
-      f.nx = ax;
-      f.ny = ay;
-      f.dx = setup.dem.width / ax;
-      f.dy = setup.dem.height / ay;
-      f.x0 = 0.5 * f.dx;
-      f.y0 = 0.5 * f.dy;
-      f.name = "voidage";
-      f.time = sim->time();
-      f.values = voidage_on_grid(sim->dem().particles(), setup.dem.width, setup.dem.height, ax, ay, setup.bed.d);
-      char name[32];
-      std::snprintf(name, sizeof name, "voidage_%04lld.vtk", static_cast<long long>(next_snapshot));
-      analysis::write_vtk_scalar((dir / name).string(), f, true);
-      ++next_snapshot;
-    }
-    if (progress) progress({.t = sim->time(), .t_end = setup.t_end, .dem_steps = sim->dem().steps()});
+    record_due_outputs(p, q, st);
+    if (progress) progress({.t = st.sim->time(), .t_end = t_end, .dem_steps = st.sim->dem().steps()});
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >= q.checkpoint_wall) {
-      checkpoint();
+      write_checkpoint(p, st);
       last_checkpoint = std::chrono::steady_clock::now();
     }
   }
-
-  std::ostringstream csv;
-  csv.precision(10);
-  csv << "t,u0,dP,H_L,bed_height\n";
-  for (const Row& r : rows) csv << r.t << ',' << r.u0 << ',' << r.dP << ',' << r.H_L << ',' << r.bed_height << '\n';
-  io::write_file_atomically(series.string(), csv.str());
-
-  std::ostringstream js;
-  js << "{\n  \"scenario\": \"" << io::json_escape(s.text("scenario.name")) << "\",\n  \"spa\": \"" << q.spa.describe()
-     << "\",\n  \"seed\": " << q.seed << ",\n  \"input_hash\": \"" << hex(hash) << "\",\n  \"inputs\": \""
-     << io::json_escape(inputs) << "\",\n  \"revision\": \"" << git_revision() << "\",\n  \"host\": \"" << io::json_escape(host_name())
-     << "\",\n  \"threads\": " << omp_get_max_threads() << ",\n  \"resumed\": " << (resumed ? "true" : "false")
-     << ",\n  \"started\": \"" << started << "\",\n  \"finished\": \"" << now_iso() << "\",\n  \"wall_s\": "
-     << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()
-     << ",\n  \"dem_steps\": " << sim->dem().steps() << ",\n  \"particles\": " << sim->dem().particles().size()
-     << "\n}\n";
-  io::write_file_atomically(meta.string(), js.str());
-  fs::remove(ckpt);
-  return {RunStatus::completed, dir.string(), resumed};
+  record_finished(p, q, st, started, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+  return {RunStatus::completed, p.dir.string(), st.resumed};
 }
 
 std::vector<std::string> scenario_names(const std::string& scenario_dir) {
@@ -228,19 +276,6 @@ std::vector<std::string> scenario_names(const std::string& scenario_dir) {
 
 const char* git_revision() { return SPA_GIT_REVISION; }
 
-std::string now_iso() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
-
-std::string host_name() {
-  char host[256] = "unknown";
-  ::gethostname(host, sizeof host - 1);
-  return host;
-}
-
 std::string run_label(const RunRequest& q) {
   std::string label = fs::path(q.scenario_file).stem().string() + " m=" + std::to_string(q.spa.m);
   if (q.spa.mode == SpaMode::naive) label += " naive";
@@ -252,7 +287,7 @@ std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done, c
   std::vector<RunRequest> runs;
   // m = 1 runs first: they cost m^2 times more than the others, and starting the longest
   // first keeps the workers busy to the end.
-  for (int mag : {1, 3, 6})
+  for (int mag : kPaperMagnifications)
     for (const std::string& name : scenario_names(m.scenario_dir))
       for (int seed = 1; seed <= m.n_seeds; ++seed) {
         RunRequest q;

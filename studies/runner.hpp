@@ -1,6 +1,7 @@
 #pragma once
 // One run of the matrix: a scenario at one magnification and seed, from pouring the bed to
-// the outputs, resumable. The run folder is <out>/<scenario>/<spa mode>_m<m>_seed<seed>/:
+// the outputs, resumable. The run folder (names and formats: analysis/run_record.hpp) is
+// <out>/<scenario>/<spa mode>_m<m>_seed<seed>/:
 //   state.ckpt       particles, gas, coupling and the time series so far (while running)
 //   timeseries.csv   t (s), u0 (m/s), dP (Pa), H_L (m), bed_height (m), one row per
 //                    output interval (written when the run completes)
@@ -78,10 +79,6 @@ std::vector<RunReport> run_matrix(const MatrixRequest& request, const RunDone& d
 
 // `git describe --always --dirty` of the source tree at build time.
 const char* git_revision();
-// UTC now as 2026-12-12T13:26:18Z, and this machine's name: the stamps of meta.json,
-// study.json and the report.
-std::string now_iso();
-std::string host_name();
 
 // "group_d_dry m=3 seed 1" (with "naive" or the rotation when they are not the default).
 std::string run_label(const RunRequest& request);

@@ -1,9 +1,112 @@
 #include "scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <deque>
 #include <sstream>
+#include <vector>
 
 namespace spa::studies {
+
+namespace {
+
+constexpr Interval kAny{};
+
+// The scenario's own keys, in three runs between which the laws' sections go. Defaults are
+// the paper's common values (Table 1); scenario files set the rest.
+constexpr KeyDecl kBedKeys[] = {
+    {"scenario.name", ValueType::text, "", "", kAny, "scenario name"},
+    {"scenario.description", ValueType::text, "", "", kAny, "one-line description"},
+    {"bed.width", ValueType::real, "m", "", positive(), "bed width W"},
+    {"bed.height", ValueType::real, "m", "", positive(), "bed height H"},
+    {"bed.d", ValueType::real, "m", "", positive(), "original particle diameter d_p"},
+    {"bed.rho_p", ValueType::real, "kg/m^3", "", positive(), "particle density rho_p"},
+    {"bed.n_particles", ValueType::integer, "", "270000", Interval{1.0, 1e9, true, true},
+     "particles of the original bed (m = 1); an SPA bed at m has n/m^2"},
+};
+constexpr KeyDecl kFlowKeys[] = {
+    {"gas.cell_over_d", ValueType::real, "", "4", Interval{1.0, 100.0, true, true},
+     "gas cell size over the representative diameter d'"},
+    {"gas.walls", ValueType::text, "", "no_slip", kAny, "side walls: no_slip or free_slip"},
+    {"inlet.u0", ValueType::text, "m/s", "", kAny,
+     "superficial inlet velocity u0(t): piecewise-linear 't:u0' points, comma separated (s:m/s)"},
+    {"coupling.drag", ValueType::text, "", "ergun_wen_yu", kAny, "drag law (spa-validate list)"},
+    {"coupling.dt_over_tc", ValueType::real, "", "0.05", Interval{0.0, 0.1, false, true},
+     "DEM time step over the contact time t_c"},
+    {"coupling.dem_substeps", ValueType::integer, "", "20", Interval{1.0, 1000.0, true, true},
+     "DEM steps per gas step"},
+    {"cohesion.model", ValueType::text, "", "none", kAny, "cohesion law (spa-validate list)"},
+};
+constexpr KeyDecl kRunKeys[] = {
+    {"run.t_end", ValueType::real, "s", "", positive(), "simulated time"},
+    {"analysis.snapshot_start", ValueType::real, "s", "", non_negative(), "first voidage snapshot"},
+    {"analysis.snapshot_count", ValueType::integer, "", "50", Interval{1.0, 1e6, true, true},
+     "voidage snapshots for the bubble analysis"},
+    {"analysis.snapshot_span", ValueType::real, "s", "1.28", positive(), "time the snapshots cover"},
+    {"analysis.eps_bcl", ValueType::text, "", "0.6,0.7,0.8", kAny, "bubble contour voidages, comma separated"},
+    {"analysis.particle_interval", ValueType::real, "s", "0.1", positive(),
+     "time between particle snapshots (VTK PolyData, for pictures)"},
+    {"analysis.cell_over_d", ValueType::real, "", "2", Interval{1.0, 100.0, true, true},
+     "voidage snapshot (analysis grid) cell size over d', independent of the gas grid"},
+};
+
+// A law's default as a scenario file would spell it: 10 significant digits, exponent
+// without leading zeros ("1.75e-5", "0.2857142857").
+std::string default_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  std::string t = buf;
+  if (const auto e = t.find('e'); e != std::string::npos) {
+    const std::size_t digits = e + 2;
+    while (t.size() > digits + 1 && t[digits] == '0') t.erase(digits, 1);
+  }
+  return t;
+}
+
+// Every cohesion law's parameters, each name once, in table order.
+std::vector<ParamDecl<cohesion::CohesionParams>> cohesion_params() {
+  std::vector<ParamDecl<cohesion::CohesionParams>> out;
+  for (const cohesion::CohesionModel& m : cohesion::cohesion_models())
+    for (const auto& d : m.params)
+      if (std::none_of(out.begin(), out.end(), [&](const auto& o) { return o.name == d.name; })) out.push_back(d);
+  return out;
+}
+
+class SchemaBuilder {
+ public:
+  void own(std::span<const KeyDecl> keys) { keys_.insert(keys_.end(), keys.begin(), keys.end()); }
+  template <class Params, class Decls>
+  void law(const std::string& section, const Decls& decls) {
+    const Params defaults{};
+    for (const ParamDecl<Params>& d : decls) {
+      const std::string& key = text_.emplace_back(section + "." + std::string(d.name));
+      const std::string& value = text_.emplace_back(default_text(defaults.*d.field));
+      keys_.push_back({key, ValueType::real, d.unit, value, d.range, d.description});
+    }
+  }
+  std::span<const KeyDecl> keys() const { return keys_; }
+
+ private:
+  std::deque<std::string> text_;  // stable storage for the built keys' views
+  std::vector<KeyDecl> keys_;
+};
+
+}  // namespace
+
+std::span<const KeyDecl> scenario_schema() {
+  static const SchemaBuilder schema = [] {
+    SchemaBuilder b;
+    b.own(kBedKeys);
+    b.law<ContactMaterial>("contact", kContactParams);
+    b.law<GasConfig>("gas", kGasParams);
+    b.own(kFlowKeys);
+    b.law<cohesion::CohesionParams>("cohesion", cohesion_params());
+    b.own(kRunKeys);
+    return b;
+  }();
+  return schema.keys();
+}
 
 InletTable parse_inlet(const std::string& text, const std::string& origin) {
   InletTable table;
@@ -37,14 +140,9 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
                          " leaves no particle at m = " + std::to_string(spa.m));
 
   ContactMaterial original;
-  original.k_n = s.real("contact.k_n");
-  original.e = s.real("contact.e");
-  original.mu = s.real("contact.mu");
-  original.kt_over_kn = s.real("contact.kt_over_kn");
+  for (const auto& d : kContactParams) original.*d.field = s.real("contact." + std::string(d.name));
   cohesion::CohesionParams coh;
-  coh.V_hat = s.real("cohesion.V_hat");
-  coh.gamma = s.real("cohesion.gamma");
-  coh.theta = s.real("cohesion.theta");
+  for (const auto& d : cohesion_params()) coh.*d.field = s.real("cohesion." + std::string(d.name));
 
   r.dem.width = s.real("bed.width");
   r.dem.height = s.real("bed.height");
@@ -61,8 +159,7 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
   r.gas.nx = std::max(1, static_cast<int>(std::floor(r.gas.width / cell)));
   r.gas.ny = std::max(1, static_cast<int>(std::floor(r.gas.height / cell)));
   r.gas.depth = d_rep;
-  r.gas.rho_f = s.real("gas.rho_f");
-  r.gas.mu_f = s.real("gas.mu_f");
+  for (const auto& d : kGasParams) r.gas.*d.field = s.real("gas." + std::string(d.name));
   const std::string& walls = s.text("gas.walls");
   if (walls != "no_slip" && walls != "free_slip")
     throw ParameterError(s.origin("gas.walls") + ": gas.walls = '" + walls + "'; allowed: no_slip, free_slip");

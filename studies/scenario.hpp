@@ -3,12 +3,19 @@
 // where a scenario file becomes particle, gas and coupling configurations. The SPA layer
 // (solver/spa/scaling.hpp) does the scaling; this only reads and routes values.
 
+#include <span>
+
 #include "settings.hpp"
 #include "solver/bed.hpp"
 #include "solver/coupling/cfd_dem.hpp"
 #include "solver/spa/scaling.hpp"
 
 namespace spa::studies {
+
+// The scenario schema (studies/scenarios/*.ini): the scenario's own keys, and the laws'
+// parameters ([contact], the gas's rho_f and mu_f, [cohesion]) as the laws declare them
+// (solver's kContactParams, kGasParams, each cohesion law's kParams), defaults included.
+std::span<const KeyDecl> scenario_schema();
 
 struct RunSetup {
   SpaScaling spa;

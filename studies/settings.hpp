@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "analysis/ini.hpp"
 #include "solver/params.hpp"
 
 namespace spa::studies {
@@ -26,18 +27,6 @@ struct KeyDecl {
   Interval range;                  // numbers only
   std::string_view description;
 };
-
-// One assignment of an INI file, with where it stands.
-struct IniValue {
-  std::string key;     // "section.key" (preset files: "scenario.section.key")
-  std::string value;   // trimmed
-  std::string origin;  // "file:line"
-};
-
-// Every assignment, via Boost.Program_options' config-file parser. `name` is the file
-// name in the origins. Throws ParameterError for a file that cannot be opened or parsed.
-std::vector<IniValue> read_ini_text(const std::string& text, const std::string& name);
-std::vector<IniValue> read_ini_file(const std::string& path);
 
 class Settings {
  public:
@@ -71,7 +60,7 @@ class Settings {
     std::string value;
     std::string origin;
   };
-  void load(const std::vector<IniValue>& values);
+  void load(const std::vector<analysis::IniValue>& values);
   const KeyDecl& decl(std::string_view key, const std::string& origin) const;
   void check(const KeyDecl& d, const Entry& e) const;
   const Entry& entry(std::string_view key) const;
@@ -79,8 +68,5 @@ class Settings {
   std::span<const KeyDecl> schema_;
   std::map<std::string, Entry, std::less<>> values_;
 };
-
-// The scenario schema (studies/scenarios/*.ini), the single source of the keys and defaults.
-std::span<const KeyDecl> scenario_schema();
 
 }  // namespace spa::studies

@@ -1,59 +1,81 @@
 include(GoogleTest)
-add_executable(spa_tests
-  unit/test_params.cpp
-  unit/test_hooke.cpp
-  unit/test_drag.cpp
-  unit/test_weights.cpp
-  unit/test_cohesion.cpp
-  dem/test_collision.cpp
-  dem/test_rolling.cpp
-  dem/test_energy.cpp
-  dem/test_static_bed.cpp
-  dem/test_neighbors.cpp
-  dem/test_checkpoint.cpp
-  dem/test_input_errors.cpp
-  dem/test_external_force.cpp
-  dem/test_liquid_bridge.cpp
-  fluid/test_gas_phase.cpp
-  fluid/test_coupling.cpp
-  spa/test_spa.cpp
-  studies/test_settings.cpp
-  studies/test_commands.cpp
-  studies/test_runner.cpp
-  studies/test_kill.cpp
-  studies/test_progress.cpp
-  studies/test_all_report.cpp
+
+# One test executable per layer, each linking only that layer (and, through it, the layers
+# below): a test of the solver cannot lean on the analysis, and so on up.
+#   spa_add_layer_tests(<name> <library> <sources>...)
+function(spa_add_layer_tests name library)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SPA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # One OpenMP thread per test: ctest -j runs tests side by side, and oversubscribed OpenMP
+  # barriers spin for whole time slices. Tests that compare thread counts set them inside.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+endfunction()
+
+spa_add_layer_tests(spa_solver_tests spa_solver
+  solver/unit/test_params.cpp
+  solver/unit/test_hooke.cpp
+  solver/unit/test_drag.cpp
+  solver/unit/test_weights.cpp
+  solver/unit/test_cohesion.cpp
+  solver/dem/test_collision.cpp
+  solver/dem/test_rolling.cpp
+  solver/dem/test_energy.cpp
+  solver/dem/test_static_bed.cpp
+  solver/dem/test_neighbors.cpp
+  solver/dem/test_checkpoint.cpp
+  solver/dem/test_input_errors.cpp
+  solver/dem/test_external_force.cpp
+  solver/dem/test_liquid_bridge.cpp
+  solver/fluid/test_gas_phase.cpp
+  solver/fluid/test_coupling.cpp
+  solver/spa/test_spa.cpp
+)
+
+spa_add_layer_tests(spa_analysis_tests spa_analysis
   analysis/test_umf.cpp
   analysis/test_mixing.cpp
   analysis/test_metrics.cpp
   analysis/test_vtk.cpp
   analysis/test_bubbles.cpp
+  analysis/test_study.cpp
+)
+# The bubble tests draw synthetic fields with OpenCV.
+target_include_directories(spa_analysis_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(spa_analysis_tests PRIVATE opencv_core opencv_imgproc)
+
+spa_add_layer_tests(spa_studies_tests spa_studies
+  studies/test_settings.cpp
+  studies/test_runner.cpp
+  studies/test_progress.cpp
+  studies/test_regression.cpp
+)
+
+spa_add_layer_tests(spa_reports_tests spa_reports
   reports/test_plots.cpp
   reports/test_verdicts.cpp
-  reports/test_study.cpp
 )
-target_link_libraries(spa_tests PRIVATE spa_studies spa_analysis spa_reports GTest::gtest_main)
-target_include_directories(spa_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(spa_tests PRIVATE opencv_core opencv_imgproc)
-add_dependencies(spa_tests spa-validate)
-target_compile_definitions(spa_tests PRIVATE SPA_CLI_PATH="$<TARGET_FILE:spa-validate>")
-target_compile_definitions(spa_tests PRIVATE SPA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# One OpenMP thread per test: ctest -j runs tests side by side, and oversubscribed OpenMP
-# barriers spin for whole time slices. Tests that compare thread counts set them inside.
-gtest_discover_tests(spa_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 
-add_executable(bench bench/bench.cpp)
-target_link_libraries(bench PRIVATE spa_solver spa_analysis Boost::program_options benchmark::benchmark)
-set_target_properties(bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The app: the commands called in-process, the executable spawned as a user would, and the
+# layer order of every source file.
+spa_add_layer_tests(spa_app_tests spa_app
+  app/test_commands.cpp
+  app/test_kill.cpp
+  app/test_all_report.cpp
+  app/test_layers.cpp
+)
+add_dependencies(spa_app_tests spa-validate)
+target_compile_definitions(spa_app_tests PRIVATE SPA_CLI_PATH="$<TARGET_FILE:spa-validate>")
 
-# The command line end to end: a small pour reports its bed; bad input is named.
-add_test(NAME cli.demo_small_bed
-         COMMAND spa-validate demo --n 300 --width 0.06 --height 0.1 --threads 1)
-set_tests_properties(cli.demo_small_bed PROPERTIES
-  PASS_REGULAR_EXPRESSION "packing fraction \\(2D\\) +0\\.[89][0-9]*.*coordination number")
-add_test(NAME cli.demo_rejects_bad_restitution COMMAND spa-validate demo --e 1.5)
-set_tests_properties(cli.demo_rejects_bad_restitution PROPERTIES
-  PASS_REGULAR_EXPRESSION "e \\(restitution coefficient\\) = 1.5 is outside the allowed range \\(0, 1\\]")
-add_test(NAME cli.list_shows_scenarios_and_models COMMAND spa-validate list)
-set_tests_properties(cli.list_shows_scenarios_and_models PROPERTIES
-  PASS_REGULAR_EXPRESSION "group_a_bubbling.*group_d_wet.*nightly.*paper.*smoke.*ergun_wen_yu.*di_felice.*liquid_bridge_mikami")
+# The command line end to end: a small pour reports its bed; bad input is named. Each also
+# checks the exit status (a crash after printing the expected line must fail).
+function(spa_add_cli_test name status regex)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:spa-validate> "-DARGS=${ARGN}"
+                                -DSTATUS=${status} "-DREGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.cmake)
+endfunction()
+spa_add_cli_test(cli.demo_small_bed 0 "packing fraction \\(2D\\) +0\\.[89][0-9]*.*coordination number"
+                 demo --n 300 --width 0.06 --height 0.1 --threads 1)
+spa_add_cli_test(cli.demo_rejects_bad_restitution 2
+                 "e \\(restitution coefficient\\) = 1.5 is outside the allowed range \\(0, 1\\]" demo --e 1.5)
+spa_add_cli_test(cli.list_shows_scenarios_and_models 0
+                 "group_a_bubbling.*group_d_wet.*nightly.*paper.*smoke.*ergun_wen_yu.*di_felice.*liquid_bridge_mikami" list)

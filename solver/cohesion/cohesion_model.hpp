@@ -10,16 +10,21 @@
 // per pair. Under the SPA model the law sees the ORIGINAL radius and its force is scaled by
 // m³ (spa/scaling.hpp); the gap is the representative particles' gap.
 //
-// Adding a law: one header with a CohesionLaw subclass, one line in the table in
-// cohesion_model.cpp, and its parameters in CohesionParams.
+// Adding a law: one header with a CohesionLaw subclass that declares its parameters
+// (kParams: name, unit, range, meaning), one line in the table in cohesion_model.cpp, and
+// its parameters with their defaults in CohesionParams. The scenario schema's [cohesion]
+// section is built from the laws' declarations.
 
 #include <memory>
 #include <span>
 #include <string_view>
 
+#include "../params.hpp"
+
 namespace spa::cohesion {
 
-// Parameters of every law, by name; each law validates the ones it uses.
+// Parameters of every law, by name, with their defaults; each law declares and validates
+// the ones it uses.
 struct CohesionParams {
   double V_hat = 0.01;     // liquid volume per bridge over r³, V̂ (Mikami), -
   double gamma = 0.073;    // surface tension γ, N/m
@@ -44,8 +49,10 @@ struct CohesionModel {
   std::string_view description;
   std::string_view reference;
   bool forms_on_contact;  // true: acts only on pairs that touched since they last parted
-  void (*validate)(const CohesionParams&);
+  std::span<const ParamDecl<CohesionParams>> params;  // the ones this law uses
   std::unique_ptr<CohesionLaw> (*make)(const CohesionParams&);
+
+  void validate(const CohesionParams& p) const { require_params(p, params); }
 };
 
 std::span<const CohesionModel> cohesion_models();  // the table; "none" first

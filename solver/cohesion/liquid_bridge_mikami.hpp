@@ -37,7 +37,13 @@ class LiquidBridgeMikami final : public CohesionLaw {
   // F̂(ĥ) from the regression, evaluated from scratch (for tests and one-off use).
   static double force_hat(double V_hat, double theta, double h_hat) { return LiquidBridgeMikami({.V_hat = V_hat, .theta = theta}).hat(h_hat); }
   static double rupture_hat(double V_hat, double theta) { return (1.0 + 0.5 * theta) * std::cbrt(V_hat); }
-  static void validate(const CohesionParams& p);
+
+  // The regression's range of validity (V̂, θ ≤ 50°) bounds the accepted values.
+  static constexpr ParamDecl<CohesionParams> kParams[] = {
+      {"V_hat", "", &CohesionParams::V_hat, closed(1e-4, 0.1), "liquid bridge volume / r^3"},
+      {"gamma", "N/m", &CohesionParams::gamma, positive(), "surface tension"},
+      {"theta", "rad", &CohesionParams::theta, closed(0.0, 0.873), "contact angle"},
+  };
 
   double force(double r, double gap) const override {
     const double h_hat = gap / r;

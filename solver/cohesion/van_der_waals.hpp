@@ -17,7 +17,12 @@ namespace spa::cohesion {
 class VanDerWaals final : public CohesionLaw {
  public:
   explicit VanDerWaals(const CohesionParams& p) : a12_(p.hamaker / 12.0), h_min_(p.h_min), h_max_over_r_(p.h_max_over_r) {}
-  static void validate(const CohesionParams& p);
+
+  static constexpr ParamDecl<CohesionParams> kParams[] = {
+      {"hamaker", "J", &CohesionParams::hamaker, positive(), "Hamaker constant"},
+      {"h_min", "m", &CohesionParams::h_min, positive(), "van der Waals gap floor"},
+      {"h_max_over_r", "", &CohesionParams::h_max_over_r, open_closed(0.0, 1.0), "van der Waals cut-off / r"},
+  };
 
   double force(double r, double gap) const override {
     if (gap > h_max_over_r_ * r) return 0.0;

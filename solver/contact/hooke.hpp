@@ -25,8 +25,11 @@
 #include <numbers>
 #include <string>
 
+#include "../params.hpp"
+
 namespace spa {
 
+// Defaults: the paper's Table 1 (k = 800 N/m, e = 0.9, μ = 0.3).
 struct ContactMaterial {
   double k_n = 800.0;             // normal spring stiffness, N/m
   double kt_over_kn = 2.0 / 7.0;  // tangential / normal stiffness, -
@@ -35,6 +38,14 @@ struct ContactMaterial {
 
   // Throws ParameterError naming the first value outside its range.
   void validate() const;
+};
+
+// The law's parameters as a scenario sets them ([contact] section), in scenario order.
+inline constexpr ParamDecl<ContactMaterial> kContactParams[] = {
+    {"k_n", "N/m", &ContactMaterial::k_n, positive(), "normal spring stiffness"},
+    {"e", "", &ContactMaterial::e, open_closed(0.0, 1.0), "restitution coefficient"},
+    {"mu", "", &ContactMaterial::mu, non_negative(), "friction coefficient"},
+    {"kt_over_kn", "", &ContactMaterial::kt_over_kn, open_closed(0.0, 1.0), "tangential/normal stiffness"},
 };
 
 struct ContactKinematics {

@@ -1,9 +1,8 @@
 #include "drag_model.hpp"
 
 #include <array>
-#include <string>
-
 #include "../params.hpp"
+#include "../registry.hpp"
 #include "di_felice.hpp"
 #include "ergun_wen_yu.hpp"
 
@@ -33,15 +32,6 @@ void validate(const DragInput& in) {
 
 std::span<const DragModel> drag_models() { return kModels; }
 
-const DragModel& find_drag_model(std::string_view name) {
-  for (const DragModel& m : kModels)
-    if (m.name == name) return m;
-  std::string msg = "unknown drag '" + std::string(name) + "'; known: ";
-  for (std::size_t i = 0; i < kModels.size(); ++i) {
-    if (i > 0) msg += ", ";
-    msg += kModels[i].name;
-  }
-  throw ParameterError(msg);
-}
+const DragModel& find_drag_model(std::string_view name) { return find_by_name(kModels, name, "drag"); }
 
 }  // namespace spa::drag

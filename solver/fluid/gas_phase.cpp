@@ -39,8 +39,7 @@ void GasConfig::validate() const {
   require_in("gas nx (cells across)", nx, "", Interval{1.0, 1e5, true, true});
   require_in("gas ny (cells up)", ny, "", Interval{1.0, 1e5, true, true});
   require_in("gas depth", depth, "m", positive());
-  require_in("rho_f (gas density)", rho_f, "kg/m^3", positive());
-  require_in("mu_f (gas viscosity)", mu_f, "Pa s", positive());
+  require_params(*this, kGasParams);
   require_in("gas max_cfl", max_cfl, "", open_closed(0.0, 1.0));
   inlet.validate();
 }

@@ -37,6 +37,9 @@
 #include <utility>
 #include <vector>
 
+#include "../constants.hpp"
+#include "../params.hpp"
+
 namespace spa {
 
 namespace io {
@@ -59,7 +62,7 @@ struct GasConfig {
   double depth = 1e-3;               // bed depth (one particle diameter, pseudo-2D), m
   double rho_f = 1.15;               // kg/m^3
   double mu_f = 1.75e-5;             // Pa s
-  double gx = 0.0, gy = -9.81;       // m/s^2
+  double gx = 0.0, gy = -kGravity;   // m/s^2
   SideWall walls = SideWall::no_slip;
   InletTable inlet{{{0.0, 0.0}}};
   double max_cfl = 0.5;               // largest |u| Δt/Δx accepted, -
@@ -67,6 +70,13 @@ struct GasConfig {
   double dx() const { return width / nx; }
   double dy() const { return height / ny; }
   void validate() const;
+};
+
+// The gas's material parameters as a scenario sets them ([gas] section); defaults: the
+// paper's air (Table 1).
+inline constexpr ParamDecl<GasConfig> kGasParams[] = {
+    {"rho_f", "kg/m^3", &GasConfig::rho_f, positive(), "gas density"},
+    {"mu_f", "Pa s", &GasConfig::mu_f, positive(), "gas viscosity"},
 };
 
 // The particles' pull on the gas, per face, as F_f = k (ū_p − u): k in kg m^-3 s^-1 and

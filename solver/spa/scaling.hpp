@@ -24,6 +24,7 @@
 //            representative volume V_p' = m³ V_p(d);
 //   cohesion: m³ F(r = d/2, gap of the representative particles).
 
+#include <array>
 #include <string>
 
 #include "../contact/hooke.hpp"
@@ -31,6 +32,10 @@
 #include "../particles.hpp"
 
 namespace spa {
+
+// The magnifications the paper compares (m = 1 is the original bed), in increasing order:
+// the study matrix, the bands' m and the plots' curves are all this ladder.
+inline constexpr std::array<int, 3> kPaperMagnifications{1, 3, 6};
 
 enum class SpaMode { spa, naive };
 enum class RotationFrom { original, representative };

@@ -17,15 +17,16 @@
 
 #include "analysis/vtk.hpp"
 #include "reports/gnuplot.hpp"
-#include "reports/particles_vtk.hpp"
 #include "reports/plots.hpp"
-#include "solver/io/vtk_particles.hpp"
+#include "analysis/vtk_particles.hpp"
 #include "solver/params.hpp"
 
 namespace spa::reports {
 namespace {
 
 namespace fs = std::filesystem;
+using analysis::Study, analysis::RunAnalysis, analysis::BubbleLevel, analysis::ParticleSnapshot,
+    analysis::read_particles_vtk, analysis::write_particles_vtk;
 
 // One folder per process and test (ctest runs tests side by side), with a space in its
 // name because results folders may have one.
@@ -140,7 +141,7 @@ RunAnalysis run(const fs::path& dir, const std::string& scenario, int m, bool wi
     r.voidage.push_back({v, t});
     const std::string p = r.dir + "/particles_000" + std::to_string(k) + ".vtk";
     const double d = 0.002 * m;
-    io::write_particles_vtk(p, bed(static_cast<int>(0.04 / d), static_cast<int>(0.05 / d), d, 0.3 * d * k), m, t);
+    write_particles_vtk(p, bed(static_cast<int>(0.04 / d), static_cast<int>(0.05 / d), d, 0.3 * d * k), m, t);
     r.particle_snapshots.push_back({p, t});
   }
   return r;
@@ -244,7 +245,7 @@ TEST(ParticlesVtk, RoundTripsTheSolverWriter) {
   const fs::path dir = temp_dir("round_trip");
   const Particles p = bed(5, 4, 0.0021, 0.0003);
   const std::string path = (dir / "particles_0001.vtk").string();
-  io::write_particles_vtk(path, p, 3, 1.2345678901234567);
+  write_particles_vtk(path, p, 3, 1.2345678901234567);
   const ParticleSnapshot s = read_particles_vtk(path);
   EXPECT_EQ(s.time, 1.2345678901234567);
   EXPECT_EQ(s.m, 3);
@@ -275,7 +276,7 @@ std::string read_error(const fs::path& path, const std::string& text) {
 TEST(ParticlesVtk, MalformedFilesThrowNamingTheFile) {
   const fs::path dir = temp_dir("malformed");
   const std::string path = (dir / "particles_0002.vtk").string();
-  io::write_particles_vtk(path, bed(3, 2, 0.002, 0.0), 1, 0.5);
+  write_particles_vtk(path, bed(3, 2, 0.002, 0.0), 1, 0.5);
   const std::string good = read_text(path);
 
   const std::string truncated = read_error(path, good.substr(0, good.size() / 2));

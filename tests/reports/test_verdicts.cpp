@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/correlations.hpp"
 #include "reports/bands.hpp"
 #include "reports/report.hpp"
 #include "reports/verdicts.hpp"
@@ -24,6 +25,7 @@ namespace spa::reports {
 namespace {
 
 namespace fs = std::filesystem;
+using analysis::Study, analysis::RunAnalysis, analysis::study_metrics, analysis::wen_yu_umf;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string error_of(const std::function<void()>& f) {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "studies/scenario.hpp"
 #include "studies/settings.hpp"
 
 namespace spa::studies {
@@ -118,7 +119,6 @@ TEST(Settings, CommandLineSetOverridesAndIsChecked) {
 }  // namespace
 }  // namespace spa::studies
 
-#include "studies/scenario.hpp"
 
 namespace spa::studies {
 namespace {

@@ -10,12 +10,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "reports/study.hpp"
-#include "solver/io/json.hpp"
+#include "analysis/run_record.hpp"
+#include "analysis/study.hpp"
 #include "solver/params.hpp"
-#include "studies/settings.hpp"
 
-namespace spa::reports {
+namespace spa::analysis {
 namespace {
 
 namespace fs = std::filesystem;
@@ -25,10 +24,14 @@ namespace fs = std::filesystem;
 // H_L / H then rises from 0.25 to 0.5 between t_mix and t_mix + 1.
 void write_run(const fs::path& dir, double t_mix) {
   fs::create_directories(dir);
-  studies::Settings s(studies::scenario_schema());
-  s.load_file(SPA_SOURCE_DIR "/studies/scenarios/group_d_dry.ini");
-  std::ofstream(dir / "meta.json") << "{\n  \"inputs\": \"" << io::json_escape(s.write())
-                                   << "\",\n  \"revision\": \"abc\",\n  \"threads\": 1,\n  \"wall_s\": 12.5\n}\n";
+  // The inputs the analysis reads, as a run records them (the Group D particle in air).
+  RunMeta meta;
+  meta.inputs = "[bed]\nwidth = 0.5\nd = 1.0e-3\nrho_p = 2650\n[gas]\nrho_f = 1.15\nmu_f = 1.75e-5\n"
+                "[analysis]\neps_bcl = 0.6,0.7,0.8\n";
+  meta.revision = "abc";
+  meta.threads = 1;
+  meta.wall_s = 12.5;
+  std::ofstream(dir / "meta.json") << meta_json(meta);
   const double a = 1500.0, b = 900.0, u_mf = 0.7, W = a * u_mf + b * u_mf * u_mf;
   std::ofstream csv(dir / "timeseries.csv");
   csv << "t,u0,dP,H_L,bed_height\n";
@@ -70,4 +73,4 @@ TEST(Study, ReadsRunsAndMeasuresWhatTheyHold) {
 }
 
 }  // namespace
-}  // namespace spa::reports
+}  // namespace spa::analysis

@@ -1,67 +1,74 @@
-// spa-validate: the command line. Its main job is `all`: the study matrix, its analysis,
-// the verdicts against the paper's bands and the report; `run` is one run of it, `report`
-// and `compare` work on finished results, the analysis commands on any solver's files.
+// `spa-validate demo`, `list`, `run` and `all`: the solver and the study runner from the
+// command line. `all` ends in the report step of command_report.cpp.
 
 #include <boost/program_options.hpp>
+#include <omp.h>
+
 #include <algorithm>
-#include <filesystem>
 #include <chrono>
 #include <csignal>
-#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
-#include <omp.h>
 #include <string>
 #include <vector>
 
+#include "analysis/run_record.hpp"
+#include "app/cli.hpp"
+#include "app/commands.hpp"
 #include "solver/bed.hpp"
 #include "solver/cohesion/cohesion_model.hpp"
 #include "solver/drag/drag_model.hpp"
-#include "studies/cli.hpp"
-#include "studies/command_report.hpp"
-#include "studies/commands.hpp"
-#include "studies/runner.hpp"
-#include "studies/settings.hpp"
 #include "solver/io/atomic_file.hpp"
-#include "solver/io/json.hpp"
 #include "solver/params.hpp"
+#include "studies/runner.hpp"
+#include "studies/scenario.hpp"
 
 namespace po = boost::program_options;
 
+namespace spa::app {
+
 namespace {
 
-// A default shown as the user would type it (Boost prints doubles at full precision).
-template <class T>
-po::typed_value<T>* with_default(T* v) {
-  std::ostringstream s;
-  s << *v;
-  return po::value(v)->default_value(*v, s.str());
+std::string preset_path(const std::string& preset) {
+  if (preset.empty()) return {};
+  const std::string path = preset.find(".ini") != std::string::npos ? preset : std::string(SPA_PRESET_DIR) + "/" + preset + ".ini";
+  if (!std::filesystem::exists(path))
+    throw ParameterError("no preset '" + preset + "' (" + path + " does not exist; spa-validate list shows the shipped ones)");
+  return path;
 }
 
-constexpr const char* kUsage = R"(usage: spa-validate <command> [options]
+void request_stop(int) { studies::g_stop_requested = true; }
 
-commands:
-  demo     pour and settle a DEM bed and report height, packing fraction,
-           coordination number and bottom-wall force against weight
-  list     the shipped scenarios, presets, drag and cohesion models
-  run      one scenario at one magnification and seed: pour, fluidize, write outputs
-  all      the matrix: every scenario x m = 1, 3, 6 x seeds, then the report
-           (--preset paper|nightly|smoke)
-  report   rebuild the report (verdicts, plots, HTML) of a results folder
-  compare  two results folders side by side (verdicts, metrics, plots overlaid)
-  umf      minimum fluidization velocity from a u0, dP defluidization record (CSV)
-  bubbles  bubble sizes and rise velocities from voidage snapshots (VTK)
-  mixing   mixing breakthrough and fully mixed times from an H_L(t) record (CSV)
-  metrics  distances of a result from its reference (bubble tables or H_L records)
+// Progress lines redrawn in place on a terminal; plain periodic lines in a log or a pipe.
+bool live_progress() { return studies::ProgressBoard::is_terminal(stdout); }
+constexpr const char* kProgressHelp =
+    "wall time between progress lines when the output is not a terminal, s (a terminal shows live lines)";
 
-run 'spa-validate <command> --help' for the options of a command.
-)";
+// OUT/study.json: what the matrix was asked to do, for `report` to read back.
+void write_study_json(const studies::MatrixRequest& q, const std::string& preset, const std::string& started,
+                      const std::string& finished) {
+  const analysis::StudyRecord record{.preset = preset,
+                                     .drag = q.drag,
+                                     .cohesion = q.cohesion,
+                                     .host = analysis::host_name(),
+                                     .revision = studies::git_revision(),
+                                     .started = started,
+                                     .finished = finished,
+                                     .sets = q.sets,
+                                     .jobs = q.jobs,
+                                     .seeds = q.n_seeds,
+                                     .threads = omp_get_max_threads()};
+  std::filesystem::create_directories(q.out_dir);
+  io::write_file_atomically((std::filesystem::path(q.out_dir) / "study.json").string(), analysis::study_json(record));
+}
+
+}  // namespace
 
 int run_demo(const std::vector<std::string>& args) {
-  spa::DemConfig cfg;
-  spa::BedSpec bed{.n = 30000, .d = 3e-3, .rho_p = 2650.0};
+  DemConfig cfg;
+  BedSpec bed{.n = 30000, .d = 3e-3, .rho_p = 2650.0};
   double dt_over_tc = 0.05;
   int threads = 0;
   std::string save;
@@ -81,16 +88,16 @@ int run_demo(const std::vector<std::string>& args) {
       ("threads", po::value(&threads)->default_value(0), "OpenMP threads (0: the OpenMP default)")
       ("save", po::value(&save), "write the settled bed as a checkpoint to this file");
   po::variables_map vm;
-  if (!spa::studies::parse_command(args, opts, vm)) return 0;
-  spa::require_in("threads", threads, "", spa::non_negative());
+  if (!parse_command(args, opts, vm)) return 0;
+  require_in("threads", threads, "", non_negative());
   if (threads > 0) omp_set_num_threads(threads);
 
   // The step is a fraction of the contact time of the pair of bed particles.
   cfg.material.validate();
   bed.validate();
-  const double m = spa::sphere_mass(bed.rho_p, bed.d);
-  cfg.dt = dt_over_tc * spa::HookeContact(cfg.material).contact_time(0.5 * m);
-  const spa::TimestepReport ts = spa::check_timestep(cfg, m);
+  const double m = sphere_mass(bed.rho_p, bed.d);
+  cfg.dt = dt_over_tc * HookeContact(cfg.material).contact_time(0.5 * m);
+  const TimestepReport ts = check_timestep(cfg, m);
 
   std::printf("demo: N = %d, d = %g m, rho_p = %g kg/m^3, box %g x %g m, k = %g N/m, e = %g, mu = %g, %d thread(s)\n",
               bed.n, bed.d, bed.rho_p, cfg.width, cfg.height, cfg.material.k_n, cfg.material.e, cfg.material.mu,
@@ -107,9 +114,9 @@ int run_demo(const std::vector<std::string>& args) {
                 bed.n * (t / cfg.dt) / wall);
     std::fflush(stdout);
   };
-  spa::DemSystem s = spa::pour_bed(cfg, bed, progress);
+  DemSystem s = pour_bed(cfg, bed, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const spa::BedStats st = spa::measure_bed(s);
+  const BedStats st = measure_bed(s);
 
   std::printf("settled after %.3f s simulated (%lld steps) in %.1f s wall, %.3g particle-steps/s\n", s.time(),
               static_cast<long long>(s.steps()), wall, bed.n * static_cast<double>(s.steps()) / wall);
@@ -129,14 +136,13 @@ int run_demo(const std::vector<std::string>& args) {
   return 0;
 }
 
-}  // namespace
 
 int run_list(const std::vector<std::string>& args) {
   std::string dir = SPA_SCENARIO_DIR;
   po::options_description opts("spa-validate list: scenarios, drag and cohesion models");
   opts.add_options()("help,h", "show this help")("scenarios", po::value(&dir)->default_value(dir), "scenario folder");
   po::variables_map vm;
-  if (!spa::studies::parse_command(args, opts, vm)) return 0;
+  if (!parse_command(args, opts, vm)) return 0;
 
   std::cout << "scenarios (" << dir << "):\n";
   std::vector<std::filesystem::path> files;
@@ -144,13 +150,13 @@ int run_list(const std::vector<std::string>& args) {
     if (e.path().extension() == ".ini") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
-    spa::studies::Settings s(spa::studies::scenario_schema());
+    studies::Settings s(studies::scenario_schema());
     s.load_file(f.string());
     std::printf("  %-22s %s\n", s.text("scenario.name").c_str(), s.text("scenario.description").c_str());
   }
   // A preset's description is its first line, "# <name>: <what it is>".
   std::cout << "presets (" << SPA_PRESET_DIR << ", --preset):\n";
-  for (const std::string& name : spa::studies::scenario_names(SPA_PRESET_DIR)) {
+  for (const std::string& name : studies::scenario_names(SPA_PRESET_DIR)) {
     std::ifstream in(std::string(SPA_PRESET_DIR) + "/" + name + ".ini");
     std::string first;
     std::getline(in, first);
@@ -158,34 +164,19 @@ int run_list(const std::vector<std::string>& args) {
     std::printf("  %-22s %s\n", name.c_str(), colon == std::string::npos ? "" : first.substr(colon + 2).c_str());
   }
   std::cout << "drag models (coupling.drag):\n";
-  for (const auto& m : spa::drag::drag_models())
+  for (const auto& m : drag::drag_models())
     std::printf("  %-22s %s [%s]\n", std::string(m.name).c_str(), std::string(m.description).c_str(),
                 std::string(m.reference).c_str());
   std::cout << "cohesion models (cohesion.model):\n";
-  for (const auto& m : spa::cohesion::cohesion_models())
+  for (const auto& m : cohesion::cohesion_models())
     std::printf("  %-22s %s [%s]\n", std::string(m.name).c_str(), std::string(m.description).c_str(),
                 std::string(m.reference).c_str());
   return 0;
 }
 
-std::string preset_path(const std::string& preset) {
-  if (preset.empty()) return {};
-  const std::string path = preset.find(".ini") != std::string::npos ? preset : std::string(SPA_PRESET_DIR) + "/" + preset + ".ini";
-  if (!std::filesystem::exists(path))
-    throw spa::ParameterError("no preset '" + preset + "' (" + path + " does not exist; spa-validate list shows the shipped ones)");
-  return path;
-}
-
-void request_stop(int) { spa::studies::g_stop_requested = true; }
-
-// Progress lines redrawn in place on a terminal; plain periodic lines in a log or a pipe.
-bool live_progress() { return spa::studies::ProgressBoard::is_terminal(stdout); }
-constexpr const char* kProgressHelp =
-    "wall time between progress lines when the output is not a terminal, s (a terminal shows live lines)";
-
 int run_run(const std::vector<std::string>& args) {
   std::string scenario, rotation = "original", out = "results";
-  spa::studies::RunRequest q;
+  studies::RunRequest q;
   int m = 1;
   bool naive = false;
   double progress_every = 10.0;
@@ -208,60 +199,45 @@ int run_run(const std::vector<std::string>& args) {
        "wall time between checkpoints, s (0: after every gas step)")
       ("progress-every", po::value(&progress_every)->default_value(progress_every, "10"), kProgressHelp);
   po::variables_map vm;
-  if (!spa::studies::parse_command(args, opts, vm, "scenario", 1, po::value(&scenario))) return 0;
-  if (scenario.empty()) throw spa::ParameterError("give a scenario (spa-validate list shows them)");
+  if (!parse_command(args, opts, vm, "scenario", 1, po::value(&scenario))) return 0;
+  if (scenario.empty()) throw ParameterError("give a scenario (spa-validate list shows them)");
   if (rotation != "original" && rotation != "representative")
-    throw spa::ParameterError("--rotation = '" + rotation + "'; allowed: original, representative");
-  spa::require_in("--output-interval", q.output_interval, "s", spa::positive());
-  spa::require_in("--checkpoint-every", q.checkpoint_wall, "s", spa::non_negative());
-  spa::require_in("--progress-every", progress_every, "s", spa::non_negative());
+    throw ParameterError("--rotation = '" + rotation + "'; allowed: original, representative");
+  require_in("--output-interval", q.output_interval, "s", positive());
+  require_in("--checkpoint-every", q.checkpoint_wall, "s", non_negative());
+  require_in("--progress-every", progress_every, "s", non_negative());
   q.scenario_file = scenario.find(".ini") != std::string::npos ? scenario : std::string(SPA_SCENARIO_DIR) + "/" + scenario + ".ini";
   if (!std::filesystem::exists(q.scenario_file))
-    throw spa::ParameterError("no scenario '" + scenario + "' (" + q.scenario_file + " does not exist; spa-validate list shows them)");
-  q.spa = {.m = m, .mode = naive ? spa::SpaMode::naive : spa::SpaMode::spa,
-           .rotation = rotation == "original" ? spa::RotationFrom::original : spa::RotationFrom::representative};
+    throw ParameterError("no scenario '" + scenario + "' (" + q.scenario_file + " does not exist; spa-validate list shows them)");
+  q.spa = {.m = m, .mode = naive ? SpaMode::naive : SpaMode::spa,
+           .rotation = rotation == "original" ? RotationFrom::original : RotationFrom::representative};
   q.out_dir = out;
   q.preset_file = q.preset_file == "paper" ? std::string() : preset_path(q.preset_file);
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
 
-  spa::studies::RunReport r;
+  studies::RunReport r;
   {
-    spa::studies::ProgressBoard board(stdout, 1, live_progress(), progress_every);
-    const std::string label = spa::studies::run_label(q);
-    r = spa::studies::run_scenario(q, [&](const spa::studies::RunState& st) { board.update(0, label, st); });
+    studies::ProgressBoard board(stdout, 1, live_progress(), progress_every);
+    const std::string label = studies::run_label(q);
+    r = studies::run_scenario(q, [&](const studies::RunState& st) { board.update(0, label, st); });
   }
   switch (r.status) {
-    case spa::studies::RunStatus::skipped:
+    case studies::RunStatus::skipped:
       std::printf("%s: already complete with these inputs (skipped)\n", r.dir.c_str());
       return 0;
-    case spa::studies::RunStatus::interrupted:
+    case studies::RunStatus::interrupted:
       std::printf("%s: interrupted; checkpoint written, run the same command to resume\n", r.dir.c_str());
       return 130;
-    case spa::studies::RunStatus::completed:
+    case studies::RunStatus::completed:
       break;
   }
   std::printf("%s: complete%s (timeseries.csv, meta.json)\n", r.dir.c_str(), r.resumed ? " (resumed)" : "");
   return 0;
 }
 
-// OUT/study.json: what the matrix was asked to do, for `report` to read back.
-void write_study_json(const spa::studies::MatrixRequest& q, const std::string& preset, const std::string& started,
-                      const std::string& finished) {
-  using spa::io::json_escape;
-  std::ostringstream js;
-  js << "{\n  \"preset\": \"" << json_escape(preset) << "\",\n  \"drag\": \"" << json_escape(q.drag)
-     << "\",\n  \"cohesion\": \"" << json_escape(q.cohesion) << "\",\n  \"sets\": [";
-  for (std::size_t k = 0; k < q.sets.size(); ++k) js << (k ? ", " : "") << '"' << json_escape(q.sets[k]) << '"';
-  js << "],\n  \"jobs\": " << q.jobs << ",\n  \"seeds\": " << q.n_seeds << ",\n  \"threads\": " << omp_get_max_threads()
-     << ",\n  \"host\": \"" << json_escape(spa::studies::host_name()) << "\",\n  \"revision\": \"" << spa::studies::git_revision()
-     << "\",\n  \"started\": \"" << started << "\",\n  \"finished\": \"" << finished << "\"\n}\n";
-  std::filesystem::create_directories(q.out_dir);
-  spa::io::write_file_atomically((std::filesystem::path(q.out_dir) / "study.json").string(), js.str());
-}
-
 int run_all(const std::vector<std::string>& args) {
-  spa::studies::MatrixRequest q;
+  studies::MatrixRequest q;
   q.scenario_dir = SPA_SCENARIO_DIR;
   std::string preset = "paper", junit;
   double progress_every = 10.0;
@@ -284,76 +260,46 @@ int run_all(const std::vector<std::string>& args) {
       ("junit", po::value(&junit), "also write the verdicts as a JUnit XML file")
       ("no-report", po::bool_switch(&no_report), "run the matrix only (build the report later with `report`)");
   po::variables_map vm;
-  if (!spa::studies::parse_command(args, opts, vm)) return 0;
-  spa::require_in("--progress-every", progress_every, "s", spa::non_negative());
-  spa::require_in("--jobs", q.jobs, "", spa::Interval{1.0, 64.0, true, true});
-  spa::require_in("--seeds", q.n_seeds, "", spa::Interval{1.0, 100.0, true, true});
-  if (!q.drag.empty()) spa::drag::find_drag_model(q.drag);
-  if (!q.cohesion.empty()) spa::cohesion::find_cohesion_model(q.cohesion);
+  if (!parse_command(args, opts, vm)) return 0;
+  require_in("--progress-every", progress_every, "s", non_negative());
+  require_in("--jobs", q.jobs, "", Interval{1.0, 64.0, true, true});
+  require_in("--seeds", q.n_seeds, "", Interval{1.0, 100.0, true, true});
+  if (!q.drag.empty()) drag::find_drag_model(q.drag);
+  if (!q.cohesion.empty()) cohesion::find_cohesion_model(q.cohesion);
   q.preset_file = preset == "paper" ? std::string() : preset_path(preset);
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   int complete = 0, skipped = 0, interrupted = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string started = spa::studies::now_iso();
+  const std::string started = analysis::now_iso();
   write_study_json(q, preset, started, "");
-  spa::studies::ProgressBoard board(stdout, q.jobs, live_progress(), progress_every);
-  spa::studies::run_matrix(
+  studies::ProgressBoard board(stdout, q.jobs, live_progress(), progress_every);
+  studies::run_matrix(
       q,
-      [&](int slot, const spa::studies::RunRequest& r, const spa::studies::RunReport& rep) {
-        const char* what = rep.status == spa::studies::RunStatus::completed ? "complete"
-                           : rep.status == spa::studies::RunStatus::skipped ? "skipped (already complete)"
+      [&](int slot, const studies::RunRequest& r, const studies::RunReport& rep) {
+        const char* what = rep.status == studies::RunStatus::completed ? "complete"
+                           : rep.status == studies::RunStatus::skipped ? "skipped (already complete)"
                                                                             : "interrupted (checkpoint written)";
-        (rep.status == spa::studies::RunStatus::completed ? complete
-         : rep.status == spa::studies::RunStatus::skipped ? skipped
+        (rep.status == studies::RunStatus::completed ? complete
+         : rep.status == studies::RunStatus::skipped ? skipped
                                                           : interrupted)++;
         char line[512];
-        std::snprintf(line, sizeof line, "  %s: %s [%s, %s]", spa::studies::run_label(r).c_str(), what,
+        std::snprintf(line, sizeof line, "  %s: %s [%s, %s]", studies::run_label(r).c_str(), what,
                       rep.dir.c_str(),
-                      spa::studies::format_duration(
+                      studies::format_duration(
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())
                           .c_str());
         board.finish(slot, line);
       },
-      [&](int slot, const spa::studies::RunRequest& r, const spa::studies::RunState& st) {
-        board.update(slot, spa::studies::run_label(r), st);
+      [&](int slot, const studies::RunRequest& r, const studies::RunState& st) {
+        board.update(slot, studies::run_label(r), st);
       });
   std::printf("matrix: %d complete, %d skipped, %d interrupted; results in %s\n", complete, skipped, interrupted,
               q.out_dir.c_str());
   if (interrupted) return 130;
-  write_study_json(q, preset, started, spa::studies::now_iso());
+  write_study_json(q, preset, started, analysis::now_iso());
   if (no_report) return 0;
-  return spa::studies::report_and_summarize(q.out_dir, preset, junit);
+  return report_and_summarize(q.out_dir, preset, junit);
 }
 
-int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::cout << kUsage;
-    return argc < 2 ? 2 : 0;
-  }
-  const std::string command = argv[1];
-  const std::vector<std::string> args(argv + 2, argv + argc);
-  try {
-    if (command == "demo") return run_demo(args);
-    if (command == "list") return run_list(args);
-    if (command == "run") return run_run(args);
-    if (command == "all") return run_all(args);
-    if (command == "umf") return spa::studies::run_umf(args);
-    if (command == "bubbles") return spa::studies::run_bubbles(args);
-    if (command == "mixing") return spa::studies::run_mixing(args);
-    if (command == "metrics") return spa::studies::run_metrics(args);
-    if (command == "report") return spa::studies::run_report(args);
-    if (command == "compare") return spa::studies::run_compare(args);
-    std::cerr << "spa-validate: unknown command '" << command << "'\n" << kUsage;
-    return 2;
-  } catch (const po::error& e) {
-    std::cerr << "spa-validate " << command << ": " << e.what() << '\n';
-    return 2;
-  } catch (const spa::ParameterError& e) {
-    std::cerr << "spa-validate " << command << ": invalid input: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "spa-validate " << command << ": " << e.what() << '\n';
-    return 2;
-  }
-}
+}  // namespace spa::app

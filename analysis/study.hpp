@@ -4,21 +4,21 @@
 // the bubbles of its voidage snapshots at each eps_bcl. This is the one data model the
 // verdicts, the plots and the report read; nothing here knows about bands.
 //
-// Layout read: DIR/study.json (preset, models, threads; written by `all`), and for each run
+// Layout read (analysis/run_record.hpp): DIR/study.json, and for each SPA run
 // DIR/<scenario>/spa_m<m>_seed<s>/ with meta.json, timeseries.csv, voidage_NNNN.vtk and
-// particles_NNNN.vtk (studies/runner.hpp). Runs without meta.json (unfinished) are listed
-// in `unfinished` and otherwise ignored. Analysing writes each run's bubbles.csv and
+// particles_NNNN.vtk. Runs without meta.json (unfinished) are listed in `unfinished` and
+// otherwise ignored. Analysing writes each run's bubbles.csv and
 // histogram.csv next to its snapshots (the same tables `spa-validate bubbles` writes).
 
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "analysis/bubbles.hpp"
-#include "analysis/mixing.hpp"
-#include "analysis/umf.hpp"
+#include "bubbles.hpp"
+#include "mixing.hpp"
+#include "umf.hpp"
 
-namespace spa::reports {
+namespace spa::analysis {
 
 // Mixing is measured on H_L / H_bed (H_bed: the bed height at the same instant), which is
 // ≈ 1/4 in the static bed and 1/2 when mixed, and which bed expansion alone leaves alone
@@ -30,8 +30,6 @@ constexpr double kBreakthroughMargin = 0.02;
 // Histogram bins of D_b: the bed width / 50 (10 mm for the paper's Group D bed, as in its
 // Fig 7; 1 mm for its Group A bed), up to the bed width.
 constexpr double kBubbleBinsPerWidth = 50.0;
-
-using BubbleLevel = analysis::BubbleLevel;
 
 struct Snapshot {
   std::string file;  // path
@@ -52,11 +50,11 @@ struct RunAnalysis {
   // timeseries.csv
   std::vector<double> t, u0, dP, H_L, bed_height;  // s, m/s, Pa, m, m
   // u_mf: when the run has a defluidization branch (u0 decreases after its maximum).
-  std::vector<analysis::UmfSample> defluidization;  // the branch, binned as the fit saw it
-  std::optional<analysis::UmfFit> umf;
+  std::vector<UmfSample> defluidization;  // the branch, binned as the fit saw it
+  std::optional<UmfFit> umf;
   std::string umf_error;     // why there is no fit, when there is a branch
-  double umf_wen_yu = 0.0;   // Wen & Yu (1966) for the original particle, m/s
-  analysis::MixingTimes mixing;     // of H_L / H_bed (see kBreakthroughMargin)
+  double umf_wen_yu = 0.0;   // Wen & Yu (1966) for the original particle (correlations.hpp), m/s
+  MixingTimes mixing;     // of H_L / H_bed (see kBreakthroughMargin)
   std::vector<BubbleLevel> bubbles;  // one per eps_bcl of the run's inputs
   std::vector<Snapshot> voidage, particle_snapshots;
 
@@ -91,13 +89,9 @@ struct MetricRow {
 };
 std::vector<MetricRow> study_metrics(const Study& study);
 
-// Wen & Yu (1966): Re_mf = sqrt(33.7² + 0.0408 Ar) − 33.7, Ar = d³ ρ_f (ρ_p − ρ_f) g / μ_f²,
-// u_mf = Re_mf μ_f / (ρ_f d). SI units; returns m/s.
-double wen_yu_umf(double d, double rho_p, double rho_f, double mu_f);
-
 // Reads and analyses DIR. `preset` is used when DIR has no study.json (results written
 // before it existed); otherwise study.json's wins. Throws ParameterError for a folder
 // without runs or unreadable files (naming them).
 Study analyse_study(const std::string& dir, const std::string& preset = "");
 
-}  // namespace spa::reports
+}  // namespace spa::analysis

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace spa::io {
+namespace spa::analysis {
 
 // The text as the body of a JSON string (quotes, backslashes, control characters escaped).
 std::string json_escape(const std::string& s);
@@ -22,4 +22,4 @@ std::optional<double> json_number_field(const std::string& json, const std::stri
 // The strings of an array "key": ["a", "b"]; empty when absent.
 std::vector<std::string> json_string_array_field(const std::string& json, const std::string& key);
 
-}  // namespace spa::io
+}  // namespace spa::analysis

@@ -11,9 +11,9 @@
 
 #include "analysis/vtk.hpp"
 #include "solver/params.hpp"
-#include "studies/commands.hpp"
+#include "app/commands.hpp"
 
-namespace spa::studies {
+namespace spa::app {
 namespace {
 
 namespace fs = std::filesystem;
@@ -167,4 +167,4 @@ TEST(BubblesCommand, NoTimeAndNoDtIsAnError) {
 }
 
 }  // namespace
-}  // namespace spa::studies
+}  // namespace spa::app

@@ -1,16 +1,16 @@
-#include "command_report.hpp"
+#include "app/commands.hpp"
 
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <map>
 
-#include "cli.hpp"
+#include "app/cli.hpp"
 #include "reports/report.hpp"
 #include "solver/params.hpp"
 
 namespace po = boost::program_options;
 
-namespace spa::studies {
+namespace spa::app {
 
 int report_and_summarize(const std::string& results_dir, const std::string& preset, const std::string& junit_file,
                          const std::string& bands_file) {
@@ -69,4 +69,4 @@ int run_compare(const std::vector<std::string>& args) {
   return 0;
 }
 
-}  // namespace spa::studies
+}  // namespace spa::app

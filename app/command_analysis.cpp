@@ -1,5 +1,5 @@
-// `spa-validate umf` and `spa-validate bubbles`: the analysis library on files from any
-// solver, with a human summary, machine-readable output (--json, CSV) and clear errors.
+// `spa-validate umf`, `bubbles`, `mixing` and `metrics`: the analysis library on files from
+// any solver, with a human summary, machine-readable output (--json, CSV) and clear errors.
 
 #include <boost/program_options.hpp>
 #include <cmath>
@@ -16,15 +16,15 @@
 #include "analysis/mixing.hpp"
 #include "analysis/umf.hpp"
 #include "analysis/vtk.hpp"
-#include "cli.hpp"
-#include "commands.hpp"
+#include "app/cli.hpp"
+#include "app/commands.hpp"
 #include "solver/io/atomic_file.hpp"
-#include "solver/io/json.hpp"
+#include "analysis/json.hpp"
 #include "solver/params.hpp"
 
 namespace po = boost::program_options;
 
-namespace spa::studies {
+namespace spa::app {
 
 namespace {
 
@@ -59,8 +59,8 @@ int run_umf(const std::vector<std::string>& args) {
   if (json) {
     std::printf("{\"u_mf\": %s, \"plateau_dP\": %s, \"a\": %s, \"b\": %s, \"rms_plateau\": %s, \"rms_fixed_bed\": %s, "
                 "\"n_plateau\": %zu, \"n_fixed_bed\": %zu}\n",
-                io::json_number(f.u_mf).c_str(), io::json_number(f.plateau_dP).c_str(), io::json_number(f.a).c_str(), io::json_number(f.b).c_str(),
-                io::json_number(f.rms_plateau).c_str(), io::json_number(f.rms_fixed_bed).c_str(), f.n_plateau, f.n_fixed_bed);
+                analysis::json_number(f.u_mf).c_str(), analysis::json_number(f.plateau_dP).c_str(), analysis::json_number(f.a).c_str(), analysis::json_number(f.b).c_str(),
+                analysis::json_number(f.rms_plateau).c_str(), analysis::json_number(f.rms_fixed_bed).c_str(), f.n_plateau, f.n_fixed_bed);
   } else {
     std::printf("u_mf              %.5g m/s\n", f.u_mf);
     std::printf("plateau dP        %.5g Pa  (rms residual %.3g Pa, %zu points)\n", f.plateau_dP, f.rms_plateau, f.n_plateau);
@@ -116,8 +116,8 @@ int run_bubbles(const std::vector<std::string>& args) {
     }
     const std::size_t n = result[l].bubbles.size();
     const double d_mean = n ? d_sum / static_cast<double>(n) : NAN, u_mean = u_n ? u_sum / u_n : NAN;
-    summary << (l ? ", " : "") << "{\"eps_bcl\": " << io::json_number(eps_bcl[l]) << ", \"bubbles\": " << n
-            << ", \"mean_D_b\": " << io::json_number(d_mean) << ", \"mean_u_b\": " << io::json_number(u_mean) << '}';
+    summary << (l ? ", " : "") << "{\"eps_bcl\": " << analysis::json_number(eps_bcl[l]) << ", \"bubbles\": " << n
+            << ", \"mean_D_b\": " << analysis::json_number(d_mean) << ", \"mean_u_b\": " << analysis::json_number(u_mean) << '}';
     if (!json)
       std::printf("eps_bcl = %.2f: %zu bubbles in %zu snapshots, mean D_b %.4g m, mean u_b %.4g m/s (%d tracked steps)\n",
                   eps_bcl[l], n, fields.size(), d_mean, u_mean, u_n);
@@ -155,15 +155,15 @@ int run_mixing(const std::vector<std::string>& args) {
   if (!vm.count("bed-height")) bed_height = 4.0 * series.front().H_L;
   require_in("--bed-height", bed_height, "m", positive());
   const analysis::MixingTimes m = analysis::mixing_times(series, margin_fraction * bed_height, bed_height);
-  auto show = [](const std::optional<double>& t) { return t ? io::json_number(*t) : std::string("null"); };
+  auto show = [](const std::optional<double>& t) { return t ? analysis::json_number(*t) : std::string("null"); };
   if (json) {
-    std::printf("{\"H_L0\": %s, \"mixed_level\": %s, \"t_breakthrough\": %s, \"t_mixed\": %s}\n", io::json_number(m.H_L0).c_str(),
-                io::json_number(m.mixed_level).c_str(), show(m.t_breakthrough).c_str(), show(m.t_mixed).c_str());
+    std::printf("{\"H_L0\": %s, \"mixed_level\": %s, \"t_breakthrough\": %s, \"t_mixed\": %s}\n", analysis::json_number(m.H_L0).c_str(),
+                analysis::json_number(m.mixed_level).c_str(), show(m.t_breakthrough).c_str(), show(m.t_mixed).c_str());
   } else {
     std::printf("static H_L        %.5g m (bed height %.5g m, margin %.3g m)\n", m.H_L0, bed_height,
                 margin_fraction * bed_height);
-    std::printf("breakthrough      %s\n", m.t_breakthrough ? (io::json_number(*m.t_breakthrough) + " s").c_str() : "not reached");
-    std::printf("fully mixed       %s (level %.5g m)\n", m.t_mixed ? (io::json_number(*m.t_mixed) + " s").c_str() : "not reached",
+    std::printf("breakthrough      %s\n", m.t_breakthrough ? (analysis::json_number(*m.t_breakthrough) + " s").c_str() : "not reached");
+    std::printf("fully mixed       %s (level %.5g m)\n", m.t_mixed ? (analysis::json_number(*m.t_mixed) + " s").c_str() : "not reached",
                 m.mixed_level);
   }
   return 0;
@@ -191,7 +191,7 @@ int run_metrics(const std::vector<std::string>& args) {
     const auto a = analysis::read_csv_columns(files[0], {"t", "H_L"});
     const auto r = analysis::read_csv_columns(files[1], {"t", "H_L"});
     const double e = analysis::mean_relative_error(a.values.at("t"), a.values.at("H_L"), r.values.at("t"), r.values.at("H_L"));
-    if (json) std::printf("{\"H_L_mean_relative_error\": %s}\n", io::json_number(e).c_str());
+    if (json) std::printf("{\"H_L_mean_relative_error\": %s}\n", analysis::json_number(e).c_str());
     else std::printf("H_L mean relative error  %.4g\n", e);
     return 0;
   }
@@ -212,17 +212,17 @@ int run_metrics(const std::vector<std::string>& args) {
   for (const auto& [level, ref] : d_r) {
     const auto it = d_a.find(level);
     const std::vector<double> test = it == d_a.end() ? std::vector<double>{} : it->second;
-    const double ratio = analysis::count_ratio(test.size(), ref.size());
-    const double w1 = test.empty() ? NAN : analysis::wasserstein1(test, ref);
-    const double ks = test.empty() ? NAN : analysis::ks_statistic(test, ref);
+    const analysis::SampleComparison d = analysis::compare_samples(test, ref);
+    const double ratio = d.count_ratio, w1 = d.wasserstein1, ks = d.ks;
     double w1_u = NAN, ks_u = NAN;
     if (u_a.count(level) && u_r.count(level)) {
-      w1_u = analysis::wasserstein1(u_a.at(level), u_r.at(level));
-      ks_u = analysis::ks_statistic(u_a.at(level), u_r.at(level));
+      const analysis::SampleComparison u = analysis::compare_samples(u_a.at(level), u_r.at(level));
+      w1_u = u.wasserstein1;
+      ks_u = u.ks;
     }
-    js << (first ? "" : ", ") << "{\"eps_bcl\": " << io::json_number(level) << ", \"count_ratio\": " << io::json_number(ratio)
-       << ", \"D_b_wasserstein1\": " << io::json_number(w1) << ", \"D_b_ks\": " << io::json_number(ks) << ", \"u_b_wasserstein1\": " << io::json_number(w1_u)
-       << ", \"u_b_ks\": " << io::json_number(ks_u) << '}';
+    js << (first ? "" : ", ") << "{\"eps_bcl\": " << analysis::json_number(level) << ", \"count_ratio\": " << analysis::json_number(ratio)
+       << ", \"D_b_wasserstein1\": " << analysis::json_number(w1) << ", \"D_b_ks\": " << analysis::json_number(ks) << ", \"u_b_wasserstein1\": " << analysis::json_number(w1_u)
+       << ", \"u_b_ks\": " << analysis::json_number(ks_u) << '}';
     first = false;
     if (!json)
       std::printf("eps_bcl = %.2f: count ratio %.3g, D_b W1 %.4g m KS %.3g, u_b W1 %.4g m/s KS %.3g\n", level, ratio, w1, ks,
@@ -233,4 +233,4 @@ int run_metrics(const std::vector<std::string>& args) {
   return 0;
 }
 
-}  // namespace spa::studies
+}  // namespace spa::app

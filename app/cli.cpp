@@ -1,10 +1,10 @@
-#include "cli.hpp"
+#include "app/cli.hpp"
 
 #include <iostream>
 
 namespace po = boost::program_options;
 
-namespace spa::studies {
+namespace spa::app {
 
 bool parse_command(const std::vector<std::string>& args, const po::options_description& visible, po::variables_map& vm,
                    const char* positional, int count, const po::value_semantic* positional_value) {
@@ -26,4 +26,4 @@ bool parse_command(const std::vector<std::string>& args, const po::options_descr
   return true;
 }
 
-}  // namespace spa::studies
+}  // namespace spa::app

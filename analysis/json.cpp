@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-namespace spa::io {
+namespace spa::analysis {
 
 std::string json_escape(const std::string& s) {
   std::string out;
@@ -105,4 +105,4 @@ std::vector<std::string> json_string_array_field(const std::string& json, const 
   return out;
 }
 
-}  // namespace spa::io
+}  // namespace spa::analysis

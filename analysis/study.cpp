@@ -1,0 +1,244 @@
+#include "study.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <tuple>
+#include <set>
+#include <sstream>
+
+#include "correlations.hpp"
+#include "ini.hpp"
+#include "metrics.hpp"
+#include "run_record.hpp"
+#include "solver/io/atomic_file.hpp"
+#include "solver/params.hpp"
+#include "vtk.hpp"
+#include "vtk_particles.hpp"
+
+namespace spa::analysis {
+
+namespace fs = std::filesystem;
+
+const BubbleLevel* RunAnalysis::level(double eps_bcl) const {
+  for (const BubbleLevel& l : bubbles)
+    if (std::abs(l.eps_bcl - eps_bcl) < 1e-9) return &l;
+  return nullptr;
+}
+
+std::vector<double> diameters(const BubbleLevel& level) {
+  std::vector<double> d;
+  for (const auto& b : level.bubbles) d.push_back(b.D_b);
+  return d;
+}
+
+std::vector<std::string> Study::scenarios() const {
+  std::set<std::string> names;
+  for (const RunAnalysis& r : runs) names.insert(r.scenario);
+  return {names.begin(), names.end()};
+}
+
+std::vector<int> Study::seeds_of(const std::string& scenario, int m) const {
+  std::vector<int> seeds;
+  for (const RunAnalysis& r : runs)
+    if (r.scenario == scenario && r.m == m) seeds.push_back(r.seed);
+  return seeds;
+}
+
+const RunAnalysis* Study::find(const std::string& scenario, int m, int seed) const {
+  for (const RunAnalysis& r : runs)
+    if (r.scenario == scenario && r.m == m && r.seed == seed) return &r;
+  return nullptr;
+}
+
+namespace {
+
+// The few inputs the analysis needs, from the INI text a run recorded in its meta.json.
+struct RecordedInputs {
+  double d = 0.0, rho_p = 0.0, rho_f = 0.0, mu_f = 0.0, bed_width = 0.0;
+  std::vector<double> eps_bcl;
+};
+
+RecordedInputs recorded_inputs(const std::string& inputs, const std::string& origin) {
+  std::map<std::string, IniValue> by_key;
+  for (IniValue& v : read_ini_text(inputs, origin)) by_key[v.key] = std::move(v);
+  auto text = [&](const std::string& key) -> const IniValue& {
+    const auto it = by_key.find(key);
+    if (it == by_key.end()) throw ParameterError(origin + ": no " + key);
+    return it->second;
+  };
+  auto number = [&](const std::string& key) {
+    const IniValue& v = text(key);
+    char* end = nullptr;
+    const double x = std::strtod(v.value.c_str(), &end);
+    if (v.value.empty() || *end != '\0' || !std::isfinite(x))
+      throw ParameterError(v.origin + ": " + key + " = '" + v.value + "' is not a number");
+    return x;
+  };
+  RecordedInputs r{number("bed.d"), number("bed.rho_p"), number("gas.rho_f"), number("gas.mu_f"), number("bed.width"), {}};
+  std::stringstream eps(text("analysis.eps_bcl").value);
+  for (std::string item; std::getline(eps, item, ',');) r.eps_bcl.push_back(std::stod(item));
+  return r;
+}
+
+// u_mf only where u0 falls after its maximum: a run that never defluidizes has no branch.
+void fit_defluidization(RunAnalysis& r) {
+  std::vector<UmfSample> series(r.t.size());
+  for (std::size_t k = 0; k < r.t.size(); ++k) series[k] = {r.t[k], r.u0[k], r.dP[k]};
+  const auto peak = std::max_element(r.u0.begin(), r.u0.end());
+  if (r.u0.back() >= 0.5 * *peak) return;
+  r.defluidization = defluidization_branch(series);
+  if (r.defluidization.size() > UmfOptions{}.max_points)
+    r.defluidization = bin_by_u0(r.defluidization, UmfOptions{}.max_points);
+  try {
+    r.umf = fit_umf_curve(r.defluidization);
+  } catch (const ParameterError& e) {
+    r.umf_error = e.what();
+  }
+}
+
+// Bubbles of every voidage snapshot at the run's eps_bcl levels, written beside them.
+void analyse_bubbles(RunAnalysis& r, const fs::path& dir, const RecordedInputs& in) {
+  std::vector<ScalarField> fields;
+  std::vector<double> times;
+  for (Snapshot& v : r.voidage) {
+    fields.push_back(read_vtk_scalar(v.file, "voidage"));
+    if (!fields.back().time) throw ParameterError(v.file + ": no TIME field");
+    v.t = *fields.back().time;
+    times.push_back(v.t);
+  }
+  if (fields.empty()) return;
+  r.bubbles = analyse_snapshots(fields, times, in.eps_bcl, in.bed_width / kBubbleBinsPerWidth, in.bed_width);
+  io::write_file_atomically((dir / "bubbles.csv").string(), bubbles_csv(r.bubbles));
+  io::write_file_atomically((dir / "histogram.csv").string(), histogram_csv(r.bubbles));
+}
+
+RunAnalysis analyse_run(const fs::path& dir, const std::string& scenario, int m, int seed) {
+  RunAnalysis r;
+  r.scenario = scenario;
+  r.dir = dir.string();
+  r.m = m;
+  r.seed = seed;
+  const RunMeta meta = read_meta((dir / "meta.json").string());
+  r.inputs = meta.inputs;
+  r.revision = meta.revision;
+  r.host = meta.host;
+  r.threads = meta.threads;
+  r.wall_s = meta.wall_s;
+  r.particles = meta.particles;
+  const RecordedInputs in = recorded_inputs(r.inputs, (dir / "meta.json").string() + " inputs");
+  r.d = in.d;
+  r.rho_p = in.rho_p;
+  r.rho_f = in.rho_f;
+  r.mu_f = in.mu_f;
+  r.bed_width = in.bed_width;
+  r.umf_wen_yu = wen_yu_umf(r.d, r.rho_p, r.rho_f, r.mu_f);
+
+  for (const TimeseriesRow& row : read_timeseries((dir / "timeseries.csv").string())) {
+    r.t.push_back(row.t);
+    r.u0.push_back(row.u0);
+    r.dP.push_back(row.dP);
+    r.H_L.push_back(row.H_L);
+    r.bed_height.push_back(row.bed_height);
+  }
+  fit_defluidization(r);
+  // Mixing on H_L / H_bed: an expanding bed lifts H_L and H_bed together, which is not
+  // mixing; the ratio starts near 1/4 and reaches 1/2 when the lower half is spread over the bed.
+  std::vector<MixingSample> mixing(r.t.size());
+  for (std::size_t k = 0; k < r.t.size(); ++k) mixing[k] = {r.t[k], r.H_L[k] / r.bed_height[k]};
+  r.mixing = mixing_times_to_level(mixing, kBreakthroughMargin, 0.5);
+
+  for (const std::string& f : snapshot_files(dir.string(), "voidage")) r.voidage.push_back({f, 0.0});
+  for (const std::string& f : snapshot_files(dir.string(), "particles")) r.particle_snapshots.push_back({f, particles_vtk_time(f)});
+  analyse_bubbles(r, dir, in);
+  return r;
+}
+
+}  // namespace
+
+Study analyse_study(const std::string& dir, const std::string& preset) {
+  if (!fs::is_directory(dir)) throw ParameterError("results folder '" + dir + "' does not exist");
+  Study st;
+  st.dir = dir;
+  st.preset = preset;
+  if (const std::optional<StudyRecord> q = read_study_record(dir)) {
+    st.preset = q->preset.empty() ? preset : q->preset;
+    st.drag = q->drag;
+    st.cohesion = q->cohesion;
+    st.revision = q->revision;
+    st.host = q->host;
+    st.started = q->started;
+    st.finished = q->finished;
+    st.threads = q->threads;
+    st.jobs = q->jobs;
+    st.seeds = q->seeds;
+    st.sets = q->sets;
+  }
+  if (st.preset.empty())
+    throw ParameterError(dir + ": no study.json (written by `spa-validate all`); say which preset the runs used with --preset");
+
+  std::vector<std::tuple<std::string, int, int, fs::path>> found;
+  for (const auto& scenario : fs::directory_iterator(dir)) {
+    if (!scenario.is_directory() || scenario.path().filename() == "beds" || scenario.path().filename() == "report") continue;
+    for (const auto& run : fs::directory_iterator(scenario.path())) {
+      const std::optional<RunFolderName> id = parse_spa_run_folder(run.path().filename().string());
+      if (!run.is_directory() || !id) continue;
+      if (!fs::exists(run.path() / "meta.json")) {
+        st.unfinished.push_back(run.path().string());
+        continue;
+      }
+      found.emplace_back(scenario.path().filename().string(), id->m, id->seed, run.path());
+    }
+  }
+  std::sort(found.begin(), found.end());
+  std::sort(st.unfinished.begin(), st.unfinished.end());
+  if (found.empty() && st.unfinished.empty()) throw ParameterError(dir + ": no runs found (expected <scenario>/spa_m<m>_seed<s>/)");
+  for (const auto& [scenario, m, seed, path] : found) st.runs.push_back(analyse_run(path, scenario, m, seed));
+  if (st.revision.empty() && !st.runs.empty()) st.revision = st.runs.front().revision;
+  if (st.host.empty() && !st.runs.empty()) st.host = st.runs.front().host;
+  return st;
+}
+
+std::vector<MetricRow> study_metrics(const Study& st) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  std::vector<MetricRow> rows;
+  for (const RunAnalysis& r : st.runs) {
+    auto add = [&](const std::string& name, const std::string& units, double v) {
+      rows.push_back({r.scenario, r.m, r.seed, name, units, v});
+    };
+    const RunAnalysis* ref = r.m == 1 ? nullptr : st.find(r.scenario, 1, r.seed);
+    if (!r.defluidization.empty()) {
+      add("u_mf", "m/s", r.umf ? r.umf->u_mf : nan);
+      add("u_mf/Wen-Yu", "-", r.umf ? r.umf->u_mf / r.umf_wen_yu : nan);
+      if (ref) add("u_mf error vs m=1", "-", r.umf && ref->umf ? relative_error(r.umf->u_mf, ref->umf->u_mf) : nan);
+    }
+    add("t_breakthrough", "s", r.mixing.t_breakthrough.value_or(inf));
+    add("t_mixed", "s", r.mixing.t_mixed.value_or(inf));
+    if (ref) add("H_L error vs m=1", "-", mean_relative_error(r.t, r.H_L, ref->t, ref->H_L));
+    for (const BubbleLevel& l : r.bubbles) {
+      char eps[16];
+      std::snprintf(eps, sizeof eps, " at %.2g", l.eps_bcl);
+      const std::vector<double> d = diameters(l);
+      double u_sum = 0.0;
+      int u_n = 0;
+      for (const auto& b : l.bubbles)
+        if (std::isfinite(b.u_b)) u_sum += b.u_b, ++u_n;
+      add(std::string("bubbles") + eps, "-", static_cast<double>(d.size()));
+      add(std::string("mean u_b") + eps, "m/s", u_n ? u_sum / u_n : nan);
+      if (!ref) continue;
+      const BubbleLevel* l1 = ref->level(l.eps_bcl);
+      const std::vector<double> d1 = l1 ? diameters(*l1) : std::vector<double>{};
+      const SampleComparison c = compare_samples(d, d1);
+      add(std::string("bubble count ratio vs m=1") + eps, "-", c.count_ratio);
+      add(std::string("D_b W1 vs m=1") + eps, "m", c.wasserstein1);
+      add(std::string("D_b KS vs m=1") + eps, "-", c.ks);
+    }
+    add("wall time", "s", r.wall_s);
+  }
+  return rows;
+}
+
+}  // namespace spa::analysis

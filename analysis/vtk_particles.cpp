@@ -1,0 +1,215 @@
+#include "vtk_particles.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "solver/io/atomic_file.hpp"
+#include "solver/params.hpp"
+
+namespace spa::analysis {
+
+void write_particles_vtk(const std::string& path, const Particles& p, int m, double time) {
+  const std::size_t n = p.size();
+  std::ostringstream out;
+  out.precision(std::numeric_limits<double>::max_digits10);
+  out << "# vtk DataFile Version 3.0\nspa-validate particles\nASCII\nDATASET POLYDATA\n";
+  out << "FIELD FieldData 2\nTIME 1 1 double\n" << time << "\nm 1 1 int\n" << m << '\n';
+  out << "POINTS " << n << " double\n";
+  for (std::size_t i = 0; i < n; ++i) out << p.x[i] << ' ' << p.y[i] << " 0\n";
+  out << "VERTICES " << n << ' ' << 2 * n << '\n';
+  for (std::size_t i = 0; i < n; ++i) out << "1 " << i << '\n';
+  out << "POINT_DATA " << n << "\nVECTORS velocity double\n";
+  for (std::size_t i = 0; i < n; ++i) out << p.vx[i] << ' ' << p.vy[i] << " 0\n";
+  out << "SCALARS diameter double 1\nLOOKUP_TABLE default\n";
+  for (std::size_t i = 0; i < n; ++i) out << 2.0 * p.radius[i] << '\n';
+  out << "SCALARS half_set int 1\nLOOKUP_TABLE default\n";
+  for (std::size_t i = 0; i < n; ++i) out << p.tag[i] << '\n';
+  io::write_file_atomically(path, out.str());
+}
+
+double particles_vtk_time(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  for (int k = 0; k < 10 && std::getline(in, line); ++k)
+    if (line.rfind("TIME ", 0) == 0 && std::getline(in, line)) return std::stod(line);
+  throw ParameterError(path + ": no TIME field in the first lines");
+}
+
+namespace {
+
+// Whitespace-separated tokens of the file after its two header lines, with errors that
+// name the file.
+class Tokens {
+ public:
+  Tokens(const std::string& path, std::istream& in) : path_(path), in_(in) {}
+
+  [[noreturn]] void fail(const std::string& what) const { throw ParameterError(path_ + ": " + what); }
+
+  std::optional<std::string> next() {
+    std::string word;
+    if (in_ >> word) return word;
+    return std::nullopt;
+  }
+  std::string word(const std::string& what) {
+    std::optional<std::string> w = next();
+    if (!w) fail("file ends where " + what + " was expected");
+    return *w;
+  }
+  void expect(const std::string& keyword) {
+    const std::string w = word("'" + keyword + "'");
+    if (w != keyword) fail("expected '" + keyword + "', found '" + w + "'");
+  }
+  double real(const std::string& what) {
+    const std::string w = word(what);
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(w, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != w.size() || !std::isfinite(v)) fail(what + " '" + w + "' is not a finite number");
+    return v;
+  }
+  long integer(const std::string& what) {
+    const double v = real(what);
+    if (v != std::floor(v)) fail(what + " '" + std::to_string(v) + "' is not an integer");
+    return static_cast<long>(v);
+  }
+
+ private:
+  const std::string& path_;
+  std::istream& in_;
+};
+
+// The snapshot as it is being read: which sections have been seen, and the particle count
+// from POINTS that every later section must agree with.
+struct Reader {
+  Tokens& tok;
+  ParticleSnapshot s;
+  std::optional<long> n;
+  bool have_time = false, have_m = false, have_d = false, have_half = false;
+
+  void count(const std::string& section) {
+    const long c = tok.integer(section + " count");
+    if (!n) tok.fail(section + " before POINTS");
+    if (c != *n) tok.fail(section + " has " + std::to_string(c) + " values, POINTS has " + std::to_string(*n));
+  }
+
+  void field() {
+    tok.word("FIELD name");
+    const long arrays = tok.integer("FIELD array count");
+    for (long a = 0; a < arrays; ++a) {
+      const std::string name = tok.word("FIELD array name");
+      const long comps = tok.integer(name + " components"), tuples = tok.integer(name + " tuples");
+      tok.word(name + " type");
+      if (comps * tuples != 1) tok.fail("FIELD array " + name + " must hold one value");
+      const double v = tok.real(name);
+      if (name == "TIME") {
+        s.time = v;
+        have_time = true;
+      } else if (name == "m") {
+        if (v != std::floor(v) || v < 1) tok.fail("m = " + std::to_string(v) + " is not a positive integer");
+        s.m = static_cast<int>(v);
+        have_m = true;
+      }
+    }
+  }
+
+  void points() {
+    if (n) tok.fail("two POINTS sections");
+    n = tok.integer("POINTS count");
+    if (*n < 0) tok.fail("POINTS count is negative");
+    tok.word("POINTS type");
+    for (long i = 0; i < *n; ++i) {
+      s.x.push_back(tok.real("x of point " + std::to_string(i)));
+      s.y.push_back(tok.real("y of point " + std::to_string(i)));
+      tok.real("z of point " + std::to_string(i));
+    }
+  }
+
+  void vertices() {
+    count("VERTICES");
+    const long size = tok.integer("VERTICES size");
+    for (long i = 0; i < size; ++i) tok.word("VERTICES entry");
+  }
+
+  void vectors() {
+    const std::string name = tok.word("VECTORS name");
+    tok.word(name + " type");
+    if (!n) tok.fail("VECTORS " + name + " before POINTS");
+    for (long i = 0; i < 3 * *n; ++i) tok.real(name + " component");
+  }
+
+  void scalar_value(const std::string& name, long i) {
+    const std::string what = name + " of point " + std::to_string(i);
+    if (name == "diameter") {
+      const double d = tok.real(what);
+      if (d <= 0.0) tok.fail(what + " = " + std::to_string(d) + " m is not positive");
+      s.d.push_back(d);
+    } else if (name == "half_set") {
+      const long h = tok.integer(what);
+      if (h != 0 && h != 1) tok.fail(what + " = " + std::to_string(h) + " is neither 0 (lower) nor 1 (upper)");
+      s.half_set.push_back(static_cast<int>(h));
+    } else {
+      tok.real(what);
+    }
+  }
+
+  void scalars() {
+    const std::string name = tok.word("SCALARS name");
+    tok.word(name + " type");
+    if (tok.integer(name + " components") != 1) tok.fail("SCALARS " + name + " must have one component");
+    tok.expect("LOOKUP_TABLE");
+    tok.word("LOOKUP_TABLE name");
+    if (!n) tok.fail("SCALARS " + name + " before POINTS");
+    if ((name == "diameter" && have_d) || (name == "half_set" && have_half)) tok.fail("two SCALARS " + name);
+    for (long i = 0; i < *n; ++i) scalar_value(name, i);
+    have_d = have_d || name == "diameter";
+    have_half = have_half || name == "half_set";
+  }
+
+  void section(const std::string& key) {
+    if (key == "FIELD") field();
+    else if (key == "POINTS") points();
+    else if (key == "VERTICES") vertices();
+    else if (key == "POINT_DATA") count("POINT_DATA");
+    else if (key == "VECTORS") vectors();
+    else if (key == "SCALARS") scalars();
+    else tok.fail("unexpected '" + key + "' (not a section of a particle snapshot)");
+  }
+
+  void require_complete() const {
+    if (!n) tok.fail("no POINTS section");
+    if (!have_time) tok.fail("no FIELD array TIME");
+    if (!have_m) tok.fail("no FIELD array m");
+    if (!have_d) tok.fail("no SCALARS diameter");
+    if (!have_half) tok.fail("no SCALARS half_set");
+  }
+};
+
+}  // namespace
+
+ParticleSnapshot read_particles_vtk(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ParameterError(path + ": cannot open the particle snapshot");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("# vtk DataFile", 0) != 0)
+    throw ParameterError(path + ": not a VTK legacy file (first line '" + line + "')");
+  std::getline(in, line);  // title, free text
+  Tokens tok(path, in);
+  if (const std::string format = tok.word("ASCII"); format != "ASCII")
+    tok.fail("only ASCII particle snapshots are read, found '" + format + "'");
+  tok.expect("DATASET");
+  if (const std::string type = tok.word("POLYDATA"); type != "POLYDATA")
+    tok.fail("expected DATASET POLYDATA, found '" + type + "'");
+  Reader r{tok, {}, std::nullopt};
+  while (std::optional<std::string> key = tok.next()) r.section(*key);
+  r.require_complete();
+  return r.s;
+}
+
+}  // namespace spa::analysis

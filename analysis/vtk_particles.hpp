@@ -1,0 +1,34 @@
+#pragma once
+// Particle snapshots, written by the runner for ParaView and read back for the report's bed
+// pictures: VTK legacy POLYDATA, ASCII (a person can read it), one vertex per particle,
+// with point data velocity (m/s), diameter (m, the representative d'), half_set (0 lower,
+// 1 upper) and field data m (magnification) and TIME (s). Written atomically.
+//
+// The reader takes only that format: sections are recognised by keyword in any order,
+// velocity and vertices are skipped, and anything else is an error rather than a guess.
+
+#include <string>
+#include <vector>
+
+#include "solver/particles.hpp"
+
+namespace spa::analysis {
+
+void write_particles_vtk(const std::string& path, const Particles& p, int m, double time);
+
+struct ParticleSnapshot {
+  double time = 0.0;                // s
+  int m = 1;                        // SPA magnification, -
+  std::vector<double> x, y, d;      // centre and representative diameter d', m
+  std::vector<int> half_set;        // 0 lower, 1 upper
+};
+
+// Throws spa::ParameterError whose message starts with the path and says what is wrong
+// (a missing section, a count that disagrees with POINTS, an unreadable or non-finite
+// number, a half_set other than 0 or 1, d' <= 0).
+ParticleSnapshot read_particles_vtk(const std::string& path);
+
+// TIME of a snapshot from its first lines, without reading the particles.
+double particles_vtk_time(const std::string& path);
+
+}  // namespace spa::analysis

@@ -1,0 +1,77 @@
+// spa-validate: the command line. Its main job is `all`: the study matrix, its analysis,
+// the verdicts against the paper's bands and the report; `run` is one run of it, `report`
+// and `compare` work on finished results, the analysis commands on any solver's files.
+// main parses the command name, dispatches through the table and maps errors to exit
+// status 2; each command lives in one of the command_*.cpp files.
+
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "solver/params.hpp"
+
+namespace {
+
+struct Command {
+  std::string_view name;
+  std::string_view summary;  // the usage text, continuation lines indented
+  int (*run)(const spa::app::Args&);
+};
+
+constexpr Command kCommands[] = {
+    {"demo", "pour and settle a DEM bed and report height, packing fraction,\n"
+             "coordination number and bottom-wall force against weight",
+     &spa::app::run_demo},
+    {"list", "the shipped scenarios, presets, drag and cohesion models", &spa::app::run_list},
+    {"run", "one scenario at one magnification and seed: pour, fluidize, write outputs", &spa::app::run_run},
+    {"all", "the matrix: every scenario x m = 1, 3, 6 x seeds, then the report\n(--preset paper|nightly|smoke)",
+     &spa::app::run_all},
+    {"report", "rebuild the report (verdicts, plots, HTML) of a results folder", &spa::app::run_report},
+    {"compare", "two results folders side by side (verdicts, metrics, plots overlaid)", &spa::app::run_compare},
+    {"umf", "minimum fluidization velocity from a u0, dP defluidization record (CSV)", &spa::app::run_umf},
+    {"bubbles", "bubble sizes and rise velocities from voidage snapshots (VTK)", &spa::app::run_bubbles},
+    {"mixing", "mixing breakthrough and fully mixed times from an H_L(t) record (CSV)", &spa::app::run_mixing},
+    {"metrics", "distances of a result from its reference (bubble tables or H_L records)", &spa::app::run_metrics},
+};
+
+std::string usage() {
+  std::string u = "usage: spa-validate <command> [options]\n\ncommands:\n";
+  for (const Command& c : kCommands) {
+    std::string name(c.name);
+    name.resize(9, ' ');
+    u += "  " + name;
+    for (const char ch : c.summary) u += ch == '\n' ? std::string("\n           ") : std::string(1, ch);
+    u += '\n';
+  }
+  return u + "\nrun 'spa-validate <command> --help' for the options of a command.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::cout << usage();
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string name = argv[1];
+  const spa::app::Args args(argv + 2, argv + argc);
+  try {
+    for (const Command& c : kCommands)
+      if (c.name == name) return c.run(args);
+    std::cerr << "spa-validate: unknown command '" << name << "'\n" << usage();
+    return 2;
+  } catch (const boost::program_options::error& e) {
+    std::cerr << "spa-validate " << name << ": " << e.what() << '\n';
+    return 2;
+  } catch (const spa::ParameterError& e) {
+    std::cerr << "spa-validate " << name << ": invalid input: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "spa-validate " << name << ": " << e.what() << '\n';
+    return 2;
+  }
+}

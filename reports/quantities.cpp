@@ -1,0 +1,149 @@
+#include "quantities.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "analysis/metrics.hpp"
+#include "bands.hpp"
+#include "solver/registry.hpp"
+#include "solver/spa/scaling.hpp"
+
+namespace spa::reports {
+
+namespace {
+
+using analysis::RunAnalysis, analysis::Study, analysis::BubbleLevel;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Measured ok(double v) { return {Measured::ok, v, ""}; }
+Measured missing(const std::string& why) { return {Measured::missing, 0.0, why}; }
+Measured unmeasurable(const std::string& why) { return {Measured::unmeasurable, 0.0, why}; }
+
+std::string label(int m) { return "m = " + std::to_string(m); }
+Measured no_run(const Band& b, int m) { return missing("no run of " + b.scenario + " at " + label(m)); }
+
+std::string eps_text(const Band& b) {
+  char text[32];
+  std::snprintf(text, sizeof text, "eps_bcl = %g", b.eps_bcl.value_or(std::numeric_limits<double>::quiet_NaN()));
+  return text;
+}
+
+// u_mf of a run, or why not.
+Measured umf_of(const RunAnalysis& r) {
+  if (r.umf) return ok(r.umf->u_mf);
+  if (r.defluidization.empty()) return unmeasurable(label(r.m) + " has no defluidization branch");
+  return unmeasurable("u_mf fit at " + label(r.m) + ": " + r.umf_error);
+}
+
+Measured umf(const Band& b, int m, int seed, const Study& st) {
+  const RunAnalysis* run = st.find(b.scenario, m, seed);
+  return run ? umf_of(*run) : no_run(b, m);
+}
+
+Measured umf_over_wen_yu(const Band& b, int m, int seed, const Study& st) {
+  const RunAnalysis* run = st.find(b.scenario, m, seed);
+  if (!run) return no_run(b, m);
+  Measured u = umf_of(*run);
+  if (u.kind == Measured::ok) u.value /= run->umf_wen_yu;
+  return u;
+}
+
+Measured umf_wen_yu(const Band& b, int m, int seed, const Study& st) {
+  const RunAnalysis* run = st.find(b.scenario, m, seed);
+  return run ? ok(run->umf_wen_yu) : no_run(b, m);
+}
+
+Measured umf_relative_to_m1(const Band& b, int m, int seed, const Study& st) {
+  const RunAnalysis *run = st.find(b.scenario, m, seed), *ref = st.find(b.scenario, 1, seed);
+  if (!run) return no_run(b, m);
+  if (!ref) return no_run(b, 1);
+  const Measured u = umf_of(*run), u1 = umf_of(*ref);
+  if (u.kind != Measured::ok) return u;
+  if (u1.kind != Measured::ok) return u1;
+  return ok(analysis::relative_error(u.value, u1.value));
+}
+
+Measured H_L_mean_relative_error(const Band& b, int m, int seed, const Study& st) {
+  const RunAnalysis *run = st.find(b.scenario, m, seed), *ref = st.find(b.scenario, 1, seed);
+  if (!run) return no_run(b, m);
+  if (!ref) return no_run(b, 1);
+  return ok(analysis::mean_relative_error(run->t, run->H_L, ref->t, ref->H_L));
+}
+
+// t_b(m) − t_b(the next smaller m of the ladder); +inf for a bed that never broke through.
+Measured breakthrough_delay(const Band& b, int m, int seed, const Study& st) {
+  const auto rung = std::find(kPaperMagnifications.begin(), kPaperMagnifications.end(), m);
+  const int previous = rung == kPaperMagnifications.begin() || rung == kPaperMagnifications.end() ? 1 : *(rung - 1);
+  const RunAnalysis *run = st.find(b.scenario, m, seed), *ref = st.find(b.scenario, previous, seed);
+  if (!run) return no_run(b, m);
+  if (!ref) return no_run(b, previous);
+  const double t = run->mixing.t_breakthrough.value_or(kInf), t_prev = ref->mixing.t_breakthrough.value_or(kInf);
+  if (std::isinf(t) && std::isinf(t_prev))
+    return unmeasurable("neither " + label(previous) + " nor " + label(m) + " broke through within the run");
+  return ok(t - t_prev);
+}
+
+Measured bubble_area_median(const Band& b, int m, int seed, const Study& st) {
+  const RunAnalysis* run = st.find(b.scenario, m, seed);
+  if (!run) return no_run(b, m);
+  const BubbleLevel* l = run->level(b.eps_bcl.value_or(NAN));
+  if (!l) return unmeasurable(label(m) + " has no bubble analysis at " + eps_text(b));
+  std::vector<std::pair<double, double>> by_size;  // (D_b, area)
+  double total = 0.0;
+  for (const auto& bub : l->bubbles) by_size.emplace_back(bub.D_b, bub.area), total += bub.area;
+  if (by_size.empty()) return unmeasurable(label(m) + ": no bubbles at " + eps_text(b));
+  std::sort(by_size.begin(), by_size.end());
+  double below = 0.0;
+  for (const auto& [d, a] : by_size)
+    if ((below += a) >= 0.5 * total) return ok(d);
+  return ok(by_size.back().first);
+}
+
+Measured bubble_w1_ratio_to_m6(const Band& b, int m, int seed, const Study& st) {
+  const RunAnalysis *run = st.find(b.scenario, m, seed), *ref = st.find(b.scenario, 1, seed),
+                    *six = st.find(b.scenario, 6, seed);
+  if (!run) return no_run(b, m);
+  if (!ref) return no_run(b, 1);
+  if (!six) return no_run(b, 6);
+  const double eps = b.eps_bcl.value_or(NAN);
+  const BubbleLevel *l = run->level(eps), *l1 = ref->level(eps), *l6 = six->level(eps);
+  if (!l || !l1 || !l6) return unmeasurable("no bubble analysis at " + eps_text(b));
+  const std::vector<double> d = diameters(*l), d1 = diameters(*l1), d6 = diameters(*l6);
+  if (d1.empty()) return unmeasurable("no bubbles in the original bed at " + eps_text(b));
+  // A bed without bubbles is as far from the original as can be.
+  const double w = d.empty() ? kInf : analysis::wasserstein1(d, d1);
+  const double w6 = d6.empty() ? kInf : analysis::wasserstein1(d6, d1);
+  if (std::isinf(w) && std::isinf(w6)) return unmeasurable("no bubbles in the SPA beds at " + eps_text(b));
+  if (w6 == 0.0) return ok(w == 0.0 ? 1.0 : kInf);
+  return ok(std::isinf(w6) ? 0.0 : w / w6);
+}
+
+constexpr std::array kQuantities{
+    Quantity{"umf_relative_to_m1", "-", false, "(u_mf(m) - u_mf(1)) / u_mf(1), same seed", &umf_relative_to_m1,
+             "defluidization"},
+    Quantity{"umf_over_wen_yu", "-", false, "u_mf(m) / Wen-Yu u_mf of the original particle", &umf_over_wen_yu,
+             "defluidization"},
+    Quantity{"umf", "m/s", false, "u_mf from the defluidization branch", &umf, "defluidization"},
+    Quantity{"umf_wen_yu", "m/s", false, "Wen-Yu (1966) u_mf of the scenario's particle and gas", &umf_wen_yu,
+             "defluidization"},
+    Quantity{"H_L_mean_relative_error", "-", false, "mean |H_L(m) - H_L(1)| / H_L(1) over the common time range",
+             &H_L_mean_relative_error, "H_L"},
+    Quantity{"breakthrough_delay", "s", false, "t_b(m) - t_b(previous m); never broken through = +inf",
+             &breakthrough_delay, "H_L"},
+    Quantity{"bubble_w1_ratio_to_m6", "-", true, "W1(D_b(m), D_b(1)) / W1(D_b(6), D_b(1)) at eps_bcl",
+             &bubble_w1_ratio_to_m6, "bubble_sizes"},
+    Quantity{"bubble_area_median", "m", true, "area-weighted median D_b at eps_bcl", &bubble_area_median,
+             "bubble_sizes"},
+};
+
+}  // namespace
+
+std::span<const Quantity> quantities() { return kQuantities; }
+
+const Quantity& find_quantity(std::string_view name) { return find_by_name(kQuantities, name, "quantity"); }
+
+}  // namespace spa::reports

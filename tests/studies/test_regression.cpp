@@ -1,0 +1,70 @@
+// The regression tier: a few numbers of tiny runs, stored with their provenance, so that a
+// silent change of physics (a contact law, the gas solver, the coupling, the pour, the
+// cohesion) fails a named test instead of drifting through the nightly unnoticed.
+//
+// Provenance: the `smoke` preset at m = 3, seed 1, run by `spa-validate all --preset smoke`
+// at commit c208341 (2026-12-12) on the development machine (x86-64, GCC 12, -march=native,
+// Release), last row of each run's timeseries.csv (t = 0.05 s: u0 back at 0 after the
+// smoke protocol), and for the dry bed also its third row (t = 0.02 s, at the top of the
+// ramp to 1.2 m/s). The
+// values are printed with 10 significant digits, so the tolerance is 1e-8 relative: far
+// below any physical change, above the last printed digit. When a change of physics is
+// intended, rerun the smoke preset, replace the numbers and say why in the commit.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "analysis/run_record.hpp"
+#include "studies/runner.hpp"
+
+namespace spa::studies {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Stored {
+  std::size_t row;
+  double t, dP, H_L, bed_height;  // s, Pa, m, m
+};
+
+void expect_regression(const std::string& scenario, const std::vector<Stored>& stored) {
+  const fs::path out = fs::temp_directory_path() / ("spa_regression_" + scenario + "_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  RunRequest q;
+  q.scenario_file = SPA_SOURCE_DIR "/studies/scenarios/" + scenario + ".ini";
+  q.preset_file = SPA_SOURCE_DIR "/studies/presets/smoke.ini";
+  q.spa = SpaScaling{.m = 3};
+  q.out_dir = out.string();
+  const RunReport r = run_scenario(q);
+  ASSERT_EQ(r.status, RunStatus::completed);
+  const std::vector<analysis::TimeseriesRow> rows = analysis::read_timeseries(r.dir + "/timeseries.csv");
+  fs::remove_all(out);
+  for (const Stored& s : stored) {
+    ASSERT_LT(s.row, rows.size()) << scenario;
+    const analysis::TimeseriesRow& got = rows[s.row];
+    const auto near = [](double a, double b) { return std::abs(a - b) <= 1e-8 * std::abs(b); };
+    EXPECT_PRED2(near, got.t, s.t) << scenario << " row " << s.row << ": t";
+    EXPECT_PRED2(near, got.dP, s.dP) << scenario << " row " << s.row << ": dP";
+    EXPECT_PRED2(near, got.H_L, s.H_L) << scenario << " row " << s.row << ": H_L";
+    EXPECT_PRED2(near, got.bed_height, s.bed_height) << scenario << " row " << s.row << ": bed height";
+  }
+}
+
+TEST(Regression, GroupDDrySmokeAtM3) {
+  expect_regression("group_d_dry", {{2, 0.02008704084, 1090.95234, 0.01376744328, 0.05405110889}, {5, 0.05007875158, 1.493153965, 0.01497072523, 0.05522217685}});
+}
+
+TEST(Regression, GroupDWetSmokeAtM3) {
+  expect_regression("group_d_wet", {{5, 0.05007875158, 3.734529364, 0.01487810795, 0.0551659843}});
+}
+
+TEST(Regression, GroupABubblingSmokeAtM3) {
+  expect_regression("group_a_bubbling", {{5, 0.05006134603, 18.77070009, 0.001928530432, 0.005991519848}});
+}
+
+}  // namespace
+}  // namespace spa::studies
