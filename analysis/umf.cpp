@@ -70,6 +70,121 @@ std::optional<std::pair<double, double>> ergun_fit(const std::vector<UmfSample>&
   return std::pair{(sy1 * s4 - sy2 * s3) / det, (s2 * sy2 - s3 * sy1) / det};
 }
 
+// The points sorted by u0, once they are shown to be enough for m on each branch and to
+// span a positive u0 range.
+std::vector<UmfSample> fit_points(std::span<const UmfSample> points, std::size_t m) {
+  if (m < 2) fail("fit_umf: min_branch_points must be at least 2");
+  check_values(points, "fit_umf");
+  std::vector<UmfSample> pts(points.begin(), points.end());
+  sort_by_u0(pts);
+  const std::size_t n = pts.size();
+  if (n < 2 * m) {
+    std::ostringstream s;
+    s << "fit_umf: " << n << " points (after branch selection and binning), at least " << 2 * m
+      << " needed (" << m << " on the fixed bed and " << m << " on the plateau)";
+    fail(s.str());
+  }
+  const double umin = pts.front().u0, umax = pts.back().u0;
+  if (!(umax > 0.0) || !(umax > umin)) {
+    std::ostringstream s;
+    s << "fit_umf: u0 spans [" << umin << ", " << umax
+      << "] m/s; a pressure-drop curve needs a positive u0 range";
+    fail(s.str());
+  }
+  return pts;
+}
+
+// The split of the sorted points with the least total squared residual, at least m points
+// on each side.
+Split best_split(const std::vector<UmfSample>& pts, std::size_t m, bool inertial) {
+  const std::size_t n = pts.size();
+  const double umax = pts.back().u0;
+  Split best;
+  for (std::size_t k = m; k + m <= n; ++k) {
+    const auto ab = ergun_fit(pts, k, umax, inertial);
+    if (!ab) continue;
+    double P = 0.0;
+    for (std::size_t i = k; i < n; ++i) P += pts[i].dP;
+    P /= static_cast<double>(n - k);
+    double sf = 0.0, sp = 0.0;
+    for (std::size_t i = 0; i < k; ++i) {
+      const double x = pts[i].u0 / umax;
+      const double r = pts[i].dP - (ab->first * x + ab->second * x * x);
+      sf += r * r;
+    }
+    for (std::size_t i = k; i < n; ++i) sp += (pts[i].dP - P) * (pts[i].dP - P);
+    if (sf + sp < best.ssr) best = {sf + sp, k, ab->first, ab->second, P, sf, sp};
+  }
+  if (!std::isfinite(best.ssr))
+    fail("fit_umf: no split leaves at least two distinct non-zero u0 on the fixed-bed branch");
+  return best;
+}
+
+// Least-squares slope of dP over pts[k, end), for the plateau check; 0 when all those
+// points share one u0.
+double plateau_slope(const std::vector<UmfSample>& pts, std::size_t k) {
+  const std::size_t n = pts.size();
+  const auto count = static_cast<double>(n - k);
+  double mu = 0.0, my = 0.0;
+  for (std::size_t i = k; i < n; ++i) mu += pts[i].u0, my += pts[i].dP;
+  mu /= count;
+  my /= count;
+  double suu = 0.0, suy = 0.0;
+  for (std::size_t i = k; i < n; ++i) {
+    suu += (pts[i].u0 - mu) * (pts[i].u0 - mu);
+    suy += (pts[i].u0 - mu) * (pts[i].dP - my);
+  }
+  return suu > 0.0 ? suy / suu : 0.0;
+}
+
+// The split's fits in physical units (it holds A, B in x = u0 / max u0); u_mf still 0.
+UmfFit split_fit(const Split& best, const std::vector<UmfSample>& pts) {
+  const double umax = pts.back().u0;
+  UmfFit f;
+  f.a = best.A / umax;
+  f.b = best.B / (umax * umax);
+  f.plateau_dP = best.P;
+  f.n_fixed_bed = best.k;
+  f.n_plateau = pts.size() - best.k;
+  f.rms_fixed_bed = std::sqrt(best.ssr_fixed / static_cast<double>(f.n_fixed_bed));
+  f.rms_plateau = std::sqrt(best.ssr_plateau / static_cast<double>(f.n_plateau));
+  f.plateau_slope = plateau_slope(pts, best.k);
+  return f;
+}
+
+// u_mf where the fixed-bed fit meets the plateau, after checking that the split really is a
+// rising fixed bed and a flat plateau that meet below umax.
+double checked_umf(const UmfFit& f, double umax, double max_plateau_slope_ratio) {
+  std::ostringstream why;
+  why << "fit_umf: no plateau: best split has " << f.n_fixed_bed << " fixed-bed points (dP = "
+      << f.a << " u0 + " << f.b << " u0^2 Pa) and " << f.n_plateau << " plateau points (dP = "
+      << f.plateau_dP << " Pa, slope " << f.plateau_slope << " Pa s/m); ";
+  const double disc = f.a * f.a + 4.0 * f.b * f.plateau_dP;
+  const double denom = f.a + std::sqrt(std::max(disc, 0.0));
+  if (!(f.plateau_dP > 0.0) || disc < 0.0 || !(denom > 0.0)) {
+    why << "the fixed-bed fit never reaches the plateau at positive u0";
+    fail(why.str());
+  }
+  const double u_mf = 2.0 * f.plateau_dP / denom;
+  if (!(u_mf < umax)) {
+    why << "the intersection u_mf = " << u_mf << " m/s is not below the largest u0 = " << umax
+        << " m/s";
+    fail(why.str());
+  }
+  const double fixed_slope = f.a + 2.0 * f.b * u_mf;
+  if (!(fixed_slope > 0.0)) {
+    why << "the fixed-bed fit does not rise at u_mf = " << u_mf << " m/s";
+    fail(why.str());
+  }
+  if (std::abs(f.plateau_slope) > max_plateau_slope_ratio * fixed_slope) {
+    why << "the plateau slope is " << std::abs(f.plateau_slope) / fixed_slope
+        << " of the fixed-bed slope " << fixed_slope << " Pa s/m at u_mf = " << u_mf
+        << " m/s (allowed " << max_plateau_slope_ratio << ")";
+    fail(why.str());
+  }
+  return u_mf;
+}
+
 }  // namespace
 
 std::vector<UmfSample> defluidization_branch(std::span<const UmfSample> run) {
@@ -127,93 +242,9 @@ UmfFit fit_umf(std::span<const UmfSample> run, const UmfOptions& opt) {
 }
 
 UmfFit fit_umf_curve(std::span<const UmfSample> points, const UmfOptions& opt) {
-  if (opt.min_branch_points < 2) fail("fit_umf: min_branch_points must be at least 2");
-  check_values(points, "fit_umf");
-  std::vector<UmfSample> pts(points.begin(), points.end());
-  sort_by_u0(pts);
-  const std::size_t n = pts.size(), m = opt.min_branch_points;
-  if (n < 2 * m) {
-    std::ostringstream s;
-    s << "fit_umf: " << n << " points (after branch selection and binning), at least " << 2 * m
-      << " needed (" << m << " on the fixed bed and " << m << " on the plateau)";
-    fail(s.str());
-  }
-  const double umin = pts.front().u0, umax = pts.back().u0;
-  if (!(umax > 0.0) || !(umax > umin)) {
-    std::ostringstream s;
-    s << "fit_umf: u0 spans [" << umin << ", " << umax
-      << "] m/s; a pressure-drop curve needs a positive u0 range";
-    fail(s.str());
-  }
-
-  Split best;
-  for (std::size_t k = m; k + m <= n; ++k) {
-    const auto ab = ergun_fit(pts, k, umax, opt.inertial_term);
-    if (!ab) continue;
-    double P = 0.0;
-    for (std::size_t i = k; i < n; ++i) P += pts[i].dP;
-    P /= static_cast<double>(n - k);
-    double sf = 0.0, sp = 0.0;
-    for (std::size_t i = 0; i < k; ++i) {
-      const double x = pts[i].u0 / umax;
-      const double r = pts[i].dP - (ab->first * x + ab->second * x * x);
-      sf += r * r;
-    }
-    for (std::size_t i = k; i < n; ++i) sp += (pts[i].dP - P) * (pts[i].dP - P);
-    if (sf + sp < best.ssr) best = {sf + sp, k, ab->first, ab->second, P, sf, sp};
-  }
-  if (!std::isfinite(best.ssr))
-    fail("fit_umf: no split leaves at least two distinct non-zero u0 on the fixed-bed branch");
-
-  UmfFit f;
-  f.a = best.A / umax;
-  f.b = best.B / (umax * umax);
-  f.plateau_dP = best.P;
-  f.n_fixed_bed = best.k;
-  f.n_plateau = n - best.k;
-  f.rms_fixed_bed = std::sqrt(best.ssr_fixed / static_cast<double>(f.n_fixed_bed));
-  f.rms_plateau = std::sqrt(best.ssr_plateau / static_cast<double>(f.n_plateau));
-  {
-    // Plateau slope for the check below; 0 when all plateau points share one u0.
-    double mu = 0.0, my = 0.0;
-    for (std::size_t i = best.k; i < n; ++i) mu += pts[i].u0, my += pts[i].dP;
-    mu /= static_cast<double>(f.n_plateau);
-    my /= static_cast<double>(f.n_plateau);
-    double suu = 0.0, suy = 0.0;
-    for (std::size_t i = best.k; i < n; ++i) {
-      suu += (pts[i].u0 - mu) * (pts[i].u0 - mu);
-      suy += (pts[i].u0 - mu) * (pts[i].dP - my);
-    }
-    f.plateau_slope = suu > 0.0 ? suy / suu : 0.0;
-  }
-
-  std::ostringstream why;
-  why << "fit_umf: no plateau: best split has " << f.n_fixed_bed << " fixed-bed points (dP = "
-      << f.a << " u0 + " << f.b << " u0^2 Pa) and " << f.n_plateau << " plateau points (dP = "
-      << f.plateau_dP << " Pa, slope " << f.plateau_slope << " Pa s/m); ";
-  const double disc = f.a * f.a + 4.0 * f.b * f.plateau_dP;
-  const double denom = f.a + std::sqrt(std::max(disc, 0.0));
-  if (!(f.plateau_dP > 0.0) || disc < 0.0 || !(denom > 0.0)) {
-    why << "the fixed-bed fit never reaches the plateau at positive u0";
-    fail(why.str());
-  }
-  f.u_mf = 2.0 * f.plateau_dP / denom;
-  if (!(f.u_mf < umax)) {
-    why << "the intersection u_mf = " << f.u_mf << " m/s is not below the largest u0 = " << umax
-        << " m/s";
-    fail(why.str());
-  }
-  const double fixed_slope = f.a + 2.0 * f.b * f.u_mf;
-  if (!(fixed_slope > 0.0)) {
-    why << "the fixed-bed fit does not rise at u_mf = " << f.u_mf << " m/s";
-    fail(why.str());
-  }
-  if (std::abs(f.plateau_slope) > opt.max_plateau_slope_ratio * fixed_slope) {
-    why << "the plateau slope is " << std::abs(f.plateau_slope) / fixed_slope
-        << " of the fixed-bed slope " << fixed_slope << " Pa s/m at u_mf = " << f.u_mf
-        << " m/s (allowed " << opt.max_plateau_slope_ratio << ")";
-    fail(why.str());
-  }
+  const std::vector<UmfSample> pts = fit_points(points, opt.min_branch_points);
+  UmfFit f = split_fit(best_split(pts, opt.min_branch_points, opt.inertial_term), pts);
+  f.u_mf = checked_umf(f, pts.back().u0, opt.max_plateau_slope_ratio);
   return f;
 }
 

@@ -125,26 +125,31 @@ class Parser {
 
   // n values of `type` for the array `what`; binary data starts after the current line.
   std::vector<double> data(std::size_t n, const std::string& type, bool binary, const std::string& what) {
+    return binary ? binary_data(n, type, what) : ascii_data(n, what);
+  }
+
+ private:
+  std::vector<double> binary_data(std::size_t n, const std::string& type, const std::string& what) {
     std::vector<double> out;
     out.reserve(n);
-    if (binary) {
-      const std::size_t size = type_size(type);
-      if (size == 0) fail(what + " has data type '" + type + "', which this reader does not know");
-      line();  // the header line's newline precedes the raw bytes
-      const std::size_t have = (buf_.size() - pos_) / size;
-      if (have < n)
-        fail("truncated data: " + what + " needs " + std::to_string(n) + " values, the file ends after " +
-             std::to_string(have));
-      const auto* p = reinterpret_cast<const unsigned char*>(buf_.data() + pos_);
-      for (std::size_t k = 0; k < n; ++k) out.push_back(decode(p + k * size, type, size));
-      pos_ += n * size;
-      return out;
-    }
+    const std::size_t size = type_size(type);
+    if (size == 0) fail(what + " has data type '" + type + "', which this reader does not know");
+    line();  // the header line's newline precedes the raw bytes
+    const std::size_t have = (buf_.size() - pos_) / size;
+    if (have < n) fail_truncated(what, n, have);
+    const auto* p = reinterpret_cast<const unsigned char*>(buf_.data() + pos_);
+    for (std::size_t k = 0; k < n; ++k) out.push_back(decode(p + k * size, type, size));
+    pos_ += n * size;
+    return out;
+  }
+
+  // Every ASCII value is parsed as a double, so the declared type does not matter.
+  std::vector<double> ascii_data(std::size_t n, const std::string& what) {
+    std::vector<double> out;
+    out.reserve(n);
     for (std::size_t k = 0; k < n; ++k) {
       const std::string t = token();
-      if (t.empty())
-        fail("truncated data: " + what + " needs " + std::to_string(n) + " values, the file ends after " +
-             std::to_string(k));
+      if (t.empty()) fail_truncated(what, n, k);
       double v = 0.0;
       if (!parse_double(t, v))
         fail(what + ": value " + std::to_string(k) + " is '" + t + "', not a number (fewer values than " +
@@ -154,7 +159,10 @@ class Parser {
     return out;
   }
 
- private:
+  [[noreturn]] void fail_truncated(const std::string& what, std::size_t n, std::size_t have) const {
+    fail("truncated data: " + what + " needs " + std::to_string(n) + " values, the file ends after " +
+         std::to_string(have));
+  }
   static bool parse_double(const std::string& t, double& v) {
     const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
     if (ec == std::errc() && end == t.data() + t.size()) return true;
@@ -176,197 +184,262 @@ bool is_integer_token(const std::string& t) {
   return !t.empty() && std::all_of(t.begin(), t.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
 }
 
-}  // namespace
+// What the file says: its encoding, the grid, and every attribute array read.
+struct Dataset {
+  bool binary = false;
+  long long dims[3] = {0, 0, 0};
+  double origin[3] = {0.0, 0.0, 0.0}, spacing[3] = {1.0, 1.0, 1.0};
+  bool have_dims = false;
+  std::size_t n_points = 0, n_cells = 0;
+  std::vector<Array> arrays;
 
-ScalarField read_vtk_scalar(const std::string& path, const std::string& field) {
+  // A field must sit in POINT_DATA or CELL_DATA with one tuple per point or cell there; a
+  // FIELD array such as TIME, with one value, is not one.
+  bool usable(const Array& a) const {
+    return a.section != Section::dataset && a.ntuples == (a.section == Section::points ? n_points : n_cells);
+  }
+};
+
+Parser open_vtk(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open for reading");
   std::string buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  Parser p(path, std::move(buf));
+  return Parser(path, std::move(buf));
+}
 
+// The fixed lines before the keyword sections; true for BINARY.
+bool read_preamble(Parser& p) {
   const std::string magic = p.line();
   if (!magic.starts_with("# vtk DataFile"))
     p.fail("not a VTK legacy file (first line is '" + magic.substr(0, 40) + "', not '# vtk DataFile Version ...')");
   p.line();  // title
   const std::string fmt = upper(p.token());
   if (fmt != "ASCII" && fmt != "BINARY") p.fail("third line must be ASCII or BINARY, found '" + fmt + "'");
-  const bool binary = fmt == "BINARY";
   if (upper(p.token()) != "DATASET") p.fail("expected DATASET after the " + fmt + " line");
   const std::string dataset = upper(p.token());
   if (dataset != "STRUCTURED_POINTS")
     p.fail("dataset is " + dataset + ", not STRUCTURED_POINTS (only regular-grid fields are read)");
+  return fmt == "BINARY";
+}
 
-  long long dims[3] = {0, 0, 0};
-  double origin[3] = {0.0, 0.0, 0.0}, spacing[3] = {1.0, 1.0, 1.0};
-  bool have_dims = false;
-  std::size_t n_points = 0, n_cells = 0;
+// The keyword sections after the preamble, one handler per keyword. Attribute arrays belong
+// to the POINT_DATA or CELL_DATA section last opened.
+class DatasetReader {
+ public:
+  DatasetReader(Parser& p, bool binary) : p_(p) { d_.binary = binary; }
 
-  std::vector<Array> arrays;
-  Section section = Section::dataset;
-  std::size_t section_n = 0;
+  Dataset read() {
+    while (!p_.at_end()) keyword(upper(p_.token()));
+    if (!d_.have_dims) p_.fail("no DIMENSIONS line");
+    return std::move(d_);
+  }
 
-  auto need_section = [&](const std::string& kw) {
-    if (section == Section::dataset) p.fail(kw + " appears before POINT_DATA or CELL_DATA");
-  };
+ private:
+  void keyword(const std::string& kw) {
+    if (kw == "DIMENSIONS") dimensions();
+    else if (kw == "ORIGIN") triple(kw, d_.origin);
+    else if (kw == "SPACING" || kw == "ASPECT_RATIO") triple(kw, d_.spacing);
+    else if (kw == "POINT_DATA" || kw == "CELL_DATA") open_section(kw);
+    else if (kw == "FIELD") field();
+    else if (kw == "SCALARS") scalars();
+    else if (kw == "LOOKUP_TABLE") lookup_table();
+    else if (kw == "COLOR_SCALARS") color_scalars();
+    else if (kw == "VECTORS" || kw == "NORMALS" || kw == "TENSORS" || kw == "TENSORS6") vectors(kw);
+    else if (kw == "TEXTURE_COORDINATES") texture_coordinates(kw);
+    else if (kw == "METADATA") metadata();
+    else p_.fail("unexpected keyword '" + kw + "'");
+  }
 
-  while (!p.at_end()) {
-    const std::string kw = upper(p.token());
-    if (kw == "DIMENSIONS") {
-      for (int a = 0; a < 3; ++a) dims[a] = p.integer("DIMENSIONS entry " + std::to_string(a + 1));
-      if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1)
-        p.fail("DIMENSIONS " + std::to_string(dims[0]) + " " + std::to_string(dims[1]) + " " +
-               std::to_string(dims[2]) + " must all be at least 1");
-      if (dims[2] != 1)
-        p.fail("DIMENSIONS " + std::to_string(dims[0]) + " " + std::to_string(dims[1]) + " " +
-               std::to_string(dims[2]) + ": only 2D fields (third dimension 1) are read");
-      have_dims = true;
-      n_points = static_cast<std::size_t>(dims[0] * dims[1]);
-      n_cells = static_cast<std::size_t>(std::max(dims[0] - 1, 1LL) * std::max(dims[1] - 1, 1LL));
-    } else if (kw == "ORIGIN") {
-      for (int a = 0; a < 3; ++a) origin[a] = p.number("ORIGIN entry " + std::to_string(a + 1));
-    } else if (kw == "SPACING" || kw == "ASPECT_RATIO") {
-      for (int a = 0; a < 3; ++a) spacing[a] = p.number(kw + " entry " + std::to_string(a + 1));
-    } else if (kw == "POINT_DATA" || kw == "CELL_DATA") {
-      if (!have_dims) p.fail(kw + " appears before DIMENSIONS");
-      const long long n = p.integer(kw + " count");
-      const bool pts = kw == "POINT_DATA";
-      const std::size_t expect = pts ? n_points : n_cells;
-      if (n < 0 || static_cast<std::size_t>(n) != expect)
-        p.fail(kw + " " + std::to_string(n) + " does not match DIMENSIONS " + std::to_string(dims[0]) + " " +
-               std::to_string(dims[1]) + " " + std::to_string(dims[2]) + ", which implies " +
-               std::to_string(expect) + (pts ? " points" : " cells"));
-      section = pts ? Section::points : Section::cells;
-      section_n = expect;
-    } else if (kw == "FIELD") {
-      const std::string fname = p.token();
-      const long long narr = p.integer("FIELD " + fname + " array count");
-      for (long long a = 0; a < narr; ++a) {
-        const std::string name = p.token();
-        if (name.empty()) p.fail("truncated: FIELD " + fname + " promises " + std::to_string(narr) + " arrays");
-        const long long ncomp = p.integer("number of components of FIELD array " + name);
-        const long long ntup = p.integer("number of tuples of FIELD array " + name);
-        const std::string type = p.token();
-        if (ncomp < 1 || ntup < 0) p.fail("FIELD array " + name + " has a bad size");
-        const std::size_t n = static_cast<std::size_t>(ncomp * ntup);
-        Array arr{name, section, static_cast<int>(ncomp), static_cast<std::size_t>(ntup),
-                  p.data(n, type, binary, "FIELD array " + name)};
-        arrays.push_back(std::move(arr));
-      }
-    } else if (kw == "SCALARS") {
-      need_section(kw);
-      const std::string name = p.token();
-      const std::string type = p.token();
-      int ncomp = 1;
-      std::size_t mark = p.pos();
-      const std::string next = p.token();
-      if (is_integer_token(next)) {
-        ncomp = std::stoi(next);
-        mark = p.pos();
-      } else {
-        p.seek(mark);
-      }
-      if (upper(p.token()) == "LOOKUP_TABLE") {
-        p.token();  // table name; "default" or a table given later in the file
-      } else {
-        p.seek(mark);  // LOOKUP_TABLE is optional to vtkDataReader as well
-      }
-      Array arr{name, section, ncomp, section_n,
-                p.data(section_n * static_cast<std::size_t>(ncomp), type, binary, "SCALARS " + name)};
-      arrays.push_back(std::move(arr));
-    } else if (kw == "LOOKUP_TABLE") {
-      const std::string name = p.token();
-      const long long size = p.integer("LOOKUP_TABLE " + name + " size");
-      p.data(static_cast<std::size_t>(4 * size), binary ? "unsigned_char" : "float", binary, "LOOKUP_TABLE " + name);
-    } else if (kw == "COLOR_SCALARS") {
-      need_section(kw);
-      const std::string name = p.token();
-      const long long nv = p.integer("COLOR_SCALARS " + name + " component count");
-      p.data(section_n * static_cast<std::size_t>(nv), binary ? "unsigned_char" : "float", binary,
-             "COLOR_SCALARS " + name);
-    } else if (kw == "VECTORS" || kw == "NORMALS" || kw == "TENSORS" || kw == "TENSORS6") {
-      need_section(kw);
-      const std::string name = p.token();
-      const std::string type = p.token();
-      const std::size_t per = kw == "TENSORS" ? 9 : kw == "TENSORS6" ? 6 : 3;
-      p.data(section_n * per, type, binary, kw + " " + name);
-    } else if (kw == "TEXTURE_COORDINATES") {
-      need_section(kw);
-      const std::string name = p.token();
-      const long long dim = p.integer("TEXTURE_COORDINATES " + name + " dimension");
-      const std::string type = p.token();
-      p.data(section_n * static_cast<std::size_t>(dim), type, binary, kw + " " + name);
-    } else if (kw == "METADATA") {
-      // VTK >= 9 writes METADATA blocks (component names, information keys) closed by an
-      // empty line; nothing in them changes the values.
-      p.line();
-      while (!p.at_end()) {
-        const std::size_t mark = p.pos();
-        const std::string l = p.line();
-        if (l.find_first_not_of(" \t\r") == std::string::npos) break;
-        const std::string first = upper(l.substr(0, l.find(' ')));
-        if (first == "SCALARS" || first == "FIELD" || first == "POINT_DATA" || first == "CELL_DATA" ||
-            first == "VECTORS") {
-          p.seek(mark);
-          break;
-        }
-      }
-    } else {
-      p.fail("unexpected keyword '" + kw + "'");
+  std::string dims_text() const {
+    return std::to_string(d_.dims[0]) + " " + std::to_string(d_.dims[1]) + " " + std::to_string(d_.dims[2]);
+  }
+
+  void dimensions() {
+    for (int a = 0; a < 3; ++a) d_.dims[a] = p_.integer("DIMENSIONS entry " + std::to_string(a + 1));
+    if (d_.dims[0] < 1 || d_.dims[1] < 1 || d_.dims[2] < 1)
+      p_.fail("DIMENSIONS " + dims_text() + " must all be at least 1");
+    if (d_.dims[2] != 1) p_.fail("DIMENSIONS " + dims_text() + ": only 2D fields (third dimension 1) are read");
+    d_.have_dims = true;
+    d_.n_points = static_cast<std::size_t>(d_.dims[0] * d_.dims[1]);
+    d_.n_cells = static_cast<std::size_t>(std::max(d_.dims[0] - 1, 1LL) * std::max(d_.dims[1] - 1, 1LL));
+  }
+
+  void triple(const std::string& kw, double (&v)[3]) {
+    for (int a = 0; a < 3; ++a) v[a] = p_.number(kw + " entry " + std::to_string(a + 1));
+  }
+
+  void open_section(const std::string& kw) {
+    if (!d_.have_dims) p_.fail(kw + " appears before DIMENSIONS");
+    const long long n = p_.integer(kw + " count");
+    const bool pts = kw == "POINT_DATA";
+    const std::size_t expect = pts ? d_.n_points : d_.n_cells;
+    if (n < 0 || static_cast<std::size_t>(n) != expect)
+      p_.fail(kw + " " + std::to_string(n) + " does not match DIMENSIONS " + dims_text() + ", which implies " +
+              std::to_string(expect) + (pts ? " points" : " cells"));
+    section_ = pts ? Section::points : Section::cells;
+    section_n_ = expect;
+  }
+
+  void need_section(const std::string& kw) const {
+    if (section_ == Section::dataset) p_.fail(kw + " appears before POINT_DATA or CELL_DATA");
+  }
+
+  std::vector<double> data(std::size_t n, const std::string& type, const std::string& what) {
+    return p_.data(n, type, d_.binary, what);
+  }
+
+  // LOOKUP_TABLE and COLOR_SCALARS hold colours: one byte each in BINARY, a float in ASCII.
+  std::string skipped_type() const { return d_.binary ? "unsigned_char" : "float"; }
+
+  void field() {
+    const std::string fname = p_.token();
+    const long long narr = p_.integer("FIELD " + fname + " array count");
+    for (long long a = 0; a < narr; ++a) {
+      const std::string name = p_.token();
+      if (name.empty()) p_.fail("truncated: FIELD " + fname + " promises " + std::to_string(narr) + " arrays");
+      const long long ncomp = p_.integer("number of components of FIELD array " + name);
+      const long long ntup = p_.integer("number of tuples of FIELD array " + name);
+      const std::string type = p_.token();
+      if (ncomp < 1 || ntup < 0) p_.fail("FIELD array " + name + " has a bad size");
+      const std::size_t n = static_cast<std::size_t>(ncomp * ntup);
+      Array arr{name, section_, static_cast<int>(ncomp), static_cast<std::size_t>(ntup),
+                data(n, type, "FIELD array " + name)};
+      d_.arrays.push_back(std::move(arr));
     }
   }
-  if (!have_dims) p.fail("no DIMENSIONS line");
 
-  std::optional<double> time;
-  for (const Array& a : arrays)
-    if (upper(a.name) == "TIME" && a.values.size() == 1) {
-      time = a.values[0];
-      break;
+  void scalars() {
+    need_section("SCALARS");
+    const std::string name = p_.token();
+    const std::string type = p_.token();
+    int ncomp = 1;
+    std::size_t mark = p_.pos();
+    const std::string next = p_.token();
+    if (is_integer_token(next)) {
+      ncomp = std::stoi(next);
+      mark = p_.pos();
+    } else {
+      p_.seek(mark);
     }
+    if (upper(p_.token()) == "LOOKUP_TABLE") {
+      p_.token();  // table name; "default" or a table given later in the file
+    } else {
+      p_.seek(mark);  // LOOKUP_TABLE is optional to vtkDataReader as well
+    }
+    Array arr{name, section_, ncomp, section_n_,
+              data(section_n_ * static_cast<std::size_t>(ncomp), type, "SCALARS " + name)};
+    d_.arrays.push_back(std::move(arr));
+  }
 
-  auto usable = [&](const Array& a) {
-    return a.section != Section::dataset &&
-           a.ntuples == (a.section == Section::points ? n_points : n_cells);
-  };
-  const Array* chosen = nullptr;
-  const std::vector<std::string> wanted =
-      field.empty() ? std::vector<std::string>{"voidage", "EP_G", "voidfraction"} : std::vector<std::string>{field};
-  for (const std::string& w : wanted) {
-    for (const Array& a : arrays)
-      if (usable(a) && a.name == w) {
-        chosen = &a;
+  void lookup_table() {
+    const std::string name = p_.token();
+    const long long size = p_.integer("LOOKUP_TABLE " + name + " size");
+    data(static_cast<std::size_t>(4 * size), skipped_type(), "LOOKUP_TABLE " + name);
+  }
+
+  void color_scalars() {
+    need_section("COLOR_SCALARS");
+    const std::string name = p_.token();
+    const long long nv = p_.integer("COLOR_SCALARS " + name + " component count");
+    data(section_n_ * static_cast<std::size_t>(nv), skipped_type(), "COLOR_SCALARS " + name);
+  }
+
+  void vectors(const std::string& kw) {
+    need_section(kw);
+    const std::string name = p_.token();
+    const std::string type = p_.token();
+    const std::size_t per = kw == "TENSORS" ? 9 : kw == "TENSORS6" ? 6 : 3;
+    data(section_n_ * per, type, kw + " " + name);
+  }
+
+  void texture_coordinates(const std::string& kw) {
+    need_section(kw);
+    const std::string name = p_.token();
+    const long long dim = p_.integer("TEXTURE_COORDINATES " + name + " dimension");
+    const std::string type = p_.token();
+    data(section_n_ * static_cast<std::size_t>(dim), type, kw + " " + name);
+  }
+
+  // VTK >= 9 writes METADATA blocks (component names, information keys) closed by an
+  // empty line; nothing in them changes the values.
+  void metadata() {
+    p_.line();
+    while (!p_.at_end()) {
+      const std::size_t mark = p_.pos();
+      const std::string l = p_.line();
+      if (l.find_first_not_of(" \t\r") == std::string::npos) break;
+      const std::string first = upper(l.substr(0, l.find(' ')));
+      if (first == "SCALARS" || first == "FIELD" || first == "POINT_DATA" || first == "CELL_DATA" ||
+          first == "VECTORS") {
+        p_.seek(mark);
         break;
       }
-    if (chosen) break;
+    }
   }
-  if (!chosen) {
-    std::string present;
-    for (const Array& a : arrays)
-      if (usable(a))
-        present += (present.empty() ? "" : ", ") + a.name + (a.section == Section::points ? " (points)" : " (cells)");
-    std::string asked;
-    for (const std::string& w : wanted) asked += (asked.empty() ? "" : ", ") + w;
-    p.fail("no field " + asked + (field.empty() ? " (the default names)" : "") + "; fields present: " +
-           (present.empty() ? "none" : present));
-  }
-  if (chosen->ncomp != 1)
-    p.fail("field " + chosen->name + " has " + std::to_string(chosen->ncomp) +
-           " components; only one-component (scalar) fields are read");
 
+  Parser& p_;
+  Dataset d_;
+  Section section_ = Section::dataset;
+  std::size_t section_n_ = 0;
+};
+
+// The first one-value FIELD array named TIME (any case), as ParaView writes the time.
+std::optional<double> snapshot_time(const std::vector<Array>& arrays) {
+  for (const Array& a : arrays)
+    if (upper(a.name) == "TIME" && a.values.size() == 1) return a.values[0];
+  return std::nullopt;
+}
+
+// The array asked for, or with none asked for the first present of the default names; the
+// failure lists what the file does hold.
+const Array& choose_array(const Parser& p, const Dataset& d, const std::string& field) {
+  const std::vector<std::string> wanted =
+      field.empty() ? std::vector<std::string>{"voidage", "EP_G", "voidfraction"} : std::vector<std::string>{field};
+  for (const std::string& w : wanted)
+    for (const Array& a : d.arrays)
+      if (d.usable(a) && a.name == w) {
+        if (a.ncomp != 1)
+          p.fail("field " + a.name + " has " + std::to_string(a.ncomp) +
+                 " components; only one-component (scalar) fields are read");
+        return a;
+      }
+  std::string present;
+  for (const Array& a : d.arrays)
+    if (d.usable(a))
+      present += (present.empty() ? "" : ", ") + a.name + (a.section == Section::points ? " (points)" : " (cells)");
+  std::string asked;
+  for (const std::string& w : wanted) asked += (asked.empty() ? "" : ", ") + w;
+  p.fail("no field " + asked + (field.empty() ? " (the default names)" : "") + "; fields present: " +
+         (present.empty() ? "none" : present));
+}
+
+// The array's samples with their positions: cell data sits at the cell centres.
+ScalarField sampled_field(const Dataset& d, const Array& a) {
   ScalarField f;
-  const bool cells = chosen->section == Section::cells;
+  const bool cells = a.section == Section::cells;
   f.location = cells ? Location::cells : Location::points;
   // A dimension of 1 is flat: one sample, no half-cell shift.
-  const auto count = [&](int a) { return cells && dims[a] > 1 ? dims[a] - 1 : dims[a]; };
-  const auto first = [&](int a) { return cells && dims[a] > 1 ? origin[a] + 0.5 * spacing[a] : origin[a]; };
+  const auto count = [&](int k) { return cells && d.dims[k] > 1 ? d.dims[k] - 1 : d.dims[k]; };
+  const auto first = [&](int k) { return cells && d.dims[k] > 1 ? d.origin[k] + 0.5 * d.spacing[k] : d.origin[k]; };
   f.nx = static_cast<int>(count(0));
   f.ny = static_cast<int>(count(1));
   f.x0 = first(0);
   f.y0 = first(1);
-  f.dx = spacing[0];
-  f.dy = spacing[1];
-  f.values = chosen->values;
-  f.name = chosen->name;
-  f.time = time;
+  f.dx = d.spacing[0];
+  f.dy = d.spacing[1];
+  f.values = a.values;
+  f.name = a.name;
+  return f;
+}
+
+}  // namespace
+
+ScalarField read_vtk_scalar(const std::string& path, const std::string& field) {
+  Parser p = open_vtk(path);
+  const bool binary = read_preamble(p);
+  const Dataset d = DatasetReader(p, binary).read();
+  ScalarField f = sampled_field(d, choose_array(p, d, field));
+  f.time = snapshot_time(d.arrays);
   return f;
 }
 

@@ -48,6 +48,9 @@ void GasConfig::validate() const {
 struct GasPhase::PressureSolver {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   bool analyzed = false;
+
+  // p from A p = b; throws SimulationError, naming the time t, when A is not positive definite.
+  Eigen::VectorXd solve(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b, double t);
 };
 
 GasPhase::~GasPhase() = default;
@@ -94,49 +97,91 @@ double GasPhase::face_voidage_y(int i, int j) const {
   return 0.5 * (eps_[cell(i, b)] + eps_[cell(i, t)]);
 }
 
-void GasPhase::step(double dt, const FaceCoupling& coupling) {
-  const double dx = cfg_.dx(), dy = cfg_.dy(), rho = cfg_.rho_f, mu = cfg_.mu_f;
-  const bool no_slip = cfg_.walls == SideWall::no_slip;
-  const double u0 = cfg_.inlet.at(t_ + dt);
-  const bool coupled = !coupling.k_u.empty();
+namespace {
 
-  // Explicit-step limits.
+// First-order upwind: a face carries the value from the side its flux comes from.
+double upwind(double flux, double from_low, double from_high) { return flux > 0.0 ? from_low : from_high; }
+
+}  // namespace
+
+// The momentum predictor on one family of faces: û, and d, the coefficient in the
+// corrected velocity u = û − d δp/δx.
+struct GasPhase::FaceMomentum {
+  std::vector<double> hat, d;
+};
+
+// Σ a_nb (p_P − p_nb) = b_P, one row per cell in p's order.
+struct GasPhase::PressureSystem {
+  Eigen::SparseMatrix<double> A;
+  Eigen::VectorXd b;
+};
+
+Eigen::VectorXd GasPhase::PressureSolver::solve(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b,
+                                                double t) {
+  // The stencil never changes, so the fill-reducing ordering and symbolic factorization are
+  // done once; each step refactorizes the values.
+  if (!analyzed) {
+    ldlt.analyzePattern(A);
+    analyzed = true;
+  }
+  ldlt.factorize(A);
+  Eigen::VectorXd x;
+  if (ldlt.info() == Eigen::Success) x = ldlt.solve(b);
+  if (ldlt.info() != Eigen::Success) {
+    std::ostringstream s;
+    s << "gas pressure equation could not be solved at t = " << t
+      << " s (matrix not positive definite: check the voidage and the time step)";
+    throw SimulationError(s.str());
+  }
+  return x;
+}
+
+double GasPhase::cell_voidage(int i, int j) const {
+  return eps_[cell(std::clamp(i, 0, nx_ - 1), std::clamp(j, 0, ny_ - 1))];
+}
+
+// Voidage at grid node (i, j): mean of the cells around it that exist.
+double GasPhase::node_voidage(int i, int j) const {
+  return 0.25 * (cell_voidage(i - 1, j - 1) + cell_voidage(i, j - 1) + cell_voidage(i - 1, j) + cell_voidage(i, j));
+}
+
+void GasPhase::check_step_limits(double dt) const {
+  const double dx = cfg_.dx(), dy = cfg_.dy();
   double cfl = 0.0;
   for (double w : u_) cfl = std::max(cfl, std::abs(w) * dt / dx);
   for (double w : v_) cfl = std::max(cfl, std::abs(w) * dt / dy);
-  const double visc = mu / rho * dt / std::pow(std::min(dx, dy), 2);
+  const double visc = cfg_.mu_f / cfg_.rho_f * dt / std::pow(std::min(dx, dy), 2);
   if (cfl > cfg_.max_cfl || visc > 0.25) {
     std::ostringstream s;
     s << "gas step dt = " << dt << " s too large at t = " << t_ << " s: convective CFL " << cfl << " (limit "
       << cfg_.max_cfl << "), viscous number " << visc << " (limit 0.25); reduce the fluid time step";
     throw SimulationError(s.str());
   }
+}
 
-  auto eps = [&](int i, int j) { return eps_[cell(std::clamp(i, 0, nx_ - 1), std::clamp(j, 0, ny_ - 1))]; };
-  // Voidage at grid node (i, j): mean of the cells around it that exist.
-  auto eps_node = [&](int i, int j) { return 0.25 * (eps(i - 1, j - 1) + eps(i, j - 1) + eps(i - 1, j) + eps(i, j)); };
-  auto U = [&](int i, int j) { return u_[xface(i, j)]; };
-  auto V = [&](int i, int j) { return v_[yface(i, j)]; };
-  auto upwind = [](double flux, double from_low, double from_high) { return flux > 0.0 ? from_low : from_high; };
+// Superficial u0 through the distributor, interstitial u0/ε in the bottom cells.
+void GasPhase::set_inlet(double u0) {
+  for (int i = 0; i < nx_; ++i) v_[yface(i, 0)] = u0 / cell_voidage(i, 0);
+}
 
-  // Inlet: superficial u0 through the distributor, interstitial u0/ε in the bottom cells.
-  for (int i = 0; i < nx_; ++i) v_[yface(i, 0)] = u0 / eps(i, 0);
-
-  // Momentum predictor û and the pressure-gradient coefficient d on every free face.
+GasPhase::FaceMomentum GasPhase::predict_u(double dt, const FaceCoupling& coupling) const {
+  const double dx = cfg_.dx(), dy = cfg_.dy(), rho = cfg_.rho_f, mu = cfg_.mu_f;
+  const bool coupled = !coupling.k_u.empty();
+  // Wall faces (i = 0, nx) keep û = d = 0: no flow through them, whatever the pressure.
   std::vector<double> u_hat(u_.size(), 0.0), d_u(u_.size(), 0.0);
-  std::vector<double> v_hat(v_.size(), 0.0), d_v(v_.size(), 0.0);
   for (int j = 0; j < ny_; ++j)
     for (int i = 1; i < nx_; ++i) {
-      const double uc = U(i, j), ue = U(i + 1, j), uw = U(i - 1, j);
-      const double un = j + 1 < ny_ ? U(i, j + 1) : uc;  // outlet: zero gradient
-      const double us = j > 0 ? U(i, j - 1) : -uc;       // distributor: u = 0
-      const double fe = rho * eps(i, j) * 0.5 * (uc + ue), fw = rho * eps(i - 1, j) * 0.5 * (uw + uc);
-      const double fn = rho * eps_node(i, j + 1) * 0.5 * (V(i - 1, j + 1) + V(i, j + 1));
-      const double fs = rho * eps_node(i, j) * 0.5 * (V(i - 1, j) + V(i, j));
+      const double uc = u_at(i, j), ue = u_at(i + 1, j), uw = u_at(i - 1, j);
+      const double un = j + 1 < ny_ ? u_at(i, j + 1) : uc;  // outlet: zero gradient
+      const double us = j > 0 ? u_at(i, j - 1) : -uc;       // distributor: u = 0
+      const double fe = rho * cell_voidage(i, j) * 0.5 * (uc + ue);
+      const double fw = rho * cell_voidage(i - 1, j) * 0.5 * (uw + uc);
+      const double fn = rho * node_voidage(i, j + 1) * 0.5 * (v_at(i - 1, j + 1) + v_at(i, j + 1));
+      const double fs = rho * node_voidage(i, j) * 0.5 * (v_at(i - 1, j) + v_at(i, j));
       const double conv = (fe * upwind(fe, uc, ue) - fw * upwind(fw, uw, uc)) / dx +
                           (fn * upwind(fn, uc, un) - fs * upwind(fs, us, uc)) / dy;
-      const double diff = mu * ((eps(i, j) * (ue - uc) - eps(i - 1, j) * (uc - uw)) / (dx * dx) +
-                                (eps_node(i, j + 1) * (un - uc) - eps_node(i, j) * (uc - us)) / (dy * dy));
+      const double diff = mu * ((cell_voidage(i, j) * (ue - uc) - cell_voidage(i - 1, j) * (uc - uw)) / (dx * dx) +
+                                (node_voidage(i, j + 1) * (un - uc) - node_voidage(i, j) * (uc - us)) / (dy * dy));
       const std::size_t f = xface(i, j);
       const double e_new = face_voidage_x(i, j);
       const double e_old = 0.5 * (eps_old_[cell(i - 1, j)] + eps_old_[cell(i, j)]);
@@ -145,21 +190,32 @@ void GasPhase::step(double dt, const FaceCoupling& coupling) {
       u_hat[f] = (rho * e_old * uc + dt * (-conv + diff + kup + e_new * rho * cfg_.gx)) / a;
       d_u[f] = dt * e_new / a;
     }
+  return {std::move(u_hat), std::move(d_u)};
+}
+
+GasPhase::FaceMomentum GasPhase::predict_v(double dt, const FaceCoupling& coupling) const {
+  const double dx = cfg_.dx(), dy = cfg_.dy(), rho = cfg_.rho_f, mu = cfg_.mu_f;
+  const bool no_slip = cfg_.walls == SideWall::no_slip;
+  // Empty coupling vectors mean no particles; all four are filled or none.
+  const bool coupled = !coupling.k_u.empty();
+  // The inlet faces (j = 0) keep û = d = 0: set_inlet fixes them, and correct_velocities skips them.
+  std::vector<double> v_hat(v_.size(), 0.0), d_v(v_.size(), 0.0);
   for (int j = 1; j <= ny_; ++j)
     for (int i = 0; i < nx_; ++i) {
       const bool outlet = j == ny_;
-      const double vc = V(i, j), vs = V(i, j - 1);
-      const double vn = outlet ? vc : V(i, j + 1);
+      const double vc = v_at(i, j), vs = v_at(i, j - 1);
+      const double vn = outlet ? vc : v_at(i, j + 1);
       const double wall_ghost = no_slip ? -vc : vc;
-      const double ve = i + 1 < nx_ ? V(i + 1, j) : wall_ghost, vw = i > 0 ? V(i - 1, j) : wall_ghost;
+      const double ve = i + 1 < nx_ ? v_at(i + 1, j) : wall_ghost, vw = i > 0 ? v_at(i - 1, j) : wall_ghost;
       const int ju = outlet ? j - 1 : j;  // x-faces above the node (none above the outlet)
-      const double fn = rho * eps(i, j) * 0.5 * (vc + vn), fs = rho * eps(i, j - 1) * 0.5 * (vs + vc);
-      const double fe = rho * eps_node(i + 1, j) * 0.5 * (U(i + 1, j - 1) + U(i + 1, ju));
-      const double fw = rho * eps_node(i, j) * 0.5 * (U(i, j - 1) + U(i, ju));
+      const double fn = rho * cell_voidage(i, j) * 0.5 * (vc + vn);
+      const double fs = rho * cell_voidage(i, j - 1) * 0.5 * (vs + vc);
+      const double fe = rho * node_voidage(i + 1, j) * 0.5 * (u_at(i + 1, j - 1) + u_at(i + 1, ju));
+      const double fw = rho * node_voidage(i, j) * 0.5 * (u_at(i, j - 1) + u_at(i, ju));
       const double conv = (fn * upwind(fn, vc, vn) - fs * upwind(fs, vs, vc)) / dy +
                           (fe * upwind(fe, vc, ve) - fw * upwind(fw, vw, vc)) / dx;
-      const double diff = mu * ((eps_node(i + 1, j) * (ve - vc) - eps_node(i, j) * (vc - vw)) / (dx * dx) +
-                                (eps(i, j) * (vn - vc) - eps(i, j - 1) * (vc - vs)) / (dy * dy));
+      const double diff = mu * ((node_voidage(i + 1, j) * (ve - vc) - node_voidage(i, j) * (vc - vw)) / (dx * dx) +
+                                (cell_voidage(i, j) * (vn - vc) - cell_voidage(i, j - 1) * (vc - vs)) / (dy * dy));
       const std::size_t f = yface(i, j);
       const double e_new = face_voidage_y(i, j);
       const double e_old = 0.5 * (eps_old_[cell(i, j - 1)] + eps_old_[cell(i, std::min(j, ny_ - 1))]);
@@ -168,12 +224,17 @@ void GasPhase::step(double dt, const FaceCoupling& coupling) {
       v_hat[f] = (rho * e_old * vc + dt * (-conv + diff + kup + e_new * rho * cfg_.gy)) / a;
       d_v[f] = dt * e_new / a;
     }
+  return {std::move(v_hat), std::move(d_v)};
+}
 
-  // Pressure equation Σ a_nb (p_P − p_nb) = b_P; the outlet face sees p = 0 half a cell up.
+// The outlet face sees p = 0 half a cell up.
+GasPhase::PressureSystem GasPhase::assemble_pressure(double dt, double u0, const FaceMomentum& u,
+                                                     const FaceMomentum& v) const {
+  const double dx = cfg_.dx(), dy = cfg_.dy();
   const int n = nx_ * ny_;
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(static_cast<std::size_t>(5 * n));
-  Eigen::VectorXd b(n), x;
+  Eigen::VectorXd b(n);
   for (int j = 0; j < ny_; ++j)
     for (int i = 0; i < nx_; ++i) {
       const auto P = static_cast<int>(cell(i, j));
@@ -182,49 +243,51 @@ void GasPhase::step(double dt, const FaceCoupling& coupling) {
         diag += a;
         triplets.emplace_back(P, nb, -a);
       };
-      if (i > 0) link(static_cast<int>(cell(i - 1, j)), face_voidage_x(i, j) * d_u[xface(i, j)] / (dx * dx));
-      if (i + 1 < nx_) link(static_cast<int>(cell(i + 1, j)), face_voidage_x(i + 1, j) * d_u[xface(i + 1, j)] / (dx * dx));
-      if (j > 0) link(static_cast<int>(cell(i, j - 1)), face_voidage_y(i, j) * d_v[yface(i, j)] / (dy * dy));
-      if (j + 1 < ny_) link(static_cast<int>(cell(i, j + 1)), face_voidage_y(i, j + 1) * d_v[yface(i, j + 1)] / (dy * dy));
-      else diag += face_voidage_y(i, ny_) * d_v[yface(i, ny_)] / (dy * 0.5 * dy);
+      if (i > 0) link(static_cast<int>(cell(i - 1, j)), face_voidage_x(i, j) * u.d[xface(i, j)] / (dx * dx));
+      if (i + 1 < nx_) link(static_cast<int>(cell(i + 1, j)), face_voidage_x(i + 1, j) * u.d[xface(i + 1, j)] / (dx * dx));
+      if (j > 0) link(static_cast<int>(cell(i, j - 1)), face_voidage_y(i, j) * v.d[yface(i, j)] / (dy * dy));
+      if (j + 1 < ny_) link(static_cast<int>(cell(i, j + 1)), face_voidage_y(i, j + 1) * v.d[yface(i, j + 1)] / (dy * dy));
+      else diag += face_voidage_y(i, ny_) * v.d[yface(i, ny_)] / (dy * 0.5 * dy);
       triplets.emplace_back(P, P, diag);
 
-      const double flux_e = i + 1 < nx_ ? face_voidage_x(i + 1, j) * u_hat[xface(i + 1, j)] : 0.0;
-      const double flux_w = i > 0 ? face_voidage_x(i, j) * u_hat[xface(i, j)] : 0.0;
-      const double flux_n = face_voidage_y(i, j + 1) * v_hat[yface(i, j + 1)];
-      const double flux_s = j > 0 ? face_voidage_y(i, j) * v_hat[yface(i, j)] : u0;
+      const double flux_e = i + 1 < nx_ ? face_voidage_x(i + 1, j) * u.hat[xface(i + 1, j)] : 0.0;
+      const double flux_w = i > 0 ? face_voidage_x(i, j) * u.hat[xface(i, j)] : 0.0;
+      const double flux_n = face_voidage_y(i, j + 1) * v.hat[yface(i, j + 1)];
+      const double flux_s = j > 0 ? face_voidage_y(i, j) * v.hat[yface(i, j)] : u0;
       b[P] = -((eps_[cell(i, j)] - eps_old_[cell(i, j)]) / dt + (flux_e - flux_w) / dx + (flux_n - flux_s) / dy);
     }
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(triplets.begin(), triplets.end());
-  // The stencil never changes, so the fill-reducing ordering and symbolic factorization are
-  // done once; each step refactorizes the values.
-  if (!solver_->analyzed) {
-    solver_->ldlt.analyzePattern(A);
-    solver_->analyzed = true;
-  }
-  solver_->ldlt.factorize(A);
-  if (solver_->ldlt.info() == Eigen::Success) x = solver_->ldlt.solve(b);
-  if (solver_->ldlt.info() != Eigen::Success) {
-    std::ostringstream s;
-    s << "gas pressure equation could not be solved at t = " << t_
-      << " s (matrix not positive definite: check the voidage and the time step)";
-    throw SimulationError(s.str());
-  }
-  for (int k = 0; k < n; ++k) p_[static_cast<std::size_t>(k)] = x[k];
+  return {std::move(A), std::move(b)};
+}
 
-  // Correct the velocities with the new pressure.
+void GasPhase::correct_velocities(const FaceMomentum& u, const FaceMomentum& v) {
+  const double dx = cfg_.dx(), dy = cfg_.dy();
   for (int j = 0; j < ny_; ++j)
     for (int i = 1; i < nx_; ++i) {
       const std::size_t f = xface(i, j);
-      u_[f] = u_hat[f] - d_u[f] * (p_[cell(i, j)] - p_[cell(i - 1, j)]) / dx;
+      u_[f] = u.hat[f] - u.d[f] * (p_[cell(i, j)] - p_[cell(i - 1, j)]) / dx;
     }
   for (int j = 1; j <= ny_; ++j)
     for (int i = 0; i < nx_; ++i) {
       const std::size_t f = yface(i, j);
       const double grad = j < ny_ ? (p_[cell(i, j)] - p_[cell(i, j - 1)]) / dy : (0.0 - p_[cell(i, j - 1)]) / (0.5 * dy);
-      v_[f] = v_hat[f] - d_v[f] * grad;
+      v_[f] = v.hat[f] - v.d[f] * grad;
     }
+}
+
+// One SIMPLE outer iteration, exact here (see the header): predict, solve for p, correct.
+void GasPhase::step(double dt, const FaceCoupling& coupling) {
+  check_step_limits(dt);
+  const double u0 = cfg_.inlet.at(t_ + dt);
+  // The predictors read the inlet faces, so they take this step's u0 first.
+  set_inlet(u0);
+  const FaceMomentum u = predict_u(dt, coupling);
+  const FaceMomentum v = predict_v(dt, coupling);
+  const PressureSystem system = assemble_pressure(dt, u0, u, v);
+  const Eigen::VectorXd x = solver_->solve(system.A, system.b, t_);
+  for (Eigen::Index k = 0; k < x.size(); ++k) p_[static_cast<std::size_t>(k)] = x[k];
+  correct_velocities(u, v);
   t_ += dt;
 }
 

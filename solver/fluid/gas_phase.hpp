@@ -120,6 +120,22 @@ class GasPhase {
   void read_blocks(const io::BlockReader& r);
 
  private:
+  // One step's phases, in the order step() runs them (defined in gas_phase.cpp).
+  struct FaceMomentum;
+  struct PressureSystem;
+  void check_step_limits(double dt) const;
+  void set_inlet(double u0);
+  FaceMomentum predict_u(double dt, const FaceCoupling& coupling) const;
+  FaceMomentum predict_v(double dt, const FaceCoupling& coupling) const;
+  PressureSystem assemble_pressure(double dt, double u0, const FaceMomentum& u, const FaceMomentum& v) const;
+  void correct_velocities(const FaceMomentum& u, const FaceMomentum& v);
+
+  // Voidage of cell (i, j) with the indices clamped into the grid, and at grid node (i, j).
+  double cell_voidage(int i, int j) const;
+  double node_voidage(int i, int j) const;
+  double u_at(int i, int j) const { return u_[xface(i, j)]; }
+  double v_at(int i, int j) const { return v_[yface(i, j)]; }
+
   double row_dynamic_pressure(int j) const;
   GasConfig cfg_;
   int nx_, ny_;
