@@ -149,5 +149,30 @@ TEST(RunSetup, InletTableAndBadValuesAreNamed) {
   EXPECT_NE(error_of([&] { make_run_setup(s, SpaScaling{.m = 3}, 1); }).find("unknown drag 'ergun_wenyu'"), std::string::npos);
 }
 
+// The laws' parameters reach the schema from their declarations: defaults are the laws'
+// own, and every cohesion law's parameters can be set (van_der_waals included).
+TEST(RunSetup, LawParametersComeFromTheLawsDeclarations) {
+  Settings s(scenario_schema());
+  const ContactMaterial contact;
+  EXPECT_EQ(s.real("contact.k_n"), contact.k_n);
+  EXPECT_EQ(s.real("contact.e"), contact.e);
+  EXPECT_EQ(s.real("contact.mu"), contact.mu);
+  EXPECT_NEAR(s.real("contact.kt_over_kn"), contact.kt_over_kn, 1e-10) << "written to 10 digits";
+  EXPECT_EQ(s.real("gas.mu_f"), GasConfig{}.mu_f);
+  EXPECT_EQ(s.text("gas.mu_f"), "1.75e-5") << "as a scenario file spells it";
+  EXPECT_EQ(s.real("cohesion.hamaker"), cohesion::CohesionParams{}.hamaker);
+
+  s.load_file((kScenarios / "group_d_wet.ini").string());
+  s.set("cohesion.model=van_der_waals");
+  s.set("cohesion.hamaker=2e-19");
+  s.set("contact.e=0.5");
+  const RunSetup r = make_run_setup(s, SpaScaling{.m = 1}, 1);
+  EXPECT_EQ(r.dem.cohesion.model, "van_der_waals");
+  EXPECT_EQ(r.dem.cohesion.params.hamaker, 2e-19);
+  EXPECT_EQ(r.dem.material.e, 0.5);
+  EXPECT_NE(error_of([&] { s.set("cohesion.h_max_over_r=2"); }).find("cohesion.h_max_over_r = 2 is outside the allowed range (0, 1]"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace spa::studies
