@@ -48,8 +48,11 @@ spa_add_layer_tests(spa_studies_tests spa_studies
   studies/test_settings.cpp
   studies/test_runner.cpp
   studies/test_progress.cpp
-  studies/test_regression.cpp
 )
+
+# The regression tier (as ../shared/STYLE.md's three tiers): tiny fixed runs against stored
+# numbers with a stated epsilon. It runs the study runner, so it links the studies layer.
+spa_add_layer_tests(spa_regression_tests spa_studies regression/test_regression.cpp)
 
 spa_add_layer_tests(spa_reports_tests spa_reports
   reports/test_plots.cpp
