@@ -5,6 +5,7 @@ target_link_libraries(spa_app PUBLIC spa_reports Boost::program_options)
 
 add_executable(spa-validate main.cpp)
 target_link_libraries(spa-validate PRIVATE spa_app)
+target_include_directories(spa-validate SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 set_target_properties(spa-validate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_executable(bench bench.cpp)

@@ -1,6 +1,7 @@
 #include "app/commands.hpp"
 
 #include <boost/program_options.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <map>
 
@@ -60,11 +61,20 @@ int run_compare(const std::vector<std::string>& args) {
   q.dir_a = dirs[0];
   q.dir_b = dirs[1];
   const reports::CompareResult r = reports::build_comparison(q);
-  std::printf("%-30s %-20s %2s  %-14s %-14s\n", "band", "scenario", "m", "A", "B");
-  for (std::size_t k = 0; k < r.a.size() && k < r.b.size(); ++k)
-    std::printf("%-30s %-20s %2d  %-14s %-14s%s\n", r.a[k].band.id.c_str(), r.a[k].band.scenario.c_str(), r.a[k].m,
-                reports::status_name(r.a[k].status), reports::status_name(r.b[k].status),
-                r.a[k].status != r.b[k].status ? "  <- differs" : "");
+  // A verdict differs when its status or its measured value (as printed) does: a new model
+  // that moves a value inside the same band is a difference a user wants to see.
+  std::printf("%-30s %-20s %2s  %-12s %-14s %-12s %-14s\n", "band", "scenario", "m", "A", "A value", "B", "B value");
+  int differ = 0;
+  for (std::size_t k = 0; k < r.a.size() && k < r.b.size(); ++k) {
+    const reports::Verdict &a = r.a[k], &b = r.b[k];
+    const std::string value_a = reports::format_value(a.value, a.band.units), value_b = reports::format_value(b.value, b.band.units);
+    const bool differs = a.status != b.status || value_a != value_b;
+    differ += differs;
+    std::printf("%-30s %-20s %2d  %-12s %-14s %-12s %-14s%s\n", a.band.id.c_str(), a.band.scenario.c_str(), a.m,
+                reports::status_name(a.status), value_a.c_str(), reports::status_name(b.status), value_b.c_str(),
+                differs ? "  <- differs" : "");
+  }
+  std::printf("%d of %zu verdicts differ in status or value\n", differ, std::min(r.a.size(), r.b.size()));
   std::printf("comparison: %s\n", r.html.c_str());
   return 0;
 }

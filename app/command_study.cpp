@@ -197,7 +197,9 @@ int run_run(const std::vector<std::string>& args) {
        "simulated time between time-series rows, s")
       ("checkpoint-every", po::value(&q.checkpoint_wall)->default_value(q.checkpoint_wall, "60"),
        "wall time between checkpoints, s (0: after every gas step)")
-      ("progress-every", po::value(&progress_every)->default_value(progress_every, "10"), kProgressHelp);
+      ("progress-every", po::value(&progress_every)->default_value(progress_every, "10"), kProgressHelp)
+      ("kill-after-checkpoints", po::value(&q.kill_after_checkpoints),
+       "for tests of the resume: after N checkpoints, die by SIGKILL halfway through writing the next");
   po::variables_map vm;
   if (!parse_command(args, opts, vm, "scenario", 1, po::value(&scenario))) return 0;
   if (scenario.empty()) throw ParameterError("give a scenario (spa-validate list shows them)");
@@ -222,6 +224,8 @@ int run_run(const std::vector<std::string>& args) {
     const std::string label = studies::run_label(q);
     r = studies::run_scenario(q, [&](const studies::RunState& st) { board.update(0, label, st); });
   }
+  for (const std::string& f : r.removed)
+    std::printf("%s: removed, the temporary file of an interrupted write\n", f.c_str());
   switch (r.status) {
     case studies::RunStatus::skipped:
       std::printf("%s: already complete with these inputs (skipped)\n", r.dir.c_str());

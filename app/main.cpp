@@ -4,7 +4,10 @@
 // main parses the command name, dispatches through the table and maps errors to exit
 // status 2; each command lives in one of the command_*.cpp files.
 
+#include <Eigen/Core>
 #include <boost/program_options.hpp>
+#include <boost/version.hpp>
+#include <opencv2/core/version.hpp>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -13,6 +16,7 @@
 
 #include "app/commands.hpp"
 #include "solver/params.hpp"
+#include "studies/runner.hpp"
 
 namespace {
 
@@ -47,12 +51,27 @@ std::string usage() {
     for (const char ch : c.summary) u += ch == '\n' ? std::string("\n           ") : std::string(1, ch);
     u += '\n';
   }
-  return u + "\nrun 'spa-validate <command> --help' for the options of a command.\n";
+  return u + "\nrun 'spa-validate <command> --help' for the options of a command;\n"
+             "'spa-validate --version' for the build and its libraries.\n";
+}
+
+// The build identity and what it was built with, for a bug report or a results folder.
+std::string version() {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "spa-validate %s\ncompiler GCC %s, OpenMP %d\nEigen %d.%d.%d, OpenCV %s, Boost %d.%d.%d\n",
+                spa::studies::git_revision(), __VERSION__, _OPENMP, EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
+                EIGEN_MINOR_VERSION, CV_VERSION, BOOST_VERSION / 100000, BOOST_VERSION / 100 % 1000, BOOST_VERSION % 100);
+  return text;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 2 && std::string(argv[1]) == "--version") {
+    std::cout << version();
+    return 0;
+  }
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::cout << usage();
     return argc < 2 ? 2 : 0;

@@ -3,6 +3,9 @@
 #include <omp.h>
 #include <algorithm>
 #include <chrono>
+#include <csignal>
+#include <fstream>
+#include <unistd.h>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -142,9 +145,10 @@ struct RunProgressState {
   double next_output = 0.0;
   std::int64_t next_snapshot = 0, next_particles = 0;
   bool resumed = false;
+  int checkpoints = 0;  // written by this process
 };
 
-void write_checkpoint(const RunPlan& p, const RunProgressState& st) {
+void write_checkpoint(const RunPlan& p, const RunRequest& q, RunProgressState& st) {
   io::BlockWriter w(kMagic);
   st.sim->write_blocks(w);
   w.add_scalar("runner.input_hash", p.hash);
@@ -152,7 +156,27 @@ void write_checkpoint(const RunPlan& p, const RunProgressState& st) {
   w.add_scalar("runner.next_output", st.next_output);
   w.add_scalar("runner.next_snapshot", st.next_snapshot);
   w.add_scalar("runner.next_particles", st.next_particles);
+  if (st.checkpoints == q.kill_after_checkpoints) {
+    const std::string bytes = w.bytes();
+    std::ofstream((p.dir / ("state.ckpt.tmp." + std::to_string(::getpid()))).string(), std::ios::binary)
+        .write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+    std::raise(SIGKILL);
+  }
   w.write_atomically((p.dir / "state.ckpt").string());
+  ++st.checkpoints;
+}
+
+// Temporary files (NAME.tmp.PID) a killed process left in the run folder: never read, so
+// removed, and named so the user knows a write was interrupted.
+std::vector<std::string> remove_leftovers(const fs::path& dir) {
+  std::vector<std::string> removed;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) {
+      removed.push_back(e.path().string());
+      fs::remove(e.path());
+    }
+  std::sort(removed.begin(), removed.end());
+  return removed;
 }
 
 // From the run folder's checkpoint when it has this input hash, else from a poured bed.
@@ -239,10 +263,11 @@ void record_finished(const RunPlan& p, const RunRequest& q, const RunProgressSta
 RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
   const RunPlan p = plan_run(q);
   fs::create_directories(p.dir);
-  if (analysis::meta_has_input_hash((p.dir / "meta.json").string(), hex(p.hash))) return {RunStatus::skipped, p.dir.string()};
+  if (analysis::meta_has_input_hash((p.dir / "meta.json").string(), hex(p.hash))) return {RunStatus::skipped, p.dir.string(), false, {}};
 
   const auto wall0 = std::chrono::steady_clock::now();
   const std::string started = analysis::now_iso();
+  const std::vector<std::string> removed = remove_leftovers(p.dir);
   RunProgressState st = resume_or_start(p, q, progress);
   auto last_checkpoint = std::chrono::steady_clock::now();
   const double t_end = p.setup.t_end;
@@ -250,20 +275,20 @@ RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
   // A small tolerance so that t_end is reached despite the round-off of summed steps.
   while (st.sim->time() < t_end - 1e-9 * t_end) {
     if (g_stop_requested || gas_steps == q.stop_after_gas_steps) {
-      write_checkpoint(p, st);
-      return {RunStatus::interrupted, p.dir.string(), st.resumed};
+      write_checkpoint(p, q, st);
+      return {RunStatus::interrupted, p.dir.string(), st.resumed, removed};
     }
     st.sim->step();
     ++gas_steps;
     record_due_outputs(p, q, st);
     if (progress) progress({.t = st.sim->time(), .t_end = t_end, .dem_steps = st.sim->dem().steps()});
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >= q.checkpoint_wall) {
-      write_checkpoint(p, st);
+      write_checkpoint(p, q, st);
       last_checkpoint = std::chrono::steady_clock::now();
     }
   }
   record_finished(p, q, st, started, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
-  return {RunStatus::completed, p.dir.string(), st.resumed};
+  return {RunStatus::completed, p.dir.string(), st.resumed, removed};
 }
 
 std::vector<std::string> scenario_names(const std::string& scenario_dir) {

@@ -36,6 +36,9 @@ struct RunRequest {
   double output_interval = 0.01;  // simulated time between time-series rows, s
   double checkpoint_wall = 60.0;  // wall time between checkpoints, s
   std::int64_t stop_after_gas_steps = -1;  // >= 0: checkpoint and stop there (tests)
+  // >= 0: after that many checkpoints, leave half of the next one in its temporary file and
+  // die by SIGKILL, as a kill in the middle of writing it would (tests of the resume).
+  int kill_after_checkpoints = -1;
 };
 
 enum class RunStatus { completed, skipped, interrupted };
@@ -44,6 +47,7 @@ struct RunReport {
   RunStatus status;
   std::string dir;
   bool resumed = false;
+  std::vector<std::string> removed;  // leftover temporary files of an interrupted write, cleaned
 };
 
 // Set (from a signal handler) to stop every running run at its next step with a checkpoint.

@@ -80,5 +80,6 @@ spa_add_cli_test(cli.demo_small_bed 0 "packing fraction \\(2D\\) +0\\.[89][0-9]*
                  demo --n 300 --width 0.06 --height 0.1 --threads 1)
 spa_add_cli_test(cli.demo_rejects_bad_restitution 2
                  "e \\(restitution coefficient\\) = 1.5 is outside the allowed range \\(0, 1\\]" demo --e 1.5)
+spa_add_cli_test(cli.version_names_the_build_and_libraries 0 "spa-validate [0-9a-f]+.*Eigen 3\\.[0-9.]+, OpenCV 4\\.[0-9.]+, Boost 1\\.[0-9.]+" --version)
 spa_add_cli_test(cli.list_shows_scenarios_and_models 0
                  "group_a_bubbling.*group_d_wet.*nightly.*paper.*smoke.*ergun_wen_yu.*di_felice.*liquid_bridge_mikami" list)

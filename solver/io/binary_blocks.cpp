@@ -28,11 +28,9 @@ void BlockWriter::put(const std::string& name, std::size_t elem_size, std::size_
   body_.append(static_cast<const char*>(data), elem_size * count);
 }
 
-void BlockWriter::write_atomically(const std::string& path) const {
-  std::string bytes = magic_ + '\n';
-  bytes += body_;
-  write_file_atomically(path, bytes);
-}
+std::string BlockWriter::bytes() const { return magic_ + '\n' + body_; }
+
+void BlockWriter::write_atomically(const std::string& path) const { write_file_atomically(path, bytes()); }
 
 BlockReader::BlockReader(const std::string& path, const std::string& magic) : path_(path) {
   std::ifstream in(path, std::ios::binary);

@@ -33,6 +33,7 @@ class BlockWriter {
   // Writes to a temporary file beside `path`, then renames it over `path`, so a reader
   // never sees a half-written checkpoint.
   void write_atomically(const std::string& path) const;
+  std::string bytes() const;  // the file as write_atomically writes it
 
  private:
   void put(const std::string& name, std::size_t elem_size, std::size_t count, const void* data);

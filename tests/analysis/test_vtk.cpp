@@ -14,6 +14,7 @@
 #include <string>
 
 #include "analysis/vtk.hpp"
+#include "tests/scratch.hpp"
 
 namespace spa::analysis {
 namespace {
@@ -21,10 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string temp_path(const std::string& name) {
-  // One folder per process: ctest runs this binary's tests side by side.
-  const fs::path dir = fs::temp_directory_path() / ("spa_test_vtk_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
+  static const spa::testing::ScratchDir dir("spa_test_vtk");
+  return (dir.path() / name).string();
 }
 
 void write_text(const std::string& path, const std::string& text) {
@@ -86,7 +85,10 @@ TEST_P(RoundTrip, ValuesGeometryAndTimeSurviveExactly) {
   const std::string path = temp_path(std::string("rt_") + (binary ? "bin" : "asc") +
                                      (loc == Location::cells ? "_cells" : "_points") + ".vtk");
   write_vtk_scalar(path, f, binary);
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  // Written atomically: nothing but the file itself is left beside it (a temporary of any name).
+  for (const auto& e : fs::directory_iterator(fs::path(path).parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(fs::path(path).filename().string() + "."), std::string::npos)
+        << "leftover " << e.path();
   expect_same(f, read_vtk_scalar(path));
   expect_same(f, read_vtk_scalar(path, "voidage"));
 }

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 #include "reports/bands.hpp"
 #include "spawn.hpp"
@@ -35,7 +37,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
                                      junit.string()},
                                     (base / "all.log").string()));
   const std::string log = read(base / "all.log");
-  ASSERT_TRUE(status == 0 || status == 1) << "0: no FAIL, 1: some band FAILs; got " << status << "\n" << log;
+  ASSERT_EQ(status, 0) << "no band FAILs at smoke scale\n" << log;
   EXPECT_NE(log.find("report: " + (out / "report/index.html").string()), std::string::npos) << log;
   EXPECT_NE(log.find("summary: "), std::string::npos);
 
@@ -46,6 +48,35 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
     EXPECT_NE(verdicts.find("\"band\": \"" + b.id + "\""), std::string::npos) << b.id;
   }
   EXPECT_NE(verdicts.find("\"preset\": \"smoke\""), std::string::npos);
+  // Every verdict of the smoke matrix as it stands: 50 ms of fluidization has no plateau
+  // and no mixing to measure (INCONCLUSIVE), the paper-scale bands are NOT-RUN, and what
+  // can be measured passes. A change of any row is a change of the harness to look at.
+  const std::vector<std::tuple<const char*, int, const char*>> expected = {
+      {"umf_spa_group_d_dry", 3, "INCONCLUSIVE"},          {"umf_spa_group_d_dry", 6, "INCONCLUSIVE"},
+      {"umf_spa_group_d_wet", 3, "INCONCLUSIVE"},          {"umf_spa_group_d_wet", 6, "INCONCLUSIVE"},
+      {"umf_spa_group_a", 3, "INCONCLUSIVE"},              {"umf_spa_group_a", 6, "INCONCLUSIVE"},
+      {"umf_wen_yu_ratio_group_d_dry", 1, "INCONCLUSIVE"}, {"umf_wen_yu_ratio_group_a", 1, "INCONCLUSIVE"},
+      {"umf_paper_group_d_dry", 1, "NOT-RUN"},             {"umf_paper_group_d_wet", 6, "NOT-RUN"},
+      {"umf_paper_group_a", 3, "NOT-RUN"},                 {"wen_yu_group_d", 1, "NOT-RUN"},
+      {"H_L_group_d_dry", 3, "PASS"},                      {"H_L_group_d_dry", 6, "PASS"},
+      {"breakthrough_order_group_a", 3, "INCONCLUSIVE"},   {"breakthrough_order_group_a", 6, "INCONCLUSIVE"},
+      {"bubbles_m3_closer_group_d_06", 3, "INCONCLUSIVE"}, {"bubbles_m3_closer_group_d_08", 3, "INCONCLUSIVE"},
+      {"bubbles_m3_closer_group_a_07", 3, "PASS"},         {"bubbles_m3_closer_group_a_08", 3, "PASS"},
+      {"bubble_sizes_paper_m1", 1, "NOT-RUN"},             {"bubble_sizes_paper_m3", 3, "NOT-RUN"},
+  };
+  for (const auto& [band, m, want] : expected) {
+    // verdicts.json holds one verdict per line.
+    std::istringstream lines(verdicts);
+    std::string line, status;
+    while (std::getline(lines, line))
+      if (line.find("\"band\": \"" + std::string(band) + "\"") != std::string::npos &&
+          line.find("\"m\": " + std::to_string(m) + ",") != std::string::npos) {
+        const std::size_t at = line.find("\"status\": \"") + 11;
+        status = line.substr(at, line.find('"', at) - at);
+      }
+    EXPECT_EQ(status, want) << band << " m = " << m;
+  }
+  EXPECT_NE(log.find("summary: 4 PASS, 0 FAIL, 13 INCONCLUSIVE, 13 NOT-RUN -> exit status 0"), std::string::npos) << log;
   EXPECT_NE(verdicts.find("\"exit_status\": " + std::to_string(status)), std::string::npos);
   const std::string xml = read(junit);
   EXPECT_EQ(xml.rfind("<?xml", 0), 0u);
@@ -70,6 +101,21 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
       << read(base / "compare.log");
   EXPECT_NE(read(base / "cmp/index.html").find("A against B"), std::string::npos);
   EXPECT_EQ(read(base / "compare.log").find("<- differs"), std::string::npos) << "a set against itself";
+  EXPECT_NE(read(base / "compare.log").find("0 of 30 verdicts differ"), std::string::npos) << read(base / "compare.log");
+
+  // Another drag law: a different result set, and compare says where.
+  const fs::path other = base / "results_di_felice";
+  ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "all", "--preset", "smoke", "--drag", "di_felice", "--out", other.string()},
+                           (base / "all_di_felice.log").string())),
+            0)
+      << read(base / "all_di_felice.log");
+  ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "compare", out.string(), other.string(), "--out", (base / "cmp2").string()},
+                           (base / "compare2.log").string())),
+            0);
+  const std::string cmp2 = read(base / "compare2.log");
+  EXPECT_NE(cmp2.find("H_L_group_d_dry"), std::string::npos) << cmp2;
+  EXPECT_NE(cmp2.find("<- differs"), std::string::npos) << "the H_L errors move with the drag law\n" << cmp2;
+  EXPECT_EQ(cmp2.find("0 of 30 verdicts differ"), std::string::npos) << cmp2;
 
   EXPECT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", (base / "nothing").string()}, (base / "missing.log").string())), 2);
   EXPECT_NE(read(base / "missing.log").find("does not exist"), std::string::npos);

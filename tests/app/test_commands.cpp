@@ -12,6 +12,7 @@
 #include "analysis/vtk.hpp"
 #include "solver/params.hpp"
 #include "app/commands.hpp"
+#include "tests/scratch.hpp"
 
 namespace spa::app {
 namespace {
@@ -19,7 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("spa_cmd_" + std::to_string(::getpid()) + "_" + name);
+  static const spa::testing::ScratchDir dir("spa_cmd");
+  const fs::path p = dir.path() / name;
   fs::create_directories(p);
   return p;
 }
@@ -36,9 +38,9 @@ TEST(UmfCommand, ReportsUmfOfASyntheticDefluidizationCurve) {
     csv << k * 0.05 << ',' << u0 << ',' << dp << ",0.1\n";
   }
   csv.close();
-  testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStdout();
   EXPECT_EQ(run_umf({(dir / "run.csv").string(), "--json"}), 0);
-  const std::string out = testing::internal::GetCapturedStdout();
+  const std::string out = ::testing::internal::GetCapturedStdout();
   const auto at = out.find("\"u_mf\": ");
   ASSERT_NE(at, std::string::npos) << out;
   EXPECT_NEAR(std::stod(out.substr(at + 8)), 0.65, 0.02 * 0.65) << out;
@@ -81,9 +83,9 @@ TEST(BubblesCommand, WritesBubblesAndHistogramFromSnapshots) {
   std::vector<std::string> args = files;
   for (const char* a : {"--dt", "0.02", "--eps-bcl", "0.7", "--out"}) args.emplace_back(a);
   args.push_back((dir / "out").string());
-  testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStdout();
   EXPECT_EQ(run_bubbles(args), 0);
-  testing::internal::GetCapturedStdout();
+  ::testing::internal::GetCapturedStdout();
 
   std::ifstream rows(dir / "out" / "bubbles.csv");
   std::string header, line;
@@ -118,9 +120,9 @@ TEST(MixingCommand, FindsBreakthroughAndMixedTimes) {
     csv << t << ",1.2," << (t < 0.5 ? 0.1 : 0.1 + 0.2 * (t - 0.5)) << "\n";
   }
   csv.close();
-  testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStdout();
   EXPECT_EQ(run_mixing({(dir / "hl.csv").string(), "--bed-height", "0.4", "--json"}), 0);
-  const std::string out = testing::internal::GetCapturedStdout();
+  const std::string out = ::testing::internal::GetCapturedStdout();
   const auto tb = out.find("\"t_breakthrough\": "), tm = out.find("\"t_mixed\": ");
   ASSERT_NE(tb, std::string::npos) << out;
   EXPECT_NEAR(std::stod(out.substr(tb + 18)), 0.54, 0.011) << out;
@@ -133,18 +135,18 @@ TEST(MetricsCommand, BubbleTablesAndHLRecordsAgainstAReference) {
   // Reference D_b {0.01, 0.02}; test {0.02, 0.03}: W1 = 0.01 m, KS = 0.5, count ratio 1.
   std::ofstream(dir / "ref.csv") << "snapshot,t,eps_bcl,id,track,x,y,area,D_b,u_b\n0,0,0.7,0,0,0,0,0,0.01,\n1,0.1,0.7,0,0,0,0,0,0.02,0.5\n";
   std::ofstream(dir / "test.csv") << "snapshot,t,eps_bcl,id,track,x,y,area,D_b,u_b\n0,0,0.7,0,0,0,0,0,0.02,\n1,0.1,0.7,0,0,0,0,0,0.03,0.5\n";
-  testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStdout();
   EXPECT_EQ(run_metrics({(dir / "test.csv").string(), (dir / "ref.csv").string(), "--json"}), 0);
-  std::string out = testing::internal::GetCapturedStdout();
+  std::string out = ::testing::internal::GetCapturedStdout();
   EXPECT_NE(out.find("\"count_ratio\": 1"), std::string::npos) << out;
   EXPECT_NEAR(std::stod(out.substr(out.find("\"D_b_wasserstein1\": ") + 21)), 0.01, 1e-12) << out;
   EXPECT_NEAR(std::stod(out.substr(out.find("\"D_b_ks\": ") + 10)), 0.5, 1e-12) << out;
   // H_L records: the test is 10% above the reference everywhere.
   std::ofstream(dir / "hl_ref.csv") << "t,H_L\n0,0.1\n1,0.2\n";
   std::ofstream(dir / "hl_test.csv") << "t,H_L\n0,0.11\n0.5,0.165\n1,0.22\n";
-  testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStdout();
   EXPECT_EQ(run_metrics({(dir / "hl_test.csv").string(), (dir / "hl_ref.csv").string(), "--json"}), 0);
-  out = testing::internal::GetCapturedStdout();
+  out = ::testing::internal::GetCapturedStdout();
   EXPECT_NEAR(std::stod(out.substr(out.find(": ") + 2)), 0.1, 1e-9) << out;
   fs::remove_all(dir);
 }

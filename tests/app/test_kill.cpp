@@ -1,16 +1,15 @@
-// Resume after a hard kill: the command is killed with SIGKILL while it checkpoints after
-// every gas step (so the kill can land in the middle of writing one); the same command then
-// resumes from the last complete checkpoint, and its outputs equal an uninterrupted run's.
+// Resume after a hard kill: the run dies by SIGKILL halfway through writing a checkpoint
+// (deterministically, after a given number of checkpoints: no sleeps, no timing window);
+// the same command then removes the half-written temporary file, resumes from the last
+// complete checkpoint, and its outputs equal an uninterrupted run's.
 
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <thread>
 #include <vector>
 
 #include "spawn.hpp"
@@ -34,6 +33,12 @@ std::vector<std::string> command(const fs::path& out) {
           "--out", out.string(), "--checkpoint-every", "0"};
 }
 
+int temporaries(const fs::path& dir) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().find(".tmp.") != std::string::npos;
+  return n;
+}
+
 TEST(KillResume, OutputsAfterAHardKillEqualAnUninterruptedRun) {
   const fs::path base = fs::temp_directory_path() / ("spa_kill_" + std::to_string(::getpid()));
   fs::remove_all(base);
@@ -42,17 +47,17 @@ TEST(KillResume, OutputsAfterAHardKillEqualAnUninterruptedRun) {
   ASSERT_FALSE(expected.empty());
 
   const fs::path run_dir = base / "killed/group_d_dry/spa_m6_seed1";
-  const pid_t victim = spawn(command(base / "killed"));
-  // Kill once the run is stepping (its checkpoint exists), well before it ends. The pour
-  // before it takes about a second, far longer on a loaded machine: wait up to a minute.
-  for (int k = 0; k < 6000 && !fs::exists(run_dir / "state.ckpt"); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  kill(victim, SIGKILL);
-  EXPECT_EQ(wait_for(victim), -SIGKILL);
-  ASSERT_TRUE(fs::exists(run_dir / "state.ckpt")) << "the killed run left a checkpoint";
-  ASSERT_FALSE(fs::exists(run_dir / "timeseries.csv")) << "killed before the end (make the run longer if this fails)";
+  std::vector<std::string> killed = command(base / "killed");
+  killed.insert(killed.end(), {"--kill-after-checkpoints", "40"});  // of about 1,100 gas steps
+  EXPECT_EQ(wait_for(spawn(killed)), -SIGKILL);
+  ASSERT_TRUE(fs::exists(run_dir / "state.ckpt")) << "the killed run left its last complete checkpoint";
+  EXPECT_EQ(temporaries(run_dir), 1) << "and the half-written next one";
+  ASSERT_FALSE(fs::exists(run_dir / "timeseries.csv"));
 
-  ASSERT_EQ(wait_for(spawn(command(base / "killed"))), 0);
+  const fs::path log = base / "resume.log";
+  ASSERT_EQ(wait_for(spawn(command(base / "killed"), log.string())), 0) << read(log);
+  EXPECT_NE(read(log).find("removed, the temporary file of an interrupted write"), std::string::npos) << read(log);
+  EXPECT_EQ(temporaries(run_dir), 0);
   EXPECT_TRUE(read(run_dir / "timeseries.csv") == expected);
   EXPECT_NE(read(run_dir / "meta.json").find("\"resumed\": true"), std::string::npos);
   fs::remove_all(base);

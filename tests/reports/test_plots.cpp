@@ -20,6 +20,7 @@
 #include "reports/plots.hpp"
 #include "analysis/vtk_particles.hpp"
 #include "solver/params.hpp"
+#include "tests/scratch.hpp"
 
 namespace spa::reports {
 namespace {
@@ -31,7 +32,8 @@ using analysis::Study, analysis::RunAnalysis, analysis::BubbleLevel, analysis::P
 // One folder per process and test (ctest runs tests side by side), with a space in its
 // name because results folders may have one.
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("spa_test_plots " + std::to_string(::getpid())) / name;
+  static const spa::testing::ScratchDir scratch("spa_test_plots ");
+  const fs::path dir = scratch.path() / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -20,6 +20,7 @@
 #include "reports/report.hpp"
 #include "reports/verdicts.hpp"
 #include "solver/params.hpp"
+#include "tests/scratch.hpp"
 
 namespace spa::reports {
 namespace {
@@ -38,7 +39,8 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 fs::path write_band_file(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("spa_bands_" + std::to_string(::getpid()) + "_" + name + ".ini");
+  static const spa::testing::ScratchDir dir("spa_bands");
+  const fs::path p = dir.path() / (name + ".ini");
   std::ofstream(p) << text;
   return p;
 }
