@@ -28,6 +28,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # The layers, each linking only the one below: solver <- analysis <- studies <- reports <- app
 # (tests/layers/test_layers.cpp checks the #include lines against this order).

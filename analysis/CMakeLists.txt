@@ -16,6 +16,6 @@ add_library(spa_analysis
   study.cpp
 )
 target_include_directories(spa_analysis PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(spa_analysis PUBLIC spa_solver PRIVATE Boost::program_options opencv_core opencv_imgproc)
+target_link_libraries(spa_analysis PUBLIC spa_solver PRIVATE Boost::program_options nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
 # OpenCV 4.6's headers trip -Wpedantic/-Wdeprecated-enum under C++20; they are not ours.
 target_include_directories(spa_analysis SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -9,8 +9,9 @@
 #include <regex>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "csv.hpp"
-#include "json.hpp"
 #include "solver/params.hpp"
 
 namespace spa::analysis {
@@ -47,80 +48,134 @@ std::vector<TimeseriesRow> read_timeseries(const std::string& path) {
   return rows;
 }
 
+std::string RunId::folder_name() const {
+  return std::string(mode == SpaMode::naive ? "naive" : "spa") + "_m" + std::to_string(m) +
+         (rotation == RotationFrom::representative ? "_rotation-representative" : "") + "_seed" + std::to_string(seed);
+}
+
+std::string RunId::path() const { return scenario + "/" + folder_name(); }
+
+std::optional<RunId> RunId::parse(const std::string& scenario, const std::string& name) {
+  static const std::regex pattern("(spa|naive)_m([0-9]+)(_rotation-representative)?_seed([0-9]+)");
+  std::smatch m;
+  if (!std::regex_match(name, m, pattern)) return std::nullopt;
+  return RunId{scenario, std::stoi(m[2]), m[1] == "naive" ? SpaMode::naive : SpaMode::spa,
+               m[3].matched ? RotationFrom::representative : RotationFrom::original, std::stoull(m[4])};
+}
+
+namespace {
+
+using nlohmann::json;
+
+json parse_json(const std::string& path) {
+  try {
+    return json::parse(read_text(path));
+  } catch (const json::exception& e) {
+    throw ParameterError(path + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+// A field of a record, or a clear error naming the file and the field.
+template <class T>
+T field(const json& j, const char* key, const std::string& path) {
+  try {
+    return j.at(key).get<T>();
+  } catch (const json::exception&) {
+    throw ParameterError(path + ": no valid \"" + std::string(key) + "\" (a run record of schema " +
+                         std::to_string(kRunRecordSchema) + " has one)");
+  }
+}
+
+}  // namespace
+
 std::string meta_json(const RunMeta& m) {
-  std::ostringstream js;
-  js << "{\n  \"scenario\": \"" << json_escape(m.scenario) << "\",\n  \"spa\": \"" << m.spa
-     << "\",\n  \"seed\": " << m.seed << ",\n  \"input_hash\": \"" << m.input_hash << "\",\n  \"inputs\": \""
-     << json_escape(m.inputs) << "\",\n  \"revision\": \"" << m.revision << "\",\n  \"host\": \"" << json_escape(m.host)
-     << "\",\n  \"threads\": " << m.threads << ",\n  \"resumed\": " << (m.resumed ? "true" : "false")
-     << ",\n  \"started\": \"" << m.started << "\",\n  \"finished\": \"" << m.finished << "\",\n  \"wall_s\": "
-     << m.wall_s << ",\n  \"dem_steps\": " << m.dem_steps << ",\n  \"particles\": " << m.particles << "\n}\n";
-  return js.str();
+  const json j = {{"schema", m.schema},
+                  {"scenario", m.id.scenario},
+                  {"m", m.id.m},
+                  {"mode", m.id.mode == SpaMode::naive ? "naive" : "spa"},
+                  {"rotation", m.id.rotation == RotationFrom::representative ? "representative" : "original"},
+                  {"seed", m.id.seed},
+                  {"spa", m.spa},
+                  {"build", m.build},
+                  {"input_hash", m.input_hash},
+                  {"inputs", m.inputs},
+                  {"revision", m.revision},
+                  {"host", m.host},
+                  {"threads", m.threads},
+                  {"resumed", m.resumed},
+                  {"started", m.started},
+                  {"finished", m.finished},
+                  {"wall_s", m.wall_s},
+                  {"dem_steps", m.dem_steps},
+                  {"particles", m.particles}};
+  return j.dump(2) + "\n";
 }
 
 RunMeta read_meta(const std::string& path) {
-  const std::string js = read_text(path);
+  const json j = parse_json(path);
   RunMeta m;
-  m.scenario = json_string_field(js, "scenario").value_or("");
-  m.spa = json_string_field(js, "spa").value_or("");
-  m.input_hash = json_string_field(js, "input_hash").value_or("");
-  m.inputs = json_string_field(js, "inputs").value_or("");
-  m.revision = json_string_field(js, "revision").value_or("unknown");
-  m.host = json_string_field(js, "host").value_or("unknown");
-  m.started = json_string_field(js, "started").value_or("");
-  m.finished = json_string_field(js, "finished").value_or("");
-  m.seed = static_cast<std::uint64_t>(json_number_field(js, "seed").value_or(1));
-  m.threads = static_cast<int>(json_number_field(js, "threads").value_or(0));
-  m.wall_s = json_number_field(js, "wall_s").value_or(0.0);
-  m.dem_steps = static_cast<std::int64_t>(json_number_field(js, "dem_steps").value_or(0));
-  m.particles = static_cast<long>(json_number_field(js, "particles").value_or(0));
+  m.schema = j.value("schema", 0);
+  if (m.schema != kRunRecordSchema)
+    throw ParameterError(path + ": run record schema " + std::to_string(m.schema) + ", this build reads " +
+                         std::to_string(kRunRecordSchema) + " (rerun the run to rewrite it)");
+  m.id.scenario = field<std::string>(j, "scenario", path);
+  m.id.m = field<int>(j, "m", path);
+  m.id.mode = field<std::string>(j, "mode", path) == "naive" ? SpaMode::naive : SpaMode::spa;
+  m.id.rotation = field<std::string>(j, "rotation", path) == "representative" ? RotationFrom::representative
+                                                                               : RotationFrom::original;
+  m.id.seed = field<std::uint64_t>(j, "seed", path);
+  m.spa = field<std::string>(j, "spa", path);
+  m.build = field<std::string>(j, "build", path);
+  m.input_hash = field<std::string>(j, "input_hash", path);
+  m.inputs = field<std::string>(j, "inputs", path);
+  m.revision = field<std::string>(j, "revision", path);
+  m.host = field<std::string>(j, "host", path);
+  m.threads = field<int>(j, "threads", path);
+  m.resumed = field<bool>(j, "resumed", path);
+  m.started = field<std::string>(j, "started", path);
+  m.finished = field<std::string>(j, "finished", path);
+  m.wall_s = field<double>(j, "wall_s", path);
+  m.dem_steps = field<std::int64_t>(j, "dem_steps", path);
+  m.particles = field<long>(j, "particles", path);
   return m;
 }
 
 bool meta_has_input_hash(const std::string& path, const std::string& input_hash) {
   if (!fs::exists(path)) return false;
-  return read_text(path).find("\"input_hash\": \"" + input_hash + "\"") != std::string::npos;
+  try {
+    return read_meta(path).input_hash == input_hash;
+  } catch (const ParameterError&) {
+    return false;  // another schema, or a damaged record: not a finished run of these inputs
+  }
 }
 
 std::string study_json(const StudyRecord& q) {
-  std::ostringstream js;
-  js << "{\n  \"preset\": \"" << json_escape(q.preset) << "\",\n  \"drag\": \"" << json_escape(q.drag)
-     << "\",\n  \"cohesion\": \"" << json_escape(q.cohesion) << "\",\n  \"sets\": [";
-  for (std::size_t k = 0; k < q.sets.size(); ++k) js << (k ? ", " : "") << '"' << json_escape(q.sets[k]) << '"';
-  js << "],\n  \"jobs\": " << q.jobs << ",\n  \"seeds\": " << q.seeds << ",\n  \"threads\": " << q.threads
-     << ",\n  \"host\": \"" << json_escape(q.host) << "\",\n  \"revision\": \"" << q.revision << "\",\n  \"started\": \""
-     << q.started << "\",\n  \"finished\": \"" << q.finished << "\"\n}\n";
-  return js.str();
+  const json j = {{"schema", q.schema}, {"preset", q.preset},     {"drag", q.drag},   {"cohesion", q.cohesion},
+                  {"sets", q.sets},     {"jobs", q.jobs},         {"seeds", q.seeds}, {"threads", q.threads},
+                  {"host", q.host},     {"revision", q.revision}, {"build", q.build}, {"started", q.started},
+                  {"finished", q.finished}};
+  return j.dump(2) + "\n";
 }
 
 std::optional<StudyRecord> read_study_record(const std::string& dir) {
-  const fs::path path = fs::path(dir) / "study.json";
+  const std::string path = (fs::path(dir) / "study.json").string();
   if (!fs::exists(path)) return std::nullopt;
-  const std::string js = read_text(path.string());
+  const json j = parse_json(path);
   StudyRecord q;
-  q.preset = json_string_field(js, "preset").value_or("");
-  q.drag = json_string_field(js, "drag").value_or("");
-  q.cohesion = json_string_field(js, "cohesion").value_or("");
-  q.revision = json_string_field(js, "revision").value_or("unknown");
-  q.host = json_string_field(js, "host").value_or("unknown");
-  q.started = json_string_field(js, "started").value_or("");
-  q.finished = json_string_field(js, "finished").value_or("");
-  q.threads = static_cast<int>(json_number_field(js, "threads").value_or(0));
-  q.jobs = static_cast<int>(json_number_field(js, "jobs").value_or(0));
-  q.seeds = static_cast<int>(json_number_field(js, "seeds").value_or(0));
-  q.sets = json_string_array_field(js, "sets");
+  q.schema = j.value("schema", 0);
+  q.preset = field<std::string>(j, "preset", path);
+  q.drag = field<std::string>(j, "drag", path);
+  q.cohesion = field<std::string>(j, "cohesion", path);
+  q.sets = field<std::vector<std::string>>(j, "sets", path);
+  q.jobs = field<int>(j, "jobs", path);
+  q.seeds = field<int>(j, "seeds", path);
+  q.threads = field<int>(j, "threads", path);
+  q.host = field<std::string>(j, "host", path);
+  q.revision = field<std::string>(j, "revision", path);
+  q.build = j.value("build", std::string("unknown"));
+  q.started = field<std::string>(j, "started", path);
+  q.finished = field<std::string>(j, "finished", path);
   return q;
-}
-
-std::string run_folder_name(bool naive, int m, std::uint64_t seed) {
-  return (naive ? "naive_m" : "spa_m") + std::to_string(m) + "_seed" + std::to_string(seed);
-}
-
-std::optional<RunFolderName> parse_spa_run_folder(const std::string& name) {
-  static const std::regex pattern("spa_m([0-9]+)_seed([0-9]+)");
-  std::smatch m;
-  if (!std::regex_match(name, m, pattern)) return std::nullopt;
-  return RunFolderName{std::stoi(m[1]), std::stoi(m[2])};
 }
 
 std::string snapshot_file_name(const std::string& prefix, std::int64_t index) {

@@ -4,7 +4,7 @@
 // (analysis/study.hpp) cannot disagree on a name or a field.
 //
 //   DIR/study.json                       what the matrix was asked to do (StudyRecord)
-//   DIR/<scenario>/spa_m<m>_seed<s>/     one run (naive_m<m>_seed<s>/ for the naive mode):
+//   DIR/<scenario>/<RunId folder>/       one run (spa_m<m>_seed<s>, naive_m<m>_seed<s>, ...):
 //     meta.json                          every input, input hash, revision, host, times (RunMeta)
 //     timeseries.csv                     t (s), u0 (m/s), dP (Pa), H_L (m), bed_height (m)
 //     voidage_NNNN.vtk, particles_NNNN.vtk  snapshots (analysis/vtk.hpp, vtk_particles.hpp)
@@ -13,6 +13,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "solver/spa/scaling.hpp"
 
 namespace spa::analysis {
 
@@ -24,9 +26,34 @@ std::string timeseries_csv(const std::vector<TimeseriesRow>& rows);
 // Throws ParameterError naming the file for a missing column or no data rows.
 std::vector<TimeseriesRow> read_timeseries(const std::string& path);
 
-struct RunMeta {
-  std::string scenario, spa, input_hash, inputs, revision, host, started, finished;
+// What makes a run distinct, and its folder: <scenario>/<mode>_m<m>[_rotation-representative]_seed<s>
+// (spa_m3_seed1, naive_m6_seed1, spa_m3_rotation-representative_seed2). The runner, the
+// study reader, `compare` and the tests name run folders only through this.
+struct RunId {
+  std::string scenario;
+  int m = 1;
+  SpaMode mode = SpaMode::spa;
+  RotationFrom rotation = RotationFrom::original;
   std::uint64_t seed = 1;
+
+  std::string folder_name() const;  // the last component
+  std::string path() const;         // <scenario>/<folder_name>
+  // The RunId of <scenario>/<name>; nullopt for a name that is not a run folder's.
+  static std::optional<RunId> parse(const std::string& scenario, const std::string& name);
+  bool operator==(const RunId&) const = default;
+};
+
+// meta.json: a finished run. `schema` is the record's version (kRunRecordSchema when
+// written); a record of another version is not this code's and reads as not finished.
+inline constexpr int kRunRecordSchema = 2;
+struct RunMeta {
+  int schema = kRunRecordSchema;
+  RunId id;
+  std::string spa;         // SpaScaling::describe(), for a person reading the file
+  std::string build;       // the build identity that made the run (studies/runner.hpp)
+  std::string input_hash;  // of the inputs and the build
+  std::string inputs;      // every input as INI text
+  std::string revision, host, started, finished;
   int threads = 0;
   bool resumed = false;
   double wall_s = 0.0;
@@ -34,27 +61,21 @@ struct RunMeta {
   long particles = 0;
 };
 std::string meta_json(const RunMeta& meta);
-// Absent fields read as their defaults ("unknown" for revision and host). Throws
-// ParameterError when the file cannot be read.
+// Throws ParameterError naming the file when it cannot be read or is not a run record.
 RunMeta read_meta(const std::string& path);
-// Whether the meta.json at `path` exists and records this input hash (the run is complete).
+// Whether `path` holds a run record of this schema with this input hash (the run is
+// complete and need not run again).
 bool meta_has_input_hash(const std::string& path, const std::string& input_hash);
 
 struct StudyRecord {
-  std::string preset, drag, cohesion, host, revision, started, finished;
+  int schema = kRunRecordSchema;
+  std::string preset, drag, cohesion, host, revision, build, started, finished;
   std::vector<std::string> sets;
   int jobs = 0, seeds = 0, threads = 0;
 };
 std::string study_json(const StudyRecord& study);
-std::optional<StudyRecord> read_study_record(const std::string& dir);  // nullopt: no DIR/study.json
-
-// "spa_m3_seed1", "naive_m6_seed2".
-std::string run_folder_name(bool naive, int m, std::uint64_t seed);
-// m and seed of an SPA run folder's name; nullopt for any other name.
-struct RunFolderName {
-  int m = 1, seed = 1;
-};
-std::optional<RunFolderName> parse_spa_run_folder(const std::string& name);
+// nullopt: no DIR/study.json. Throws ParameterError for one that cannot be read.
+std::optional<StudyRecord> read_study_record(const std::string& dir);
 
 // "voidage_0003.vtk"; the files PREFIX_NNNN.vtk of a folder, in index order.
 std::string snapshot_file_name(const std::string& prefix, std::int64_t index);

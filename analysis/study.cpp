@@ -35,6 +35,13 @@ std::vector<double> diameters(const BubbleLevel& level) {
   return d;
 }
 
+std::vector<std::string> Study::builds() const {
+  std::set<std::string> b;
+  for (const std::vector<RunAnalysis>* set : {&runs, &other_runs})
+    for (const RunAnalysis& r : *set) b.insert(r.build);
+  return {b.begin(), b.end()};
+}
+
 std::vector<std::string> Study::scenarios() const {
   std::set<std::string> names;
   for (const RunAnalysis& r : runs) names.insert(r.scenario);
@@ -116,13 +123,14 @@ void analyse_bubbles(RunAnalysis& r, const fs::path& dir, const RecordedInputs& 
   io::write_file_atomically((dir / "histogram.csv").string(), histogram_csv(r.bubbles));
 }
 
-RunAnalysis analyse_run(const fs::path& dir, const std::string& scenario, int m, int seed) {
+RunAnalysis analyse_run(const fs::path& dir, const RunId& id, const RunMeta& meta) {
   RunAnalysis r;
-  r.scenario = scenario;
+  r.id = id;
+  r.scenario = id.scenario;
   r.dir = dir.string();
-  r.m = m;
-  r.seed = seed;
-  const RunMeta meta = read_meta((dir / "meta.json").string());
+  r.m = id.m;
+  r.seed = static_cast<int>(id.seed);
+  r.build = meta.build;
   r.inputs = meta.inputs;
   r.revision = meta.revision;
   r.host = meta.host;
@@ -169,6 +177,7 @@ Study analyse_study(const std::string& dir, const std::string& preset) {
     st.drag = q->drag;
     st.cohesion = q->cohesion;
     st.revision = q->revision;
+    st.build = q->build;
     st.host = q->host;
     st.started = q->started;
     st.finished = q->finished;
@@ -180,23 +189,33 @@ Study analyse_study(const std::string& dir, const std::string& preset) {
   if (st.preset.empty())
     throw ParameterError(dir + ": no study.json (written by `spa-validate all`); say which preset the runs used with --preset");
 
-  std::vector<std::tuple<std::string, int, int, fs::path>> found;
+  std::vector<std::tuple<std::string, int, std::uint64_t, std::string, RunId, RunMeta>> found;  // sort keys first
   for (const auto& scenario : fs::directory_iterator(dir)) {
     if (!scenario.is_directory() || scenario.path().filename() == "beds" || scenario.path().filename() == "report") continue;
     for (const auto& run : fs::directory_iterator(scenario.path())) {
-      const std::optional<RunFolderName> id = parse_spa_run_folder(run.path().filename().string());
+      const std::optional<RunId> id = RunId::parse(scenario.path().filename().string(), run.path().filename().string());
       if (!run.is_directory() || !id) continue;
       if (!fs::exists(run.path() / "meta.json")) {
         st.unfinished.push_back(run.path().string());
         continue;
       }
-      found.emplace_back(scenario.path().filename().string(), id->m, id->seed, run.path());
+      try {
+        found.emplace_back(id->scenario, id->m, id->seed, id->folder_name(), *id, read_meta((run.path() / "meta.json").string()));
+      } catch (const ParameterError& e) {
+        st.unfinished.push_back(run.path().string() + " (" + e.what() + ")");  // a record of another schema: stale
+      }
     }
   }
-  std::sort(found.begin(), found.end());
+  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
+    return std::tie(std::get<0>(a), std::get<1>(a), std::get<2>(a), std::get<3>(a)) <
+           std::tie(std::get<0>(b), std::get<1>(b), std::get<2>(b), std::get<3>(b));
+  });
   std::sort(st.unfinished.begin(), st.unfinished.end());
   if (found.empty() && st.unfinished.empty()) throw ParameterError(dir + ": no runs found (expected <scenario>/spa_m<m>_seed<s>/)");
-  for (const auto& [scenario, m, seed, path] : found) st.runs.push_back(analyse_run(path, scenario, m, seed));
+  for (const auto& [scenario, m, seed, name, id, meta] : found) {
+    const bool spa = id.mode == SpaMode::spa && id.rotation == RotationFrom::original;
+    (spa ? st.runs : st.other_runs).push_back(analyse_run(fs::path(dir) / id.path(), id, meta));
+  }
   if (st.revision.empty() && !st.runs.empty()) st.revision = st.runs.front().revision;
   if (st.host.empty() && !st.runs.empty()) st.host = st.runs.front().host;
   return st;

@@ -16,6 +16,7 @@
 
 #include "bubbles.hpp"
 #include "mixing.hpp"
+#include "run_record.hpp"
 #include "umf.hpp"
 
 namespace spa::analysis {
@@ -37,8 +38,10 @@ struct Snapshot {
 };
 
 struct RunAnalysis {
+  RunId id;  // scenario, m and seed below repeat it, as every consumer reads them
   std::string scenario, dir;
   int m = 1, seed = 1;
+  std::string build;  // the build identity that made the run (meta.json)
   // From meta.json: the run's inputs (INI text, as `spa-validate run` resolved them),
   // revision, host, threads, wall time.
   std::string inputs, revision, host;
@@ -66,13 +69,15 @@ struct RunAnalysis {
 std::vector<double> diameters(const BubbleLevel& level);
 
 struct Study {
-  std::string dir, preset, drag, cohesion, revision, host, started, finished;
+  std::string dir, preset, drag, cohesion, revision, build, host, started, finished;
   int threads = 0, jobs = 0, seeds = 0;
   std::vector<std::string> sets;     // --set overrides of the matrix
-  std::vector<RunAnalysis> runs;     // sorted by scenario, m, seed
+  std::vector<RunAnalysis> runs;     // the SPA runs (original rotation), sorted by scenario, m, seed
+  std::vector<RunAnalysis> other_runs;  // every other arm (naive, representative rotation), sorted by folder
   std::vector<std::string> unfinished;  // run folders without meta.json
 
   std::vector<std::string> scenarios() const;  // sorted, unique
+  std::vector<std::string> builds() const;     // of every run, sorted, unique: more than one is a mixed set
   std::vector<int> seeds_of(const std::string& scenario, int m) const;
   const RunAnalysis* find(const std::string& scenario, int m, int seed) const;
 };

@@ -19,6 +19,7 @@ int report_and_summarize(const std::string& results_dir, const std::string& pres
   std::fflush(stdout);
   const reports::ReportResult r =
       reports::build_report({.results_dir = results_dir, .preset = preset, .bands_file = bands_file, .junit_file = junit_file});
+  if (!r.mixed_builds.empty()) std::printf("%s\n", r.mixed_builds.c_str());
   std::printf("\n%s\n", reports::verdict_table(r.verdicts).c_str());
   std::map<reports::Status, int> n;
   for (const reports::Verdict& v : r.verdicts) ++n[v.status];

@@ -54,6 +54,7 @@ void write_study_json(const studies::MatrixRequest& q, const std::string& preset
                                      .cohesion = q.cohesion,
                                      .host = analysis::host_name(),
                                      .revision = studies::git_revision(),
+                                     .build = studies::build_identity(),
                                      .started = started,
                                      .finished = finished,
                                      .sets = q.sets,

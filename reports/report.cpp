@@ -123,6 +123,21 @@ std::string metric_key(const analysis::MetricRow& r) {
 
 }  // namespace
 
+std::string mixed_builds_warning(const analysis::Study& st) {
+  const std::vector<std::string> builds = st.builds();
+  if (builds.size() < 2) return "";
+  std::string names;
+  for (const std::string& b : builds) {
+    int n = 0;
+    for (const std::vector<analysis::RunAnalysis>* set : {&st.runs, &st.other_runs})
+      for (const analysis::RunAnalysis& r : *set) n += r.build == b;
+    names += (names.empty() ? "" : ", ") + b + " (" + std::to_string(n) + (n == 1 ? " run)" : " runs)");
+  }
+  return "WARNING: this result set mixes " + std::to_string(builds.size()) + " builds: " + names +
+         ". Its verdicts compare runs of different code; run `spa-validate all` with the same --out to rerun the "
+         "stale ones with this build.";
+}
+
 std::string report_html(const analysis::Study& st, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
                         const std::vector<analysis::MetricRow>& metrics, const std::string& plot_dir) {
   std::map<Status, int> count;
@@ -132,10 +147,13 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>spa-validate report: " << escape_markup(st.preset)
     << "</title>\n" << kStyle << "</head><body>\n<h1>spa-validate: does SPA at m = 3 and 6 reproduce m = 1?</h1>\n";
+  if (const std::string w = mixed_builds_warning(st); !w.empty())
+    h << "<p class=\"FAIL\" id=\"mixed-builds\"><b>" << escape_markup(w) << "</b></p>\n";
   h << "<table class=\"stamp\">"
     << "<tr><td>results</td><td>" << escape_markup(fs::absolute(st.dir).string()) << "</td></tr>"
     << "<tr><td>preset</td><td>" << escape_markup(st.preset) << "</td></tr>"
     << "<tr><td>revision</td><td>" << escape_markup(st.revision) << "</td></tr>"
+    << "<tr><td>build</td><td>" << escape_markup(st.build) << "</td></tr>"
     << "<tr><td>report written</td><td>" << analysis::now_iso() << "</td></tr>"
     << "<tr><td>runs</td><td>" << escape_markup(st.started) << (st.finished.empty() ? "" : " to " + escape_markup(st.finished))
     << "</td></tr><tr><td>host</td><td>" << escape_markup(st.host) << "</td></tr>"
@@ -163,8 +181,8 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
   h << "</table>\n<h2>Runs and their inputs</h2>\n";
   for (const analysis::RunAnalysis& r : st.runs) {
     char line[256];
-    std::snprintf(line, sizeof line, "%s, m = %d, seed %d: %ld particles, %.0f s wall on %d thread(s), revision %s",
-                  r.scenario.c_str(), r.m, r.seed, r.particles, r.wall_s, r.threads, r.revision.c_str());
+    std::snprintf(line, sizeof line, "%s, m = %d, seed %d: %ld particles, %.0f s wall on %d thread(s), build %s",
+                  r.scenario.c_str(), r.m, r.seed, r.particles, r.wall_s, r.threads, r.build.c_str());
     h << "<details><summary>" << escape_markup(line) << "</summary><pre>" << escape_markup(r.inputs) << "</pre></details>\n";
   }
   h << "</body></html>\n";
@@ -177,6 +195,7 @@ ReportResult build_report(const ReportRequest& q) {
   ReportResult out;
   out.verdicts = evaluate(bands, st);
   out.exit_status = exit_status(out.verdicts);
+  out.mixed_builds = mixed_builds_warning(st);
   const fs::path dir = fs::path(q.results_dir) / "report", plot_dir = dir / "plots";
   fs::create_directories(plot_dir);
   // Verdicts first: a plot that cannot be drawn must not cost the nightly job its verdicts.

@@ -24,6 +24,7 @@ struct ReportResult {
   std::string html, verdicts_json;  // paths written
   std::vector<Verdict> verdicts;
   int exit_status = 0;              // exit_status(verdicts)
+  std::string mixed_builds;         // mixed_builds_warning of the study, "" for one build
 };
 
 ReportResult build_report(const ReportRequest& request);
@@ -41,6 +42,10 @@ struct CompareResult {
 };
 
 CompareResult build_comparison(const CompareRequest& request);
+
+// "" when every run of the study was made by one build; otherwise a warning naming the
+// builds, which the page and `report` put first: such verdicts compare different code.
+std::string mixed_builds_warning(const analysis::Study& study);
 
 // The page, from its parts (what build_report writes; tests call it on constructed data).
 std::string report_html(const analysis::Study& study, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,

@@ -131,7 +131,10 @@ std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::
   using analysis::json_escape, analysis::json_number;
   std::ostringstream js;
   js << "{\n  \"results\": \"" << json_escape(st.dir) << "\",\n  \"preset\": \"" << json_escape(st.preset)
-     << "\",\n  \"revision\": \"" << json_escape(st.revision) << "\",\n  \"exit_status\": " << exit_status(verdicts)
+     << "\",\n  \"revision\": \"" << json_escape(st.revision) << "\",\n  \"builds\": [";
+  const std::vector<std::string> builds = st.builds();
+  for (std::size_t k = 0; k < builds.size(); ++k) js << (k ? ", " : "") << '"' << json_escape(builds[k]) << '"';
+  js << "],\n  \"exit_status\": " << exit_status(verdicts)
      << ",\n  \"verdicts\": [";
   for (std::size_t k = 0; k < verdicts.size(); ++k) {
     const Verdict& v = verdicts[k];

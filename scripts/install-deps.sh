@@ -12,6 +12,7 @@ packages=(
   libgtest-dev               # unit, regression and validation tests
   libbenchmark-dev           # micro-benchmarks in `bench`
   gnuplot-nox                # plots in the report
+  nlohmann-json3-dev         # the run record (meta.json, study.json)
 )
 
 missing=()

@@ -56,14 +56,16 @@ Row sample(const CfdDem& sim) {
 
 // The bed of representative particles, poured dry at the largest stable step and tagged by
 // half-set, then re-created at the run's step with its cohesion. The settled bed depends
-// only on the inputs that shape it (bed, contact, magnification, rotation, seed), so it is
+// only on the inputs that shape it (bed, contact, magnification, rotation, seed) and on the
+// build that poured it, so it is
 // cached under a hash of exactly those: runs that differ in gas, inlet or run length share
 // one pour.
-DemSystem poured_bed(const RunSetup& r, const Settings& s, const fs::path& cache_dir, const RunProgress& progress) {
+DemSystem poured_bed(const RunSetup& r, const Settings& s, const std::string& build, const fs::path& cache_dir,
+                     const RunProgress& progress) {
   std::ostringstream shape;
   for (const KeyDecl& d : scenario_schema())
     if (d.key.starts_with("bed.") || d.key.starts_with("contact.")) shape << d.key << '=' << s.text(d.key) << '\n';
-  shape << r.spa.describe() << " seed=" << r.bed.seed << '\n';
+  shape << r.spa.describe() << " seed=" << r.bed.seed << " build=" << build << '\n';
   const fs::path cached = cache_dir / ("bed_" + hex(fnv1a(shape.str())) + ".ckpt");
   DemSystem settled = [&] {
     if (fs::exists(cached)) return DemSystem::load_checkpoint(cached.string());
@@ -108,6 +110,7 @@ struct RunPlan {
   RunSetup setup;
   std::string inputs;
   std::uint64_t hash = 0;
+  analysis::RunId id;
   fs::path dir;
   SnapshotSchedule snapshots;
 };
@@ -122,10 +125,10 @@ RunPlan plan_run(const RunRequest& q) {
   s.validate();
   p.setup = make_run_setup(s, q.spa, q.seed);
   p.inputs = s.write() + "\n# " + q.spa.describe() + " seed=" + std::to_string(q.seed) +
-             " output_interval=" + std::to_string(q.output_interval) + "\n";
+             " output_interval=" + std::to_string(q.output_interval) + "\n# build " + q.build + "\n";
   p.hash = fnv1a(p.inputs);
-  p.dir = fs::path(q.out_dir) / s.text("scenario.name") /
-          analysis::run_folder_name(q.spa.mode == SpaMode::naive, q.spa.m, q.seed);
+  p.id = {.scenario = s.text("scenario.name"), .m = q.spa.m, .mode = q.spa.mode, .rotation = q.spa.rotation, .seed = q.seed};
+  p.dir = fs::path(q.out_dir) / p.id.path();
   SnapshotSchedule& sn = p.snapshots;
   sn.start = s.real("analysis.snapshot_start");
   sn.span = s.real("analysis.snapshot_span");
@@ -195,7 +198,7 @@ RunProgressState resume_or_start(const RunPlan& p, const RunRequest& q, const Ru
       return st;
     }
   }
-  st.sim = std::make_unique<CfdDem>(poured_bed(p.setup, p.settings, fs::path(q.out_dir) / "beds", progress), p.setup.gas,
+  st.sim = std::make_unique<CfdDem>(poured_bed(p.setup, p.settings, q.build, fs::path(q.out_dir) / "beds", progress), p.setup.gas,
                                     p.setup.coupling);
   return st;
 }
@@ -240,15 +243,15 @@ void record_due_outputs(const RunPlan& p, const RunRequest& q, RunProgressState&
 void record_finished(const RunPlan& p, const RunRequest& q, const RunProgressState& st, const std::string& started,
                      double wall_s) {
   io::write_file_atomically((p.dir / "timeseries.csv").string(), analysis::timeseries_csv(st.rows));
-  const analysis::RunMeta meta{.scenario = p.settings.text("scenario.name"),
+  const analysis::RunMeta meta{.id = p.id,
                                .spa = q.spa.describe(),
+                               .build = q.build,
                                .input_hash = hex(p.hash),
                                .inputs = p.inputs,
                                .revision = git_revision(),
                                .host = analysis::host_name(),
                                .started = started,
                                .finished = analysis::now_iso(),
-                               .seed = q.seed,
                                .threads = omp_get_max_threads(),
                                .resumed = st.resumed,
                                .wall_s = wall_s,
@@ -300,6 +303,7 @@ std::vector<std::string> scenario_names(const std::string& scenario_dir) {
 }
 
 const char* git_revision() { return SPA_GIT_REVISION; }
+const char* build_identity() { return SPA_BUILD_IDENTITY; }
 
 std::string run_label(const RunRequest& q) {
   std::string label = fs::path(q.scenario_file).stem().string() + " m=" + std::to_string(q.spa.m);

@@ -26,6 +26,12 @@
 
 namespace spa::studies {
 
+// `git describe --always --dirty` of the source tree at build time.
+const char* git_revision();
+// The build identity (cmake/revision.cmake): the commit, plus a hash of any difference in
+// the sources that shape results. Part of every run's input hash and bed cache key.
+const char* build_identity();
+
 struct RunRequest {
   std::string scenario_file;
   std::string preset_file;        // "" = none (the paper's values)
@@ -35,6 +41,7 @@ struct RunRequest {
   std::string out_dir = "results";
   double output_interval = 0.01;  // simulated time between time-series rows, s
   double checkpoint_wall = 60.0;  // wall time between checkpoints, s
+  std::string build = build_identity();  // tests set another to play a later build
   std::int64_t stop_after_gas_steps = -1;  // >= 0: checkpoint and stop there (tests)
   // >= 0: after that many checkpoints, leave half of the next one in its temporary file and
   // die by SIGKILL, as a kill in the middle of writing it would (tests of the resume).
@@ -81,8 +88,6 @@ using MatrixProgress = std::function<void(int slot, const RunRequest&, const Run
 std::vector<RunReport> run_matrix(const MatrixRequest& request, const RunDone& done = {},
                                   const MatrixProgress& progress = {});
 
-// `git describe --always --dirty` of the source tree at build time.
-const char* git_revision();
 
 // "group_d_dry m=3 seed 1" (with "naive" or the rotation when they are not the default).
 std::string run_label(const RunRequest& request);

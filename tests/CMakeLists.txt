@@ -39,6 +39,7 @@ spa_add_layer_tests(spa_analysis_tests spa_analysis
   analysis/test_vtk.cpp
   analysis/test_bubbles.cpp
   analysis/test_study.cpp
+  analysis/test_run_record.cpp
 )
 # The bubble tests draw synthetic fields with OpenCV.
 target_include_directories(spa_analysis_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

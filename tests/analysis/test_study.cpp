@@ -29,6 +29,7 @@ void write_run(const fs::path& dir, double t_mix) {
   meta.inputs = "[bed]\nwidth = 0.5\nd = 1.0e-3\nrho_p = 2650\n[gas]\nrho_f = 1.15\nmu_f = 1.75e-5\n"
                 "[analysis]\neps_bcl = 0.6,0.7,0.8\n";
   meta.revision = "abc";
+  meta.build = "b1";
   meta.threads = 1;
   meta.wall_s = 12.5;
   std::ofstream(dir / "meta.json") << meta_json(meta);
@@ -49,12 +50,16 @@ TEST(Study, ReadsRunsAndMeasuresWhatTheyHold) {
   fs::remove_all(base);
   write_run(base / "group_d_dry/spa_m1_seed1", 1.0);
   write_run(base / "group_d_dry/spa_m3_seed1", 2.0);
+  write_run(base / "group_d_dry/spa_m3_rotation-representative_seed1", 2.0);  // another arm
   fs::create_directories(base / "group_d_dry/spa_m6_seed1");  // still running: no meta.json
 
   EXPECT_THROW(analyse_study(base.string()), ParameterError) << "no study.json and no preset";
   const Study st = analyse_study(base.string(), "nightly");
   EXPECT_EQ(st.preset, "nightly");
-  ASSERT_EQ(st.runs.size(), 2u);
+  ASSERT_EQ(st.runs.size(), 2u) << "the SPA runs";
+  ASSERT_EQ(st.other_runs.size(), 1u);
+  EXPECT_EQ(st.other_runs[0].id.rotation, RotationFrom::representative);
+  EXPECT_EQ(st.builds(), std::vector<std::string>{"b1"});
   ASSERT_EQ(st.unfinished.size(), 1u);
   const RunAnalysis* m1 = st.find("group_d_dry", 1, 1);
   ASSERT_TRUE(m1 && m1->umf) << (m1 ? m1->umf_error : "no run");

@@ -12,6 +12,7 @@
 #include <tuple>
 #include <vector>
 
+#include "analysis/run_record.hpp"
 #include "reports/bands.hpp"
 #include "spawn.hpp"
 
@@ -94,6 +95,22 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string()}, (base / "report.log").string())), status)
       << read(base / "report.log");
   EXPECT_EQ(read(out / "report/verdicts.json"), verdicts);
+
+  // One run of another build in the set: `report` says so in its first lines, the page first.
+  const fs::path meta = out / "group_d_dry/spa_m3_seed1/meta.json";
+  const std::string meta_text = read(meta);
+  spa::analysis::RunMeta older = spa::analysis::read_meta(meta.string());
+  older.build += "+older";
+  std::ofstream(meta) << spa::analysis::meta_json(older);
+  ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string()}, (base / "mixed.log").string())), status);
+  const std::string mixed = read(base / "mixed.log");
+  std::size_t third_line = 0;
+  for (int k = 0; k < 3; ++k) third_line = mixed.find('\n', third_line + 1);
+  EXPECT_LT(mixed.find("WARNING: this result set mixes 2 builds"), third_line) << mixed;
+  EXPECT_NE(mixed.find("+older (1 run)"), std::string::npos) << mixed;
+  const std::string mixed_html = read(out / "report/index.html");
+  EXPECT_LT(mixed_html.find("id=\"mixed-builds\""), mixed_html.find("<h2>Verdicts</h2>"));
+  std::ofstream(meta) << meta_text;
 
   ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "compare", out.string(), out.string(), "--out", (base / "cmp").string()},
                            (base / "compare.log").string())),

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "analysis/run_record.hpp"
 #include "studies/runner.hpp"
 
 namespace spa::studies {
@@ -84,6 +85,28 @@ TEST(Runner, RunsResumesBitwiseAndSkipsFinishedRuns) {
   for (int k = 0; k < 3; ++k)
     EXPECT_TRUE(read(fs::path(second.dir) / ("voidage_000" + std::to_string(k) + ".vtk")) == snapshots[static_cast<std::size_t>(k)])
         << "snapshot " << k << " (written before and after the stop) equals the uninterrupted run's";
+  fs::remove_all(base);
+}
+
+// A result belongs to the build that made it: the same inputs under another build identity
+// (a changed contact law, gas solver, ...) run again, from a bed of their own, and say so.
+TEST(Runner, ResultsOfAnotherBuildAreRunAgain) {
+  const fs::path base = fs::temp_directory_path() / ("spa_runner_build_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  RunRequest today = tiny(base);
+  today.sets.push_back("run.t_end=0.004");
+  ASSERT_EQ(run_scenario(today).status, RunStatus::completed);
+  EXPECT_EQ(run_scenario(today).status, RunStatus::skipped);
+  EXPECT_EQ(std::distance(fs::directory_iterator(base / "beds"), {}), 1);
+
+  RunRequest tomorrow = today;
+  tomorrow.build = std::string(build_identity()) + "+changed";
+  const RunReport r = run_scenario(tomorrow);
+  EXPECT_EQ(r.status, RunStatus::completed) << "not last night's result for today's code";
+  EXPECT_EQ(std::distance(fs::directory_iterator(base / "beds"), {}), 2) << "nor last night's bed";
+  EXPECT_EQ(analysis::read_meta(r.dir + "/meta.json").build, tomorrow.build);
+  EXPECT_EQ(run_scenario(tomorrow).status, RunStatus::skipped);
+  EXPECT_EQ(run_scenario(today).status, RunStatus::completed) << "and back";
   fs::remove_all(base);
 }
 

@@ -1,0 +1,117 @@
+// The results folder contract: a RunId maps to a folder name and back for every field; the
+// run record (meta.json, study.json) reads back what was written, and a record of another
+// schema, or a damaged one, is not taken for a finished run.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "analysis/run_record.hpp"
+#include "solver/params.hpp"
+#include "tests/scratch.hpp"
+
+namespace spa::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(RunId, EveryFieldSurvivesTheFolderName) {
+  for (int m : {1, 3, 6, 12})
+    for (SpaMode mode : {SpaMode::spa, SpaMode::naive})
+      for (RotationFrom rotation : {RotationFrom::original, RotationFrom::representative})
+        for (std::uint64_t seed : {1ull, 7ull, 123456789012ull}) {
+          const RunId id{"group_d_wet", m, mode, rotation, seed};
+          const std::optional<RunId> back = RunId::parse("group_d_wet", id.folder_name());
+          ASSERT_TRUE(back) << id.folder_name();
+          EXPECT_EQ(*back, id) << id.folder_name();
+          EXPECT_EQ(id.path(), "group_d_wet/" + id.folder_name());
+        }
+}
+
+TEST(RunId, TheDefaultRunKeepsItsFolderAndOtherArmsGetTheirOwn) {
+  EXPECT_EQ((RunId{"s", 3, SpaMode::spa, RotationFrom::original, 1}).folder_name(), "spa_m3_seed1");
+  EXPECT_EQ((RunId{"s", 6, SpaMode::naive, RotationFrom::original, 2}).folder_name(), "naive_m6_seed2");
+  EXPECT_EQ((RunId{"s", 3, SpaMode::spa, RotationFrom::representative, 1}).folder_name(),
+            "spa_m3_rotation-representative_seed1");
+  for (const char* junk : {"beds", "report", "spa_m3", "spa_m_seed1", "lazy_m3_seed1", "spa_m3_seed1.old"})
+    EXPECT_FALSE(RunId::parse("s", junk)) << junk;
+}
+
+TEST(RunMeta, ReadsBackWhatWasWritten) {
+  const spa::testing::ScratchDir dir("spa_run_record");
+  RunMeta m;
+  m.id = {"group_a_bubbling", 6, SpaMode::naive, RotationFrom::representative, 3};
+  m.spa = "naive m=6 rotation=representative";
+  m.build = "abc123+def456";
+  m.input_hash = "0123456789abcdef";
+  m.inputs = "[bed]\nd = 1e-4\n# a \"quoted\" comment\\\n";
+  m.revision = "abc123-dirty";
+  m.host = "node 7";
+  m.started = "2026-12-16T10:00:00Z";
+  m.finished = "2026-12-16T11:00:00Z";
+  m.threads = 16;
+  m.resumed = true;
+  m.wall_s = 3601.25;
+  m.dem_steps = 123456789012;
+  m.particles = 270000;
+  const fs::path path = dir.path() / "meta.json";
+  std::ofstream(path) << meta_json(m);
+  const RunMeta r = read_meta(path.string());
+  EXPECT_EQ(r.id, m.id);
+  EXPECT_EQ(r.spa, m.spa);
+  EXPECT_EQ(r.build, m.build);
+  EXPECT_EQ(r.input_hash, m.input_hash);
+  EXPECT_EQ(r.inputs, m.inputs);
+  EXPECT_EQ(r.revision, m.revision);
+  EXPECT_EQ(r.host, m.host);
+  EXPECT_EQ(r.started, m.started);
+  EXPECT_EQ(r.finished, m.finished);
+  EXPECT_EQ(r.threads, m.threads);
+  EXPECT_EQ(r.resumed, m.resumed);
+  EXPECT_EQ(r.wall_s, m.wall_s);
+  EXPECT_EQ(r.dem_steps, m.dem_steps);
+  EXPECT_EQ(r.particles, m.particles);
+  EXPECT_TRUE(meta_has_input_hash(path.string(), "0123456789abcdef"));
+  EXPECT_FALSE(meta_has_input_hash(path.string(), "0123456789abcde")) << "a prefix is not the hash";
+  EXPECT_FALSE(meta_has_input_hash((dir.path() / "absent.json").string(), "0123456789abcdef"));
+}
+
+TEST(RunMeta, ARecordOfAnotherSchemaOrADamagedOneIsNotAFinishedRun) {
+  const spa::testing::ScratchDir dir("spa_run_record_old");
+  // What the first runner wrote (no schema): its hash must not make today's run skip.
+  const fs::path old = dir.path() / "old.json";
+  std::ofstream(old) << "{\n  \"scenario\": \"s\",\n  \"input_hash\": \"0123456789abcdef\"\n}\n";
+  EXPECT_FALSE(meta_has_input_hash(old.string(), "0123456789abcdef"));
+  try {
+    read_meta(old.string());
+    FAIL() << "expected ParameterError";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("schema 0"), std::string::npos) << e.what();
+  }
+  const fs::path cut = dir.path() / "cut.json";
+  std::ofstream(cut) << meta_json(RunMeta{}).substr(0, 40);
+  EXPECT_FALSE(meta_has_input_hash(cut.string(), ""));
+  EXPECT_THROW(read_meta(cut.string()), ParameterError);
+}
+
+TEST(StudyRecord, ReadsBackWhatWasWritten) {
+  const spa::testing::ScratchDir dir("spa_study_record");
+  EXPECT_FALSE(read_study_record(dir.path().string())) << "no study.json";
+  const StudyRecord q{.preset = "nightly", .drag = "di_felice", .cohesion = "", .host = "h", .revision = "r",
+                      .build = "b", .started = "s", .finished = "f", .sets = {"a.b=1", "c.d=\"2\""},
+                      .jobs = 2, .seeds = 3, .threads = 16};
+  std::ofstream(dir.path() / "study.json") << study_json(q);
+  const std::optional<StudyRecord> r = read_study_record(dir.path().string());
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->preset, q.preset);
+  EXPECT_EQ(r->drag, q.drag);
+  EXPECT_EQ(r->build, q.build);
+  EXPECT_EQ(r->sets, q.sets);
+  EXPECT_EQ(r->jobs, 2);
+  EXPECT_EQ(r->seeds, 3);
+  EXPECT_EQ(r->threads, 16);
+}
+
+}  // namespace
+}  // namespace spa::analysis
