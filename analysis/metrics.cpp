@@ -137,6 +137,24 @@ double ks_statistic(std::span<const double> a, std::span<const double> b) {
   return d;
 }
 
+double kolmogorov_q(double lambda) {
+  if (lambda < 0.2) return 1.0;  // the series converges slowly there, and Q is 1 to 1e-6
+  double sum = 0.0;
+  for (int k = 1; k <= 100; ++k) {
+    const double term = std::exp(-2.0 * k * k * lambda * lambda);
+    sum += (k % 2 ? 2.0 : -2.0) * term;
+    if (term < 1e-12) break;
+  }
+  return std::clamp(sum, 0.0, 1.0);
+}
+
+double ks_p_value(std::span<const double> a, std::span<const double> b) {
+  const double d = ks_statistic(a, b);
+  const double n = static_cast<double>(a.size()) * static_cast<double>(b.size()) / static_cast<double>(a.size() + b.size());
+  const double root = std::sqrt(n);
+  return kolmogorov_q((root + 0.12 + 0.11 / root) * d);
+}
+
 double count_ratio(std::size_t n_a, std::size_t n_b) {
   if (n_b == 0) fail("count_ratio: the reference count n_b is 0");
   return static_cast<double>(n_a) / static_cast<double>(n_b);

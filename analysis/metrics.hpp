@@ -38,6 +38,16 @@ double mean_relative_error(std::span<const double> t_a, std::span<const double> 
 double wasserstein1(std::span<const double> a, std::span<const double> b);
 double ks_statistic(std::span<const double> a, std::span<const double> b);
 
+// The two-sample Kolmogorov–Smirnov test: the probability p of a statistic at least as
+// large as ks_statistic(a, b) when both samples come from one distribution. Asymptotic
+// Kolmogorov distribution with Stephens' small-sample correction,
+//   p = Q(λ),  λ = (√n_e + 0.12 + 0.11/√n_e) D,  n_e = n_a n_b / (n_a + n_b),
+//   Q(λ) = 2 Σ_{k≥1} (−1)^{k−1} exp(−2 k² λ²)        (Q(1.358) = 0.05),
+// good to a few % in p for n_e ≥ 4. "Same distribution" is rejected at 5% when p < 0.05.
+double ks_p_value(std::span<const double> a, std::span<const double> b);
+inline constexpr double kKsMinEffectiveSize = 4.0;  // n_e below which ks_p_value is not to be trusted
+double kolmogorov_q(double lambda);
+
 // n_a / n_b; throws for n_b = 0.
 double count_ratio(std::size_t n_a, std::size_t n_b);
 

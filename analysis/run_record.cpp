@@ -153,7 +153,7 @@ std::string study_json(const StudyRecord& q) {
   const json j = {{"schema", q.schema}, {"preset", q.preset},     {"drag", q.drag},   {"cohesion", q.cohesion},
                   {"sets", q.sets},     {"jobs", q.jobs},         {"seeds", q.seeds}, {"threads", q.threads},
                   {"host", q.host},     {"revision", q.revision}, {"build", q.build}, {"started", q.started},
-                  {"finished", q.finished}};
+                  {"finished", q.finished}, {"strict", q.strict}};
   return j.dump(2) + "\n";
 }
 
@@ -175,6 +175,7 @@ std::optional<StudyRecord> read_study_record(const std::string& dir) {
   q.build = j.value("build", std::string("unknown"));
   q.started = field<std::string>(j, "started", path);
   q.finished = field<std::string>(j, "finished", path);
+  q.strict = j.value("strict", false);
   return q;
 }
 

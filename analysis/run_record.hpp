@@ -72,6 +72,7 @@ struct StudyRecord {
   std::string preset, drag, cohesion, host, revision, build, started, finished;
   std::vector<std::string> sets;
   int jobs = 0, seeds = 0, threads = 0;
+  bool strict = false;
 };
 std::string study_json(const StudyRecord& study);
 // nullopt: no DIR/study.json. Throws ParameterError for one that cannot be read.

@@ -178,6 +178,7 @@ Study analyse_study(const std::string& dir, const std::string& preset) {
     st.cohesion = q->cohesion;
     st.revision = q->revision;
     st.build = q->build;
+    st.strict = q->strict;
     st.host = q->host;
     st.started = q->started;
     st.finished = q->finished;

@@ -71,6 +71,7 @@ std::vector<double> diameters(const BubbleLevel& level);
 struct Study {
   std::string dir, preset, drag, cohesion, revision, build, host, started, finished;
   int threads = 0, jobs = 0, seeds = 0;
+  bool strict = false;               // run with --strict: INCONCLUSIVE fails
   std::vector<std::string> sets;     // --set overrides of the matrix
   std::vector<RunAnalysis> runs;     // the SPA runs (original rotation), sorted by scenario, m, seed
   std::vector<RunAnalysis> other_runs;  // every other arm (naive, representative rotation), sorted by folder

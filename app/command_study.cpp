@@ -24,6 +24,7 @@
 #include "solver/params.hpp"
 #include "studies/runner.hpp"
 #include "studies/scenario.hpp"
+#include "studies/settings.hpp"
 
 namespace po = boost::program_options;
 
@@ -60,7 +61,8 @@ void write_study_json(const studies::MatrixRequest& q, const std::string& preset
                                      .sets = q.sets,
                                      .jobs = q.jobs,
                                      .seeds = q.n_seeds,
-                                     .threads = omp_get_max_threads()};
+                                     .threads = omp_get_max_threads(),
+                                     .strict = q.strict};
   std::filesystem::create_directories(q.out_dir);
   io::write_file_atomically((std::filesystem::path(q.out_dir) / "study.json").string(), analysis::study_json(record));
 }
@@ -252,7 +254,8 @@ int run_all(const std::vector<std::string>& args) {
       "finished runs skipped), then the analysis, the verdicts against reference/bands.ini, the plots and\n"
       "OUT/report/index.html. Presets: paper (Table 1 as printed; hours per run), nightly (a documented\n"
       "reduction, under an hour on 2 cores with --jobs 2), smoke (the pipeline in well under a minute, for CI).\n"
-      "Exit status: 0 no FAIL, 1 any FAIL, 2 error, 130 interrupted (checkpoints written; rerun to resume)");
+      "Exit status: 0 no FAIL, 1 any FAIL (or, with --strict, any INCONCLUSIVE), 2 error, 130 interrupted\n"
+      "(checkpoints written; rerun to resume)");
   opts.add_options()("help,h", "show this help")
       ("preset", po::value(&preset)->default_value(preset), "preset name or .ini file")
       ("out", po::value(&q.out_dir)->default_value(q.out_dir), "results folder")
@@ -263,6 +266,7 @@ int run_all(const std::vector<std::string>& args) {
       ("set", po::value(&q.sets)->composing(), "override a scenario key in every run: --set section.key=value")
       ("progress-every", po::value(&progress_every)->default_value(progress_every, "10"), kProgressHelp)
       ("junit", po::value(&junit), "also write the verdicts as a JUnit XML file")
+      ("strict", po::bool_switch(&q.strict), "a band that applies and is INCONCLUSIVE fails (on in the nightly preset)")
       ("no-report", po::bool_switch(&no_report), "run the matrix only (build the report later with `report`)");
   po::variables_map vm;
   if (!parse_command(args, opts, vm)) return 0;
@@ -272,6 +276,7 @@ int run_all(const std::vector<std::string>& args) {
   if (!q.drag.empty()) drag::find_drag_model(q.drag);
   if (!q.cohesion.empty()) cohesion::find_cohesion_model(q.cohesion);
   q.preset_file = preset == "paper" ? std::string() : preset_path(preset);
+  q.strict = q.strict || studies::read_study_options(q.preset_file).strict;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   int complete = 0, skipped = 0, interrupted = 0;
@@ -304,7 +309,7 @@ int run_all(const std::vector<std::string>& args) {
   if (interrupted) return 130;
   write_study_json(q, preset, started, analysis::now_iso());
   if (no_report) return 0;
-  return report_and_summarize(q.out_dir, preset, junit);
+  return report_and_summarize(q.out_dir, preset, junit, q.strict);
 }
 
 }  // namespace spa::app

@@ -30,6 +30,6 @@ int run_compare(const Args& args);
 // draws the plots, writes the report; prints the verdict table, the report's path and the
 // summary. Returns the exit status (0 no FAIL, 1 any FAIL).
 int report_and_summarize(const std::string& results_dir, const std::string& preset, const std::string& junit_file,
-                         const std::string& bands_file = "");
+                         bool strict, const std::string& bands_file = "");
 
 }  // namespace spa::app

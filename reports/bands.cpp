@@ -81,6 +81,18 @@ void set_m(Band& b, const analysis::IniValue& v) {
   }
 }
 
+// "1:0.22, 3:0.68, 6:1.14": the paper's value at each m of the ladder.
+void set_paper_values(Band& b, const analysis::IniValue& v) {
+  for (const std::string& item : split(v.value)) {
+    const auto colon = item.find(':');
+    if (colon == std::string::npos)
+      throw ParameterError(v.origin + ": " + v.key + " item '" + item + "' is not m:value (e.g. 1:0.22, 3:0.68)");
+    Band one;
+    set_m(one, {v.key, item.substr(0, colon), v.origin});
+    b.paper_at[one.m.front()] = number({v.key, item.substr(colon + 1), v.origin});
+  }
+}
+
 // The keys of a [band] section, each with what it sets; `required` keys must be present.
 struct BandKey {
   std::string_view name;
@@ -109,6 +121,7 @@ constexpr BandKey kBandKeys[] = {
     {"presets", true, [](Band& b, const analysis::IniValue& v) { b.presets = split(v.value); }},
     {"paper", true, [](Band& b, const analysis::IniValue& v) { b.paper = v.value; }},
     {"source", true, [](Band& b, const analysis::IniValue& v) { b.source = v.value; }},
+    {"paper_values", false, &set_paper_values},
 };
 
 // A band whose keys are all read: required keys present, an interval or value ± tolerance

@@ -8,6 +8,7 @@
 // quantities.cpp.
 
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@ struct Band {
   double high = std::numeric_limits<double>::infinity();
   std::optional<double> value, tolerance;  // when given as value ± tolerance·|value|
   std::vector<std::string> presets;        // {"all"} or preset names
+  std::map<int, double> paper_at;          // the paper's value at each m, where a quantity needs it
   std::string origin;                      // file:line of the band's first key
 
   bool applies_to(const std::string& preset) const;

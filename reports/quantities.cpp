@@ -19,9 +19,9 @@ using analysis::RunAnalysis, analysis::Study, analysis::BubbleLevel;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Measured ok(double v) { return {Measured::ok, v, ""}; }
-Measured missing(const std::string& why) { return {Measured::missing, 0.0, why}; }
-Measured unmeasurable(const std::string& why) { return {Measured::unmeasurable, 0.0, why}; }
+Measured ok(double v) { return {Measured::ok, v, "", ""}; }
+Measured missing(const std::string& why) { return {Measured::missing, 0.0, why, ""}; }
+Measured unmeasurable(const std::string& why) { return {Measured::unmeasurable, 0.0, why, ""}; }
 
 std::string label(int m) { return "m = " + std::to_string(m); }
 Measured no_run(const Band& b, int m) { return missing("no run of " + b.scenario + " at " + label(m)); }
@@ -84,6 +84,15 @@ Measured breakthrough_delay(const Band& b, int m, int seed, const Study& st) {
   const double t = run->mixing.t_breakthrough.value_or(kInf), t_prev = ref->mixing.t_breakthrough.value_or(kInf);
   if (std::isinf(t) && std::isinf(t_prev))
     return unmeasurable("neither " + label(previous) + " nor " + label(m) + " broke through within the run");
+  // A bed that has not broken through by the end of a run shorter than the paper's
+  // breakthrough time may yet do so: +inf is then no evidence of a late breakthrough.
+  for (const RunAnalysis* r : {run, ref})
+    if (std::isinf(r->mixing.t_breakthrough.value_or(kInf)) && b.paper_at.count(r->m) && r->t.back() < b.paper_at.at(r->m)) {
+      char why[160];
+      std::snprintf(why, sizeof why, "%s did not break through within its %.3g s run, shorter than the paper's %.3g s",
+                    label(r->m).c_str(), r->t.back(), b.paper_at.at(r->m));
+      return unmeasurable(why);
+    }
   return ok(t - t_prev);
 }
 
@@ -122,6 +131,57 @@ Measured bubble_w1_ratio_to_m6(const Band& b, int m, int seed, const Study& st) 
   return ok(std::isinf(w6) ? 0.0 : w / w6);
 }
 
+// The bubbles of a run at the band's eps_bcl, or why there are none to compare.
+const BubbleLevel* level_of(const Band& b, const RunAnalysis& run, std::string& why) {
+  const BubbleLevel* l = run.level(b.eps_bcl.value_or(NAN));
+  if (!l) why = label(run.m) + " has no bubble analysis at " + eps_text(b);
+  return l;
+}
+
+std::vector<double> rise_velocities(const BubbleLevel& l) {
+  std::vector<double> u;
+  for (const auto& bub : l.bubbles)
+    if (std::isfinite(bub.u_b)) u.push_back(bub.u_b);
+  return u;
+}
+
+// The two-sample KS test of a bubble property at m against the same seed's m = 1 at the
+// band's eps_bcl: its p-value, with the sample sizes. An empty sample is no evidence.
+Measured ks_p_vs_m1(const Band& b, int m, int seed, const Study& st, const char* what,
+                    std::vector<double> (*values)(const BubbleLevel&)) {
+  const RunAnalysis *run = st.find(b.scenario, m, seed), *ref = st.find(b.scenario, 1, seed);
+  if (!run) return no_run(b, m);
+  if (!ref) return no_run(b, 1);
+  std::string why;
+  const BubbleLevel *l = level_of(b, *run, why), *l1 = l ? level_of(b, *ref, why) : nullptr;
+  if (!l || !l1) return unmeasurable(why);
+  const std::vector<double> x = values(*l), x1 = values(*l1);
+  const std::string counts = std::to_string(x.size()) + " " + what + " at " + label(m) + ", " + std::to_string(x1.size()) +
+                             " at m = 1";
+  if (x.empty() || x1.empty()) return unmeasurable(counts + " (" + eps_text(b) + "): nothing to test");
+  // The p-value is the asymptotic one (analysis/metrics.hpp), which holds from n_e = 4 on;
+  // below that there is no p to judge by.
+  const double n_e = static_cast<double>(x.size()) * static_cast<double>(x1.size()) / static_cast<double>(x.size() + x1.size());
+  if (n_e < analysis::kKsMinEffectiveSize) {
+    char why[64];
+    std::snprintf(why, sizeof why, "): n_e = %.3g, below the %.0g", n_e, analysis::kKsMinEffectiveSize);
+    return unmeasurable(counts + " (" + eps_text(b) + why + " the KS p-value needs");
+  }
+  Measured out = ok(analysis::ks_p_value(x, x1));
+  char d[32];
+  std::snprintf(d, sizeof d, ", KS D = %.3f", analysis::ks_statistic(x, x1));
+  out.detail = counts + d;
+  return out;
+}
+
+Measured bubble_ks_p_vs_m1(const Band& b, int m, int seed, const Study& st) {
+  return ks_p_vs_m1(b, m, seed, st, "bubbles", &analysis::diameters);
+}
+
+Measured rise_velocity_ks_p_vs_m1(const Band& b, int m, int seed, const Study& st) {
+  return ks_p_vs_m1(b, m, seed, st, "tracked bubbles", &rise_velocities);
+}
+
 constexpr std::array kQuantities{
     Quantity{"umf_relative_to_m1", "-", false, "(u_mf(m) - u_mf(1)) / u_mf(1), same seed", &umf_relative_to_m1,
              "defluidization"},
@@ -138,6 +198,10 @@ constexpr std::array kQuantities{
              &bubble_w1_ratio_to_m6, "bubble_sizes"},
     Quantity{"bubble_area_median", "m", true, "area-weighted median D_b at eps_bcl", &bubble_area_median,
              "bubble_sizes"},
+    Quantity{"bubble_ks_p_vs_m1", "-", true, "two-sample KS p-value of D_b(m) against D_b(1) at eps_bcl",
+             &bubble_ks_p_vs_m1, "bubble_sizes"},
+    Quantity{"rise_velocity_ks_p_vs_m1", "-", true, "two-sample KS p-value of u_b(m) against u_b(1) at eps_bcl",
+             &rise_velocity_ks_p_vs_m1, "rise_velocity"},
 };
 
 }  // namespace

@@ -18,7 +18,8 @@ struct Band;  // bands.hpp
 struct Measured {
   enum Kind { ok, missing, unmeasurable } kind = ok;
   double value = 0.0;
-  std::string why;
+  std::string why;     // why there is no value
+  std::string detail;  // what a value rests on, e.g. the sample sizes of a test
 };
 
 struct Quantity {

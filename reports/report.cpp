@@ -194,14 +194,16 @@ ReportResult build_report(const ReportRequest& q) {
   const std::vector<Band> bands = load_bands(q.bands_file.empty() ? default_bands_file() : q.bands_file);
   ReportResult out;
   out.verdicts = evaluate(bands, st);
-  out.exit_status = exit_status(out.verdicts);
+  out.strict = q.strict || st.strict;
+  out.exit_status = exit_status(out.verdicts, out.strict);
   out.mixed_builds = mixed_builds_warning(st);
   const fs::path dir = fs::path(q.results_dir) / "report", plot_dir = dir / "plots";
   fs::create_directories(plot_dir);
   // Verdicts first: a plot that cannot be drawn must not cost the nightly job its verdicts.
   out.verdicts_json = (dir / "verdicts.json").string();
-  io::write_file_atomically(out.verdicts_json, verdicts_json(out.verdicts, st));
-  if (!q.junit_file.empty()) io::write_file_atomically(q.junit_file, junit_xml(out.verdicts, "spa-validate " + st.preset));
+  io::write_file_atomically(out.verdicts_json, verdicts_json(out.verdicts, st, out.strict));
+  if (!q.junit_file.empty())
+    io::write_file_atomically(q.junit_file, junit_xml(out.verdicts, "spa-validate " + st.preset, out.strict));
   const std::vector<Plot> plots = draw_plots(st, plot_dir.string());
   out.html = (dir / "index.html").string();
   io::write_file_atomically(out.html, report_html(st, out.verdicts, plots, analysis::study_metrics(st), plot_dir.string()));

@@ -18,12 +18,14 @@ struct ReportRequest {
   std::string preset;      // used only when the folder has no study.json
   std::string bands_file;  // "" = reference/bands.ini
   std::string junit_file;  // "" = none
+  bool strict = false;     // INCONCLUSIVE fails (also when the study was run with --strict)
 };
 
 struct ReportResult {
   std::string html, verdicts_json;  // paths written
   std::vector<Verdict> verdicts;
-  int exit_status = 0;              // exit_status(verdicts)
+  bool strict = false;              // as judged: the request's or the study's
+  int exit_status = 0;              // exit_status(verdicts, strict)
   std::string mixed_builds;         // mixed_builds_warning of the study, "" for one build
 };
 

@@ -94,15 +94,19 @@ std::vector<Verdict> evaluate(const std::vector<Band>& bands, const analysis::St
       }
       std::vector<double> samples;
       std::vector<int> seeds;
-      std::string missing_why, unmeasurable_why;
-      for (int seed : st.seeds_of(b.scenario, m)) {
+      std::string missing_why, unmeasurable_why, details;
+      const std::vector<int> all_seeds = st.seeds_of(b.scenario, m);
+      for (int seed : all_seeds) {
         const Measured x = find_quantity(b.quantity).measure(b, m, seed, st);
         if (x.kind == Measured::ok) samples.push_back(x.value), seeds.push_back(seed);
         else if (x.kind == Measured::missing) missing_why = x.why;
         else unmeasurable_why = x.why;
+        if (x.kind == Measured::ok && !x.detail.empty())
+          details += (details.empty() ? "" : "; ") + (all_seeds.size() > 1 ? "seed " + std::to_string(seed) + ": " : "") + x.detail;
       }
       Verdict v = judge(b, m, samples);
       v.seeds = seeds;
+      if (!details.empty()) v.note = details + (v.note.empty() ? "" : "; " + v.note);
       if (samples.empty()) {
         if (!unmeasurable_why.empty()) {
           v.status = Status::inconclusive;
@@ -127,14 +131,14 @@ std::string format_value(double v, const std::string& units) {
   return units == "-" || units.empty() ? std::string(buf) : std::string(buf) + " " + units;
 }
 
-std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::Study& st) {
+std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::Study& st, bool strict) {
   using analysis::json_escape, analysis::json_number;
   std::ostringstream js;
   js << "{\n  \"results\": \"" << json_escape(st.dir) << "\",\n  \"preset\": \"" << json_escape(st.preset)
      << "\",\n  \"revision\": \"" << json_escape(st.revision) << "\",\n  \"builds\": [";
   const std::vector<std::string> builds = st.builds();
   for (std::size_t k = 0; k < builds.size(); ++k) js << (k ? ", " : "") << '"' << json_escape(builds[k]) << '"';
-  js << "],\n  \"exit_status\": " << exit_status(verdicts)
+  js << "],\n  \"strict\": " << (strict ? "true" : "false") << ",\n  \"exit_status\": " << exit_status(verdicts, strict)
      << ",\n  \"verdicts\": [";
   for (std::size_t k = 0; k < verdicts.size(); ++k) {
     const Verdict& v = verdicts[k];
@@ -156,11 +160,15 @@ std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::
   return js.str();
 }
 
-std::string junit_xml(const std::vector<Verdict>& verdicts, const std::string& suite_name) {
+bool fails(const Verdict& v, bool strict) {
+  return v.status == Status::fail || (strict && v.status == Status::inconclusive);
+}
+
+std::string junit_xml(const std::vector<Verdict>& verdicts, const std::string& suite_name, bool strict) {
   int failures = 0, skipped = 0;
   for (const Verdict& v : verdicts) {
-    failures += v.status == Status::fail;
-    skipped += v.status == Status::not_run || v.status == Status::inconclusive;
+    failures += fails(v, strict);
+    skipped += !fails(v, strict) && v.status != Status::pass;
   }
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"" << escape_markup(suite_name)
@@ -177,7 +185,8 @@ std::string junit_xml(const std::vector<Verdict>& verdicts, const std::string& s
       continue;
     }
     x << ">\n      ";
-    if (v.status == Status::fail) x << "<failure message=\"" << escape_markup(detail) << "\"/>";
+    if (fails(v, strict))
+      x << "<failure message=\"" << (v.status == Status::fail ? "" : "INCONCLUSIVE (strict): ") << escape_markup(detail) << "\"/>";
     else x << "<skipped message=\"" << status_name(v.status) << ": " << escape_markup(detail) << "\"/>";
     x << "\n    </testcase>\n";
   }
@@ -204,8 +213,8 @@ std::string verdict_table(const std::vector<Verdict>& verdicts) {
   return t.str();
 }
 
-int exit_status(const std::vector<Verdict>& verdicts) {
-  return std::any_of(verdicts.begin(), verdicts.end(), [](const Verdict& v) { return v.status == Status::fail; }) ? 1 : 0;
+int exit_status(const std::vector<Verdict>& verdicts, bool strict) {
+  return std::any_of(verdicts.begin(), verdicts.end(), [&](const Verdict& v) { return fails(v, strict); }) ? 1 : 0;
 }
 
 }  // namespace spa::reports

@@ -12,8 +12,11 @@
 // Edges belong to the band. With a sample that is infinite (a bed that never broke
 // through), the mean is meaningless: then each seed is judged alone, and the verdict is
 // PASS or FAIL when all seeds agree, INCONCLUSIVE otherwise.
-// Exit status of a nightly job: 1 when any verdict is FAIL, else 0 (NOT-RUN and
-// INCONCLUSIVE are reported, not failed: a paper-scale band is NOT-RUN at every nightly).
+// Exit status of a nightly job: 1 when any verdict is FAIL, else 0. NOT-RUN is reported,
+// not failed (a paper-scale band is NOT-RUN at every nightly). INCONCLUSIVE fails only in
+// strict mode (`--strict`, on in the nightly preset): a band that applies to the preset
+// and could not be measured is then a failure with its reason, so a nightly whose fits
+// all broke is not green.
 
 #include <string>
 #include <vector>
@@ -48,11 +51,12 @@ std::vector<Verdict> evaluate(const std::vector<Band>& bands, const analysis::St
 double t_quantile_975(int dof);
 
 // Outputs: the machine-readable list, a JUnit file (one test case per band and m;
-// FAIL → <failure>, NOT-RUN and INCONCLUSIVE → <skipped>), and the printed table.
-std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::Study& study);
-std::string junit_xml(const std::vector<Verdict>& verdicts, const std::string& suite_name);
+// what fails → <failure>, the rest of NOT-RUN and INCONCLUSIVE → <skipped>), the table.
+std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::Study& study, bool strict);
+std::string junit_xml(const std::vector<Verdict>& verdicts, const std::string& suite_name, bool strict);
 std::string verdict_table(const std::vector<Verdict>& verdicts);
 std::string format_value(double v, const std::string& units);  // "0.0123", "+inf", "n/a"
-int exit_status(const std::vector<Verdict>& verdicts);
+bool fails(const Verdict& v, bool strict);  // FAIL, or INCONCLUSIVE when strict
+int exit_status(const std::vector<Verdict>& verdicts, bool strict);
 
 }  // namespace spa::reports

@@ -78,6 +78,7 @@ struct MatrixRequest {
   int jobs = 1;
   std::string drag, cohesion;
   double output_interval = 0.01;
+  bool strict = false;  // the report: INCONCLUSIVE fails (recorded in study.json)
 };
 
 // Called as each run ends, from the worker (slot 0..jobs-1) that ran it; serialized.

@@ -83,6 +83,7 @@ void Settings::load_preset(const std::string& path, const std::string& scenario,
     const auto dot = v.key.find('.');
     const std::string target = v.key.substr(0, dot);
     const std::string assignment = v.key.substr(dot + 1) + "=" + v.value;
+    if (target == "study") continue;  // read_study_options
     if (target == "all") general.emplace_back(assignment, origin);
     else if (target == scenario) own.emplace_back(assignment, origin);
     else if (std::find(scenarios.begin(), scenarios.end(), target) == scenarios.end()) {
@@ -153,6 +154,19 @@ std::string Settings::write() const {
     out << d.key.substr(d.key.find('.') + 1) << " = " << (it == values_.end() ? "" : it->second.value) << '\n';
   }
   return out.str();
+}
+
+StudyOptions read_study_options(const std::string& preset_path) {
+  StudyOptions o;
+  if (preset_path.empty()) return o;
+  for (const IniValue& v : analysis::read_ini_file(preset_path)) {
+    if (v.key.rfind("study.", 0) != 0) continue;
+    if (v.key != "study.strict") throw ParameterError(v.origin + ": unknown key '" + v.key + "'; known in [study]: strict");
+    if (v.value != "true" && v.value != "false")
+      throw ParameterError(v.origin + ": study.strict = '" + v.value + "'; allowed: true, false");
+    o.strict = v.value == "true";
+  }
+  return o;
 }
 
 }  // namespace spa::studies

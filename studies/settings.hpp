@@ -37,8 +37,9 @@ class Settings {
   // The same from INI text (e.g. the inputs a run recorded in its meta.json).
   void load_text(const std::string& text, const std::string& name);
   // A preset file: keys <scenario>.<section>.<key> apply to that scenario, all.<section>.<key>
-  // to every one (a scenario's own keys win over all.*). `scenarios` are the known names; a
-  // key for any other is an error. Throws ParameterError naming file and line.
+  // to every one (a scenario's own keys win over all.*); study.<key> are the matrix's own
+  // options (read_study_options), not scenario keys. `scenarios` are the known names; a key
+  // for any other is an error. Throws ParameterError naming file and line.
   void load_preset(const std::string& path, const std::string& scenario, const std::vector<std::string>& scenarios);
   // "section.key=value", e.g. from --set. Throws ParameterError.
   void set(const std::string& assignment, const std::string& origin = "--set");
@@ -68,5 +69,12 @@ class Settings {
   std::span<const KeyDecl> schema_;
   std::map<std::string, Entry, std::less<>> values_;
 };
+
+// A preset's options for the matrix as a whole ([study] section): strict = true makes an
+// INCONCLUSIVE verdict fail the run (the nightly's setting). Unknown keys are errors.
+struct StudyOptions {
+  bool strict = false;
+};
+StudyOptions read_study_options(const std::string& preset_path);
 
 }  // namespace spa::studies

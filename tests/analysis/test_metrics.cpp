@@ -87,6 +87,34 @@ TEST(SampleMetrics, EmptyOrNanInputIsAnError) {
   }
 }
 
+// The Kolmogorov distribution's tabulated critical values: Q(1.2238) = 0.10, Q(1.3581) =
+// 0.05, Q(1.6276) = 0.01 (e.g. Smirnov 1948's table).
+TEST(KsTest, KolmogorovDistributionAtItsCriticalValues) {
+  EXPECT_NEAR(kolmogorov_q(1.2238), 0.10, 2e-4);
+  EXPECT_NEAR(kolmogorov_q(1.3581), 0.05, 2e-4);
+  EXPECT_NEAR(kolmogorov_q(1.6276), 0.01, 2e-4);
+  EXPECT_DOUBLE_EQ(kolmogorov_q(0.0), 1.0);
+  EXPECT_LT(kolmogorov_q(3.0), 1e-6);
+}
+
+// Samples from one distribution are not rejected; a shift of half the spread with 200 values
+// each is; identical samples give p = 1.
+TEST(KsTest, RejectsAShiftAndNotTheSameDistribution) {
+  std::vector<double> a, b, shifted;
+  for (int k = 0; k < 200; ++k) {
+    a.push_back((k + 0.25) / 200.0);  // two interleaved grids on [0, 1]
+    b.push_back((k + 0.75) / 200.0);
+    shifted.push_back((k + 0.5) / 200.0 + 0.15);
+  }
+  EXPECT_GT(ks_p_value(a, b), 0.99);
+  EXPECT_DOUBLE_EQ(ks_p_value(a, a), 1.0);
+  EXPECT_LT(ks_p_value(a, shifted), 0.05);
+  // The shift is 0.15125 = 30.25 grid steps, so D = 31/200 = 0.155; with n_e = 100,
+  // λ = (10 + 0.12 + 0.011) 0.155 = 1.5703.
+  EXPECT_DOUBLE_EQ(ks_statistic(a, shifted), 0.155);
+  EXPECT_NEAR(ks_p_value(a, shifted), kolmogorov_q(1.5703), 1e-4);
+}
+
 TEST(CountRatio, Values) {
   EXPECT_DOUBLE_EQ(count_ratio(30, 40), 0.75);
   EXPECT_DOUBLE_EQ(count_ratio(0, 4), 0.0);

@@ -64,6 +64,9 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
       {"bubbles_m3_closer_group_d_06", 3, "INCONCLUSIVE"}, {"bubbles_m3_closer_group_d_08", 3, "INCONCLUSIVE"},
       {"bubbles_m3_closer_group_a_07", 3, "PASS"},         {"bubbles_m3_closer_group_a_08", 3, "PASS"},
       {"bubble_sizes_paper_m1", 1, "NOT-RUN"},             {"bubble_sizes_paper_m3", 3, "NOT-RUN"},
+      // The absolute bubble bands: the smoke beds hold too few bubbles for a KS p-value.
+      {"bubble_sizes_m3_like_m1_group_d_06", 3, "INCONCLUSIVE"}, {"bubble_sizes_m3_like_m1_group_a_08", 3, "INCONCLUSIVE"},
+      {"rise_velocity_m3_like_m1_group_a_07", 3, "INCONCLUSIVE"},
   };
   for (const auto& [band, m, want] : expected) {
     // verdicts.json holds one verdict per line.
@@ -77,7 +80,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
       }
     EXPECT_EQ(status, want) << band << " m = " << m;
   }
-  EXPECT_NE(log.find("summary: 4 PASS, 0 FAIL, 13 INCONCLUSIVE, 13 NOT-RUN -> exit status 0"), std::string::npos) << log;
+  EXPECT_NE(log.find("summary: 4 PASS, 0 FAIL, 20 INCONCLUSIVE, 13 NOT-RUN -> exit status 0"), std::string::npos) << log;
   EXPECT_NE(verdicts.find("\"exit_status\": " + std::to_string(status)), std::string::npos);
   const std::string xml = read(junit);
   EXPECT_EQ(xml.rfind("<?xml", 0), 0u);
@@ -118,7 +121,14 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
       << read(base / "compare.log");
   EXPECT_NE(read(base / "cmp/index.html").find("A against B"), std::string::npos);
   EXPECT_EQ(read(base / "compare.log").find("<- differs"), std::string::npos) << "a set against itself";
-  EXPECT_NE(read(base / "compare.log").find("0 of 30 verdicts differ"), std::string::npos) << read(base / "compare.log");
+  EXPECT_NE(read(base / "compare.log").find("0 of 37 verdicts differ"), std::string::npos) << read(base / "compare.log");
+
+  // Strict: the same verdicts, and every INCONCLUSIVE band now fails the run.
+  ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string(), "--strict"}, (base / "strict.log").string())), 1)
+      << read(base / "strict.log");
+  EXPECT_NE(read(base / "strict.log").find("20 INCONCLUSIVE, 13 NOT-RUN (strict: INCONCLUSIVE fails) -> exit status 1"),
+            std::string::npos) << read(base / "strict.log");
+  ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string()}, (base / "report.log").string())), 0);
 
   // Another drag law: a different result set, and compare says where.
   const fs::path other = base / "results_di_felice";
@@ -132,7 +142,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   const std::string cmp2 = read(base / "compare2.log");
   EXPECT_NE(cmp2.find("H_L_group_d_dry"), std::string::npos) << cmp2;
   EXPECT_NE(cmp2.find("<- differs"), std::string::npos) << "the H_L errors move with the drag law\n" << cmp2;
-  EXPECT_EQ(cmp2.find("0 of 30 verdicts differ"), std::string::npos) << cmp2;
+  EXPECT_EQ(cmp2.find("0 of 37 verdicts differ"), std::string::npos) << cmp2;
 
   EXPECT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", (base / "nothing").string()}, (base / "missing.log").string())), 2);
   EXPECT_NE(read(base / "missing.log").find("does not exist"), std::string::npos);

@@ -26,7 +26,7 @@ namespace spa::reports {
 namespace {
 
 namespace fs = std::filesystem;
-using analysis::Study, analysis::RunAnalysis, analysis::study_metrics, analysis::wen_yu_umf;
+using analysis::Study, analysis::RunAnalysis, analysis::BubbleLevel, analysis::study_metrics, analysis::wen_yu_umf;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string error_of(const std::function<void()>& f) {
@@ -201,14 +201,82 @@ TEST(Verdicts, EvaluateMeasuresJudgesAndSaysWhyNot) {
   EXPECT_EQ(order.status, Status::pass) << "m = 3 never broke through: later than m = 1";
   EXPECT_TRUE(std::isinf(order.value));
   EXPECT_EQ(find(vs, "bubbles_m3_closer_group_d_06", 3).status, Status::not_run) << "no m = 6 run";
-  EXPECT_EQ(exit_status(vs), 0);
+  EXPECT_EQ(exit_status(vs, false), 0);
+
+  // A run shorter than the paper's breakthrough time that never broke through is no
+  // evidence that it would have broken through later (paper: m = 3 at 0.68 s).
+  Study short_runs = constructed_study(0.70, 0.74, 0.2, std::nullopt);
+  for (RunAnalysis& r : short_runs.runs) r.t = {0.0, 0.5};
+  const Verdict early = find(evaluate(bands, short_runs), "breakthrough_order_group_a", 3);
+  EXPECT_EQ(early.status, Status::inconclusive);
+  EXPECT_NE(early.note.find("m = 3 did not break through within its 0.5 s run, shorter than the paper's 0.68 s"),
+            std::string::npos) << early.note;
 
   const std::vector<Verdict> bad = evaluate(bands, constructed_study(0.70, 0.90, std::nullopt, std::nullopt));
   EXPECT_EQ(find(bad, "umf_spa_group_d_dry", 3).status, Status::fail);
-  EXPECT_EQ(exit_status(bad), 1);
+  EXPECT_EQ(exit_status(bad, false), 1);
   const Verdict neither = find(bad, "breakthrough_order_group_a", 3);
   EXPECT_EQ(neither.status, Status::inconclusive);
   EXPECT_NE(neither.note.find("neither m = 1 nor m = 3 broke through"), std::string::npos);
+
+  // Strict: an applicable band that is INCONCLUSIVE fails; NOT-RUN stays neutral.
+  const std::vector<Verdict> unmeasured = evaluate(bands, constructed_study(0.70, 0.74, std::nullopt, std::nullopt));
+  EXPECT_EQ(exit_status(unmeasured, false), 0);
+  EXPECT_EQ(exit_status(unmeasured, true), 1);
+  std::vector<Verdict> only_not_run;
+  for (const Verdict& v : unmeasured)
+    if (v.status == Status::not_run) only_not_run.push_back(v);
+  ASSERT_FALSE(only_not_run.empty());
+  EXPECT_EQ(exit_status(only_not_run, true), 0);
+  const std::string strict_xml = junit_xml(unmeasured, "s", true);
+  EXPECT_NE(strict_xml.find("<failure message=\"INCONCLUSIVE (strict): "), std::string::npos) << strict_xml;
+  EXPECT_EQ(junit_xml(unmeasured, "s", false).find("<failure"), std::string::npos);
+}
+
+// The absolute bubble band: D_b at m = 3 against m = 1 by a two-sample KS test, with the
+// sample sizes in the note; a bed without bubbles at the level is INCONCLUSIVE, never PASS.
+TEST(Verdicts, BubbleSizesOfM3AgainstM1ByATwoSampleTest) {
+  const std::vector<Band> bands = load_bands(default_bands_file());
+  auto study = [](double shift, int n3) {
+    Study st;
+    st.dir = "constructed";
+    st.preset = "nightly";
+    for (int m : {1, 3, 6}) {
+      RunAnalysis r;
+      r.scenario = "group_d_dry";
+      r.m = m;
+      r.t = {0.0, 1.0};
+      r.H_L = {0.1, 0.1};
+      for (double eps : {0.6, 0.7, 0.8}) {
+        BubbleLevel l;
+        l.eps_bcl = eps;
+        const int n = m == 3 ? n3 : 60;
+        for (int k = 0; k < n; ++k) {
+          analysis::TrackedBubble b;
+          b.D_b = 0.02 + 0.001 * ((k * 37) % 60) + (m == 3 ? shift : 0.0);
+          l.bubbles.push_back(b);
+        }
+        r.bubbles.push_back(l);
+      }
+      st.runs.push_back(r);
+    }
+    return st;
+  };
+  auto verdict = [&](const Study& st) {
+    for (const Verdict& v : evaluate(bands, st))
+      if (v.band.id == "bubble_sizes_m3_like_m1_group_d_07") return v;
+    ADD_FAILURE() << "no verdict";
+    return Verdict{};
+  };
+  const Verdict same = verdict(study(0.0, 60));
+  EXPECT_EQ(same.status, Status::pass) << same.note;
+  EXPECT_NE(same.note.find("60 bubbles at m = 3, 60 at m = 1"), std::string::npos) << same.note;
+  const Verdict shifted = verdict(study(0.03, 60));
+  EXPECT_EQ(shifted.status, Status::fail) << "half the range apart: rejected";
+  EXPECT_LT(shifted.value, 0.05);
+  const Verdict none = verdict(study(0.0, 0));
+  EXPECT_EQ(none.status, Status::inconclusive);
+  EXPECT_NE(none.note.find("0 bubbles at m = 3"), std::string::npos) << none.note;
 }
 
 // Minimal well-formedness: every tag closes in order, attributes quoted.
@@ -236,7 +304,7 @@ bool well_formed(const std::string& xml, int& testcases) {
 TEST(Verdicts, JunitIsWellFormedWithOneCasePerBandAndM) {
   const std::vector<Band> bands = load_bands(default_bands_file());
   const std::vector<Verdict> vs = evaluate(bands, constructed_study(0.70, 0.90, 0.2, 0.1));
-  const std::string xml = junit_xml(vs, "spa-validate <nightly> & \"x\"");
+  const std::string xml = junit_xml(vs, "spa-validate <nightly> & \"x\"", false);
   int cases = 0;
   EXPECT_TRUE(well_formed(xml, cases)) << xml;
   EXPECT_EQ(cases, static_cast<int>(vs.size()));

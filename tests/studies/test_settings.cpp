@@ -149,6 +149,20 @@ TEST(RunSetup, InletTableAndBadValuesAreNamed) {
   EXPECT_NE(error_of([&] { make_run_setup(s, SpaScaling{.m = 3}, 1); }).find("unknown drag 'ergun_wenyu'"), std::string::npos);
 }
 
+// A preset's own options: the nightly is strict, the smoke is not; a wrong key is named.
+TEST(StudyOptions, NightlyIsStrictAndBadKeysAreNamed) {
+  EXPECT_TRUE(read_study_options(SPA_SOURCE_DIR "/studies/presets/nightly.ini").strict);
+  EXPECT_FALSE(read_study_options(SPA_SOURCE_DIR "/studies/presets/smoke.ini").strict);
+  EXPECT_FALSE(read_study_options("").strict) << "the paper's values: no preset file";
+  const fs::path bad = fs::temp_directory_path() / ("spa_study_options_" + std::to_string(::getpid()) + ".ini");
+  std::ofstream(bad) << "[study]\nstrict = yes\n";
+  EXPECT_NE(error_of([&] { read_study_options(bad.string()); }).find(":2: study.strict = 'yes'; allowed: true, false"),
+            std::string::npos);
+  std::ofstream(bad) << "[study]\nstrickt = true\n";
+  EXPECT_NE(error_of([&] { read_study_options(bad.string()); }).find("unknown key 'study.strickt'"), std::string::npos);
+  fs::remove(bad);
+}
+
 // The laws' parameters reach the schema from their declarations: defaults are the laws'
 // own, and every cohesion law's parameters can be set (van_der_waals included).
 TEST(RunSetup, LawParametersComeFromTheLawsDeclarations) {
