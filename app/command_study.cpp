@@ -233,6 +233,10 @@ int run_run(const std::vector<std::string>& args) {
     case studies::RunStatus::skipped:
       std::printf("%s: already complete with these inputs (skipped)\n", r.dir.c_str());
       return 0;
+    case studies::RunStatus::locked:
+      std::fprintf(stderr, "spa-validate run: %s is being run by %s (its run.lock); wait for it, or use another --out\n",
+                   r.dir.c_str(), r.holder.empty() ? "another process" : r.holder.c_str());
+      return 2;
     case studies::RunStatus::interrupted:
       std::printf("%s: interrupted; checkpoint written, run the same command to resume\n", r.dir.c_str());
       return 130;
@@ -279,7 +283,7 @@ int run_all(const std::vector<std::string>& args) {
   q.strict = q.strict || studies::read_study_options(q.preset_file).strict;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  int complete = 0, skipped = 0, interrupted = 0;
+  int complete = 0, skipped = 0, interrupted = 0, locked = 0;
   const auto t0 = std::chrono::steady_clock::now();
   const std::string started = analysis::now_iso();
   write_study_json(q, preset, started, "");
@@ -287,14 +291,17 @@ int run_all(const std::vector<std::string>& args) {
   studies::run_matrix(
       q,
       [&](int slot, const studies::RunRequest& r, const studies::RunReport& rep) {
-        const char* what = rep.status == studies::RunStatus::completed ? "complete"
-                           : rep.status == studies::RunStatus::skipped ? "skipped (already complete)"
-                                                                            : "interrupted (checkpoint written)";
-        (rep.status == studies::RunStatus::completed ? complete
-         : rep.status == studies::RunStatus::skipped ? skipped
-                                                          : interrupted)++;
+        using studies::RunStatus;
+        const std::string what = rep.status == RunStatus::completed ? "complete"
+                                 : rep.status == RunStatus::skipped ? "skipped (already complete)"
+                                 : rep.status == RunStatus::locked  ? "skipped (another process runs it: " + rep.holder + ")"
+                                                                    : "interrupted (checkpoint written)";
+        (rep.status == RunStatus::completed ? complete
+         : rep.status == RunStatus::skipped ? skipped
+         : rep.status == RunStatus::locked  ? locked
+                                            : interrupted)++;
         char line[512];
-        std::snprintf(line, sizeof line, "  %s: %s [%s, %s]", studies::run_label(r).c_str(), what,
+        std::snprintf(line, sizeof line, "  %s: %s [%s, %s]", studies::run_label(r).c_str(), what.c_str(),
                       rep.dir.c_str(),
                       studies::format_duration(
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())
@@ -304,9 +311,13 @@ int run_all(const std::vector<std::string>& args) {
       [&](int slot, const studies::RunRequest& r, const studies::RunState& st) {
         board.update(slot, studies::run_label(r), st);
       });
-  std::printf("matrix: %d complete, %d skipped, %d interrupted; results in %s\n", complete, skipped, interrupted,
-              q.out_dir.c_str());
+  std::printf("matrix: %d complete, %d skipped, %d interrupted, %d run by another process; results in %s\n", complete,
+              skipped, interrupted, locked, q.out_dir.c_str());
   if (interrupted) return 130;
+  if (locked) {
+    std::printf("not reporting a matrix that another process is still running: rerun when it ends\n");
+    return 2;
+  }
   write_study_json(q, preset, started, analysis::now_iso());
   if (no_report) return 0;
   return report_and_summarize(q.out_dir, preset, junit, q.strict);

@@ -6,6 +6,7 @@ add_library(spa_solver
   dem.cpp
   bed.cpp
   io/atomic_file.cpp
+  io/file_lock.cpp
   io/binary_blocks.cpp
   io/checkpoint.cpp
   fluid/gas_phase.cpp

@@ -20,6 +20,7 @@
 #include "solver/bed.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/binary_blocks.hpp"
+#include "solver/io/file_lock.hpp"
 
 #include "spa_revision.hpp"
 
@@ -47,6 +48,10 @@ std::string hex(std::uint64_t v) {
   return s.str();
 }
 
+// Thrown where a stop request ends a phase that has nothing to checkpoint (waiting for a
+// bed another job pours, pouring one); run_scenario reports the run as interrupted.
+struct Interrupted {};
+
 Row sample(const CfdDem& sim) {
   const Particles& p = sim.dem().particles();
   const double h_l = analysis::lower_half_mean_height(p.y, p.tag);
@@ -67,16 +72,24 @@ DemSystem poured_bed(const RunSetup& r, const Settings& s, const std::string& bu
     if (d.key.starts_with("bed.") || d.key.starts_with("contact.")) shape << d.key << '=' << s.text(d.key) << '\n';
   shape << r.spa.describe() << " seed=" << r.bed.seed << " build=" << build << '\n';
   const fs::path cached = cache_dir / ("bed_" + hex(fnv1a(shape.str())) + ".ckpt");
+  fs::create_directories(cache_dir);
+  // One writer per cached bed: scenarios that share a bed (Group A's two, Group D's two)
+  // start side by side under --jobs 2; the second waits for the first's pour and loads it.
+  const std::optional<io::FileLock> lock =
+      io::FileLock::wait(cached.string() + ".lock", [] { return g_stop_requested.load(); });
+  if (!lock) throw Interrupted{};
   DemSystem settled = [&] {
     if (fs::exists(cached)) return DemSystem::load_checkpoint(cached.string());
     DemConfig pour = r.dem;
     pour.cohesion = CohesionConfig{};
     pour.dt = kMaxDtOverTc * HookeContact(pour.material).contact_time(0.5 * sphere_mass(r.bed.rho_p, r.bed.d));
+    // A stop request ends the pour at its next check (every 0.01 s of settling); the pour
+    // is not cached, so the same command pours again.
     DemSystem bed = pour_bed(pour, r.bed, [&](double t, double) {
+      if (g_stop_requested) throw Interrupted{};
       if (progress) progress({.pouring = true, .t = t});
     });
     tag_half_sets(bed);
-    fs::create_directories(cache_dir);
     bed.save_checkpoint(cached.string());
     return bed;
   }();
@@ -261,13 +274,8 @@ void record_finished(const RunPlan& p, const RunRequest& q, const RunProgressSta
   fs::remove(p.dir / "state.ckpt");
 }
 
-}  // namespace
-
-RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
-  const RunPlan p = plan_run(q);
-  fs::create_directories(p.dir);
-  if (analysis::meta_has_input_hash((p.dir / "meta.json").string(), hex(p.hash))) return {RunStatus::skipped, p.dir.string(), false, {}};
-
+// The run itself, once its folder is locked and it is not complete.
+RunReport run_locked(const RunPlan& p, const RunRequest& q, const RunProgress& progress) {
   const auto wall0 = std::chrono::steady_clock::now();
   const std::string started = analysis::now_iso();
   const std::vector<std::string> removed = remove_leftovers(p.dir);
@@ -279,7 +287,7 @@ RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
   while (st.sim->time() < t_end - 1e-9 * t_end) {
     if (g_stop_requested || gas_steps == q.stop_after_gas_steps) {
       write_checkpoint(p, q, st);
-      return {RunStatus::interrupted, p.dir.string(), st.resumed, removed};
+      return {.status = RunStatus::interrupted, .dir = p.dir.string(), .resumed = st.resumed, .removed = removed};
     }
     st.sim->step();
     ++gas_steps;
@@ -291,7 +299,24 @@ RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
     }
   }
   record_finished(p, q, st, started, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
-  return {RunStatus::completed, p.dir.string(), st.resumed, removed};
+  return {.status = RunStatus::completed, .dir = p.dir.string(), .resumed = st.resumed, .removed = removed};
+}
+
+}  // namespace
+
+RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
+  const RunPlan p = plan_run(q);
+  fs::create_directories(p.dir);
+  // One process per run folder: a second `spa-validate` on the same --out leaves it alone.
+  const std::string lock_path = (p.dir / "run.lock").string();
+  const std::optional<io::FileLock> lock = io::FileLock::try_lock(lock_path);
+  if (!lock) return {.status = RunStatus::locked, .dir = p.dir.string(), .holder = io::FileLock::holder(lock_path)};
+  if (analysis::meta_has_input_hash((p.dir / "meta.json").string(), hex(p.hash))) return {.status = RunStatus::skipped, .dir = p.dir.string()};
+  try {
+    return run_locked(p, q, progress);
+  } catch (const Interrupted&) {
+    return {.status = RunStatus::interrupted, .dir = p.dir.string()};
+  }
 }
 
 std::vector<std::string> scenario_names(const std::string& scenario_dir) {

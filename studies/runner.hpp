@@ -13,7 +13,9 @@
 // Settled beds are cached in <out>/beds/, keyed by a hash of the inputs that shape them.
 // A run whose meta.json carries the same input hash is complete and is skipped; a run with
 // a state.ckpt of the same hash continues from it, and its outputs equal an uninterrupted
-// run's bit for bit (same thread count). All files are written atomically.
+// run's bit for bit (same thread count). All files are written atomically. While a process
+// works in a run folder it holds run.lock there (flock): another process asking for the same
+// run gets RunStatus::locked, and a cached bed is poured by one writer at a time.
 
 #include <atomic>
 #include <cstdint>
@@ -48,13 +50,14 @@ struct RunRequest {
   int kill_after_checkpoints = -1;
 };
 
-enum class RunStatus { completed, skipped, interrupted };
+enum class RunStatus { completed, skipped, interrupted, locked };
 
 struct RunReport {
   RunStatus status;
   std::string dir;
   bool resumed = false;
-  std::vector<std::string> removed;  // leftover temporary files of an interrupted write, cleaned
+  std::vector<std::string> removed{};  // leftover temporary files of an interrupted write, cleaned
+  std::string holder{};              // locked: who holds the run folder ("pid N on HOST")
 };
 
 // Set (from a signal handler) to stop every running run at its next step with a checkpoint.

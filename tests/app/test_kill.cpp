@@ -9,9 +9,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <vector>
 
+#include "solver/io/file_lock.hpp"
 #include "spawn.hpp"
 
 namespace {
@@ -60,6 +62,22 @@ TEST(KillResume, OutputsAfterAHardKillEqualAnUninterruptedRun) {
   EXPECT_EQ(temporaries(run_dir), 0);
   EXPECT_TRUE(read(run_dir / "timeseries.csv") == expected);
   EXPECT_NE(read(run_dir / "meta.json").find("\"resumed\": true"), std::string::npos);
+  fs::remove_all(base);
+}
+
+// A second process on a run folder another one is working in: `run` names the holder and
+// exits 2 without touching the folder.
+TEST(RunLock, ASecondProcessOnARunFolderSaysWhoHoldsIt) {
+  const fs::path base = fs::temp_directory_path() / ("spa_run_lock_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const fs::path dir = base / "group_d_dry/spa_m6_seed1";
+  fs::create_directories(dir);
+  const std::optional<spa::io::FileLock> held = spa::io::FileLock::try_lock((dir / "run.lock").string());
+  ASSERT_TRUE(held);
+  const fs::path log = base / "second.log";
+  EXPECT_EQ(wait_for(spawn(command(base), log.string())), 2) << read(log);
+  EXPECT_NE(read(log).find("is being run by pid " + std::to_string(::getpid())), std::string::npos) << read(log);
+  EXPECT_FALSE(fs::exists(dir / "state.ckpt"));
   fs::remove_all(base);
 }
 

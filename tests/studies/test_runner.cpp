@@ -7,9 +7,12 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
+#include <chrono>
 #include <unistd.h>
 
 #include "analysis/run_record.hpp"
+#include "solver/io/file_lock.hpp"
 #include "studies/runner.hpp"
 
 namespace spa::studies {
@@ -97,13 +100,18 @@ TEST(Runner, ResultsOfAnotherBuildAreRunAgain) {
   today.sets.push_back("run.t_end=0.004");
   ASSERT_EQ(run_scenario(today).status, RunStatus::completed);
   EXPECT_EQ(run_scenario(today).status, RunStatus::skipped);
-  EXPECT_EQ(std::distance(fs::directory_iterator(base / "beds"), {}), 1);
+  auto beds = [&] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(base / "beds")) n += e.path().extension() == ".ckpt";
+    return n;
+  };
+  EXPECT_EQ(beds(), 1);
 
   RunRequest tomorrow = today;
   tomorrow.build = std::string(build_identity()) + "+changed";
   const RunReport r = run_scenario(tomorrow);
   EXPECT_EQ(r.status, RunStatus::completed) << "not last night's result for today's code";
-  EXPECT_EQ(std::distance(fs::directory_iterator(base / "beds"), {}), 2) << "nor last night's bed";
+  EXPECT_EQ(beds(), 2) << "nor last night's bed";
   EXPECT_EQ(analysis::read_meta(r.dir + "/meta.json").build, tomorrow.build);
   EXPECT_EQ(run_scenario(tomorrow).status, RunStatus::skipped);
   EXPECT_EQ(run_scenario(today).status, RunStatus::completed) << "and back";
@@ -189,6 +197,49 @@ TEST(Matrix, SmokePresetRunsEndToEnd) {
   }
   for (const RunReport& r : run_matrix(m)) EXPECT_EQ(r.status, RunStatus::skipped) << r.dir;
   fs::remove_all(out);
+}
+
+// One process per run folder, one writer per cached bed: a held run.lock makes the run
+// report who holds it; a held bed lock makes the run wait, and a stop request ends the
+// wait as an interruption; released, the run goes on.
+TEST(Runner, LockedRunFoldersAndBedsAreLeftAlone) {
+  const fs::path base = fs::temp_directory_path() / ("spa_runner_lock_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  RunRequest q = tiny(base);
+  q.sets.push_back("run.t_end=0.004");
+  const fs::path dir = base / "group_d_dry/spa_m6_seed1";
+  fs::create_directories(dir);
+  {
+    const std::optional<io::FileLock> held = io::FileLock::try_lock((dir / "run.lock").string());
+    ASSERT_TRUE(held);
+    const RunReport r = run_scenario(q);
+    EXPECT_EQ(r.status, RunStatus::locked);
+    EXPECT_NE(r.holder.find("pid " + std::to_string(::getpid()) + " on "), std::string::npos) << r.holder;
+    EXPECT_FALSE(fs::exists(dir / "meta.json"));
+  }
+  ASSERT_EQ(run_scenario(q).status, RunStatus::completed);
+
+  // The bed again, while "another job" pours it: wait, then stop.
+  std::vector<fs::path> beds;
+  for (const auto& e : fs::directory_iterator(base / "beds"))
+    if (e.path().extension() == ".ckpt") beds.push_back(e.path());
+  ASSERT_EQ(beds.size(), 1u);
+  fs::remove(beds[0]);
+  q.sets.push_back("run.t_end=0.006");  // another run of the same bed
+  std::optional<io::FileLock> pouring = io::FileLock::try_lock(beds[0].string() + ".lock");
+  ASSERT_TRUE(pouring);
+  RunReport waited{};
+  std::thread job([&] { waited = run_scenario(q); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  g_stop_requested = true;
+  job.join();
+  g_stop_requested = false;
+  EXPECT_EQ(waited.status, RunStatus::interrupted) << "a stop ends the wait";
+  EXPECT_FALSE(fs::exists(beds[0])) << "nothing poured while the lock was held";
+  pouring.reset();
+  EXPECT_EQ(run_scenario(q).status, RunStatus::completed);
+  EXPECT_TRUE(fs::exists(beds[0]));
+  fs::remove_all(base);
 }
 
 }  // namespace
