@@ -227,8 +227,7 @@ int run_run(const std::vector<std::string>& args) {
     const std::string label = studies::run_label(q);
     r = studies::run_scenario(q, [&](const studies::RunState& st) { board.update(0, label, st); });
   }
-  for (const std::string& f : r.removed)
-    std::printf("%s: removed, the temporary file of an interrupted write\n", f.c_str());
+  for (const std::string& n : r.notices) std::printf("%s\n", n.c_str());
   switch (r.status) {
     case studies::RunStatus::skipped:
       std::printf("%s: already complete with these inputs (skipped)\n", r.dir.c_str());
@@ -307,6 +306,7 @@ int run_all(const std::vector<std::string>& args) {
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())
                           .c_str());
         board.finish(slot, line);
+        for (const std::string& n : rep.notices) board.finish(slot, "    " + n);
       },
       [&](int slot, const studies::RunRequest& r, const studies::RunState& st) {
         board.update(slot, studies::run_label(r), st);

@@ -188,27 +188,38 @@ std::vector<std::string> remove_leftovers(const fs::path& dir) {
   std::vector<std::string> removed;
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename().string().find(".tmp.") != std::string::npos) {
-      removed.push_back(e.path().string());
+      removed.push_back(e.path().string() + ": removed, the temporary file of an interrupted write");
       fs::remove(e.path());
     }
   std::sort(removed.begin(), removed.end());
   return removed;
 }
 
-// From the run folder's checkpoint when it has this input hash, else from a poured bed.
-RunProgressState resume_or_start(const RunPlan& p, const RunRequest& q, const RunProgress& progress) {
+// From the run folder's checkpoint when it has this input hash, else from a poured bed. A
+// checkpoint of other inputs (the folder's earlier run) is replaced, and an unreadable one
+// removed; either is said in `notices`, never passed over in silence.
+RunProgressState resume_or_start(const RunPlan& p, const RunRequest& q, const RunProgress& progress,
+                                 std::vector<std::string>& notices) {
   RunProgressState st;
   const fs::path ckpt = p.dir / "state.ckpt";
   if (fs::exists(ckpt)) {
-    const io::BlockReader r(ckpt.string(), kMagic);
-    if (r.get_scalar<std::uint64_t>("runner.input_hash") == p.hash) {
-      st.sim = CfdDem::from_blocks(r, p.setup.gas, p.setup.coupling);
-      st.rows = r.get<Row>("runner.rows");
-      st.next_output = r.get_scalar<double>("runner.next_output");
-      st.next_snapshot = r.get_scalar<std::int64_t>("runner.next_snapshot");
-      st.next_particles = r.get_scalar<std::int64_t>("runner.next_particles");
-      st.resumed = true;
-      return st;
+    try {
+      const io::BlockReader r(ckpt.string(), kMagic);
+      const auto hash = r.get_scalar<std::uint64_t>("runner.input_hash");
+      if (hash == p.hash) {
+        st.sim = CfdDem::from_blocks(r, p.setup.gas, p.setup.coupling);
+        st.rows = r.get<Row>("runner.rows");
+        st.next_output = r.get_scalar<double>("runner.next_output");
+        st.next_snapshot = r.get_scalar<std::int64_t>("runner.next_snapshot");
+        st.next_particles = r.get_scalar<std::int64_t>("runner.next_particles");
+        st.resumed = true;
+        return st;
+      }
+      notices.push_back(ckpt.string() + ": a checkpoint of other inputs (input hash " + hex(hash) + ", this run's " +
+                        hex(p.hash) + "), replaced by this run");
+    } catch (const std::exception& e) {
+      fs::remove(ckpt);
+      notices.push_back(ckpt.string() + ": unreadable (" + e.what() + "), removed; the run starts afresh");
     }
   }
   st.sim = std::make_unique<CfdDem>(poured_bed(p.setup, p.settings, q.build, fs::path(q.out_dir) / "beds", progress), p.setup.gas,
@@ -278,8 +289,8 @@ void record_finished(const RunPlan& p, const RunRequest& q, const RunProgressSta
 RunReport run_locked(const RunPlan& p, const RunRequest& q, const RunProgress& progress) {
   const auto wall0 = std::chrono::steady_clock::now();
   const std::string started = analysis::now_iso();
-  const std::vector<std::string> removed = remove_leftovers(p.dir);
-  RunProgressState st = resume_or_start(p, q, progress);
+  std::vector<std::string> notices = remove_leftovers(p.dir);
+  RunProgressState st = resume_or_start(p, q, progress, notices);
   auto last_checkpoint = std::chrono::steady_clock::now();
   const double t_end = p.setup.t_end;
   std::int64_t gas_steps = 0;
@@ -287,7 +298,7 @@ RunReport run_locked(const RunPlan& p, const RunRequest& q, const RunProgress& p
   while (st.sim->time() < t_end - 1e-9 * t_end) {
     if (g_stop_requested || gas_steps == q.stop_after_gas_steps) {
       write_checkpoint(p, q, st);
-      return {.status = RunStatus::interrupted, .dir = p.dir.string(), .resumed = st.resumed, .removed = removed};
+      return {.status = RunStatus::interrupted, .dir = p.dir.string(), .resumed = st.resumed, .notices = notices};
     }
     st.sim->step();
     ++gas_steps;
@@ -299,7 +310,7 @@ RunReport run_locked(const RunPlan& p, const RunRequest& q, const RunProgress& p
     }
   }
   record_finished(p, q, st, started, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
-  return {.status = RunStatus::completed, .dir = p.dir.string(), .resumed = st.resumed, .removed = removed};
+  return {.status = RunStatus::completed, .dir = p.dir.string(), .resumed = st.resumed, .notices = notices};
 }
 
 }  // namespace

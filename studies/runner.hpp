@@ -56,7 +56,9 @@ struct RunReport {
   RunStatus status;
   std::string dir;
   bool resumed = false;
-  std::vector<std::string> removed{};  // leftover temporary files of an interrupted write, cleaned
+  // What the run found and cleaned in its folder (a half-written temporary, a checkpoint of
+  // other inputs, an unreadable checkpoint), one line each, for the user.
+  std::vector<std::string> notices{};
   std::string holder{};              // locked: who holds the run folder ("pid N on HOST")
 };
 

@@ -199,6 +199,37 @@ TEST(Matrix, SmokePresetRunsEndToEnd) {
   fs::remove_all(out);
 }
 
+// What a run finds in its folder is said, never passed over: a checkpoint of other inputs
+// is replaced, an unreadable one removed, and the run goes on from a fresh bed.
+TEST(Runner, ForeignAndDamagedCheckpointsAreReported) {
+  const fs::path base = fs::temp_directory_path() / ("spa_runner_ckpt_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  RunRequest q = tiny(base);
+  q.sets.push_back("run.t_end=0.004");
+  RunRequest stopped = q;
+  stopped.sets.push_back("contact.mu=0.2");  // other inputs, same folder
+  stopped.stop_after_gas_steps = 5;
+  const RunReport first = run_scenario(stopped);
+  ASSERT_EQ(first.status, RunStatus::interrupted);
+  const RunReport other = run_scenario(q);
+  ASSERT_EQ(other.status, RunStatus::completed);
+  EXPECT_FALSE(other.resumed);
+  ASSERT_EQ(other.notices.size(), 1u);
+  EXPECT_NE(other.notices[0].find("state.ckpt: a checkpoint of other inputs"), std::string::npos) << other.notices[0];
+
+  stopped.sets.pop_back();  // the inputs of q again, stopped early
+  stopped.sets.push_back("run.t_end=0.006");
+  ASSERT_EQ(run_scenario(stopped).status, RunStatus::interrupted);
+  std::ofstream(fs::path(first.dir) / "state.ckpt", std::ios::trunc) << "not a checkpoint";
+  stopped.stop_after_gas_steps = -1;
+  const RunReport damaged = run_scenario(stopped);
+  ASSERT_EQ(damaged.status, RunStatus::completed);
+  ASSERT_EQ(damaged.notices.size(), 1u);
+  EXPECT_NE(damaged.notices[0].find("state.ckpt: unreadable ("), std::string::npos) << damaged.notices[0];
+  EXPECT_NE(damaged.notices[0].find("removed; the run starts afresh"), std::string::npos);
+  fs::remove_all(base);
+}
+
 // One process per run folder, one writer per cached bed: a held run.lock makes the run
 // report who holds it; a held bed lock makes the run wait, and a stop request ends the
 // wait as an interruption; released, the run goes on.
