@@ -171,23 +171,12 @@ Study analyse_study(const std::string& dir, const std::string& preset) {
   if (!fs::is_directory(dir)) throw ParameterError("results folder '" + dir + "' does not exist");
   Study st;
   st.dir = dir;
-  st.preset = preset;
+  st.record.preset = preset;
   if (const std::optional<StudyRecord> q = read_study_record(dir)) {
-    st.preset = q->preset.empty() ? preset : q->preset;
-    st.drag = q->drag;
-    st.cohesion = q->cohesion;
-    st.revision = q->revision;
-    st.build = q->build;
-    st.strict = q->strict;
-    st.host = q->host;
-    st.started = q->started;
-    st.finished = q->finished;
-    st.threads = q->threads;
-    st.jobs = q->jobs;
-    st.seeds = q->seeds;
-    st.sets = q->sets;
+    st.record = *q;
+    if (st.record.preset.empty()) st.record.preset = preset;
   }
-  if (st.preset.empty())
+  if (st.record.preset.empty())
     throw ParameterError(dir + ": no study.json (written by `spa-validate all`); say which preset the runs used with --preset");
 
   std::vector<std::tuple<std::string, int, std::uint64_t, std::string, RunId, RunMeta>> found;  // sort keys first
@@ -217,8 +206,8 @@ Study analyse_study(const std::string& dir, const std::string& preset) {
     const bool spa = id.mode == SpaMode::spa && id.rotation == RotationFrom::original;
     (spa ? st.runs : st.other_runs).push_back(analyse_run(fs::path(dir) / id.path(), id, meta));
   }
-  if (st.revision.empty() && !st.runs.empty()) st.revision = st.runs.front().revision;
-  if (st.host.empty() && !st.runs.empty()) st.host = st.runs.front().host;
+  if (st.record.revision.empty() && !st.runs.empty()) st.record.revision = st.runs.front().revision;
+  if (st.record.host.empty() && !st.runs.empty()) st.record.host = st.runs.front().host;
   return st;
 }
 

@@ -69,10 +69,10 @@ struct RunAnalysis {
 std::vector<double> diameters(const BubbleLevel& level);
 
 struct Study {
-  std::string dir, preset, drag, cohesion, revision, build, host, started, finished;
-  int threads = 0, jobs = 0, seeds = 0;
-  bool strict = false;               // run with --strict: INCONCLUSIVE fails
-  std::vector<std::string> sets;     // --set overrides of the matrix
+  std::string dir;
+  // What the matrix was asked to do (DIR/study.json); without one, only the preset given.
+  // The revision and host fall back to the first run's.
+  StudyRecord record;
   std::vector<RunAnalysis> runs;     // the SPA runs (original rotation), sorted by scenario, m, seed
   std::vector<RunAnalysis> other_runs;  // every other arm (naive, representative rotation), sorted by folder
   std::vector<std::string> unfinished;  // run folders without meta.json

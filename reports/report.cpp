@@ -145,23 +145,23 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
   std::set<std::string> ids;
   for (const Plot& p : plots) ids.insert(p.id);
   std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>spa-validate report: " << escape_markup(st.preset)
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>spa-validate report: " << escape_markup(st.record.preset)
     << "</title>\n" << kStyle << "</head><body>\n<h1>spa-validate: does SPA at m = 3 and 6 reproduce m = 1?</h1>\n";
   if (const std::string w = mixed_builds_warning(st); !w.empty())
     h << "<p class=\"FAIL\" id=\"mixed-builds\"><b>" << escape_markup(w) << "</b></p>\n";
   h << "<table class=\"stamp\">"
     << "<tr><td>results</td><td>" << escape_markup(fs::absolute(st.dir).string()) << "</td></tr>"
-    << "<tr><td>preset</td><td>" << escape_markup(st.preset) << "</td></tr>"
-    << "<tr><td>revision</td><td>" << escape_markup(st.revision) << "</td></tr>"
-    << "<tr><td>build</td><td>" << escape_markup(st.build) << "</td></tr>"
+    << "<tr><td>preset</td><td>" << escape_markup(st.record.preset) << "</td></tr>"
+    << "<tr><td>revision</td><td>" << escape_markup(st.record.revision) << "</td></tr>"
+    << "<tr><td>build</td><td>" << escape_markup(st.record.build) << "</td></tr>"
     << "<tr><td>report written</td><td>" << analysis::now_iso() << "</td></tr>"
-    << "<tr><td>runs</td><td>" << escape_markup(st.started) << (st.finished.empty() ? "" : " to " + escape_markup(st.finished))
-    << "</td></tr><tr><td>host</td><td>" << escape_markup(st.host) << "</td></tr>"
-    << "<tr><td>threads</td><td>" << st.threads << (st.jobs ? " (" + std::to_string(st.jobs) + " jobs)" : "")
-    << "</td></tr><tr><td>seeds</td><td>" << st.seeds << "</td></tr>"
+    << "<tr><td>runs</td><td>" << escape_markup(st.record.started) << (st.record.finished.empty() ? "" : " to " + escape_markup(st.record.finished))
+    << "</td></tr><tr><td>host</td><td>" << escape_markup(st.record.host) << "</td></tr>"
+    << "<tr><td>threads</td><td>" << st.record.threads << (st.record.jobs ? " (" + std::to_string(st.record.jobs) + " jobs)" : "")
+    << "</td></tr><tr><td>seeds</td><td>" << st.record.seeds << "</td></tr>"
     << "<tr><td>models</td><td>" << escape_markup(models_of(st)) << "</td></tr>";
   std::string sets;
-  for (const std::string& s : st.sets) sets += s + " ";
+  for (const std::string& s : st.record.sets) sets += s + " ";
   if (!sets.empty()) h << "<tr><td>--set</td><td>" << escape_markup(sets) << "</td></tr>";
   h << "</table>\n<p><b>" << count[Status::pass] << " PASS, " << count[Status::fail] << " FAIL, "
     << count[Status::inconclusive] << " INCONCLUSIVE, " << count[Status::not_run] << " NOT-RUN</b> of "
@@ -194,7 +194,7 @@ ReportResult build_report(const ReportRequest& q) {
   const std::vector<Band> bands = load_bands(q.bands_file.empty() ? default_bands_file() : q.bands_file);
   ReportResult out;
   out.verdicts = evaluate(bands, st);
-  out.strict = q.strict || st.strict;
+  out.strict = q.strict || st.record.strict;
   out.exit_status = exit_status(out.verdicts, out.strict);
   out.mixed_builds = mixed_builds_warning(st);
   const fs::path dir = fs::path(q.results_dir) / "report", plot_dir = dir / "plots";
@@ -203,7 +203,7 @@ ReportResult build_report(const ReportRequest& q) {
   out.verdicts_json = (dir / "verdicts.json").string();
   io::write_file_atomically(out.verdicts_json, verdicts_json(out.verdicts, st, out.strict));
   if (!q.junit_file.empty())
-    io::write_file_atomically(q.junit_file, junit_xml(out.verdicts, "spa-validate " + st.preset, out.strict));
+    io::write_file_atomically(q.junit_file, junit_xml(out.verdicts, "spa-validate " + st.record.preset, out.strict));
   const std::vector<Plot> plots = draw_plots(st, plot_dir.string());
   out.html = (dir / "index.html").string();
   io::write_file_atomically(out.html, report_html(st, out.verdicts, plots, analysis::study_metrics(st), plot_dir.string()));
@@ -228,9 +228,9 @@ CompareResult build_comparison(const CompareRequest& q) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>spa-validate compare</title>\n" << kStyle
     << "</head><body>\n<h1>spa-validate: A against B</h1>\n<table class=\"stamp\"><tr><td>A</td><td>"
-    << escape_markup(fs::absolute(q.dir_a).string()) << " (preset " << escape_markup(a.preset) << ", " << escape_markup(models_of(a))
-    << ", revision " << escape_markup(a.revision) << ")</td></tr><tr><td>B</td><td>" << escape_markup(fs::absolute(q.dir_b).string())
-    << " (preset " << escape_markup(b.preset) << ", " << escape_markup(models_of(b)) << ", revision " << escape_markup(b.revision)
+    << escape_markup(fs::absolute(q.dir_a).string()) << " (preset " << escape_markup(a.record.preset) << ", " << escape_markup(models_of(a))
+    << ", revision " << escape_markup(a.record.revision) << ")</td></tr><tr><td>B</td><td>" << escape_markup(fs::absolute(q.dir_b).string())
+    << " (preset " << escape_markup(b.record.preset) << ", " << escape_markup(models_of(b)) << ", revision " << escape_markup(b.record.revision)
     << ")</td></tr><tr><td>written</td><td>" << analysis::now_iso() << "</td></tr></table>\n";
   h << "<h2>Verdicts</h2>\n<table><tr><th>band</th><th>scenario</th><th>m</th><th>A</th><th>A value</th><th>B</th>"
        "<th>B value</th><th>band</th><th>paper</th></tr>\n";

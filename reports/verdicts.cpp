@@ -84,11 +84,11 @@ std::vector<Verdict> evaluate(const std::vector<Band>& bands, const analysis::St
   std::vector<Verdict> out;
   for (const Band& b : bands)
     for (int m : b.m) {
-      if (!b.applies_to(st.preset)) {
+      if (!b.applies_to(st.record.preset)) {
         Verdict v = judge(b, m, {});
         std::string presets;
         for (const std::string& p : b.presets) presets += (presets.empty() ? "" : ", ") + p;
-        v.note = "applies to the preset(s) " + presets + ", not " + st.preset;
+        v.note = "applies to the preset(s) " + presets + ", not " + st.record.preset;
         out.push_back(std::move(v));
         continue;
       }
@@ -134,8 +134,8 @@ std::string format_value(double v, const std::string& units) {
 std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::Study& st, bool strict) {
   using analysis::json_escape, analysis::json_number;
   std::ostringstream js;
-  js << "{\n  \"results\": \"" << json_escape(st.dir) << "\",\n  \"preset\": \"" << json_escape(st.preset)
-     << "\",\n  \"revision\": \"" << json_escape(st.revision) << "\",\n  \"builds\": [";
+  js << "{\n  \"results\": \"" << json_escape(st.dir) << "\",\n  \"preset\": \"" << json_escape(st.record.preset)
+     << "\",\n  \"revision\": \"" << json_escape(st.record.revision) << "\",\n  \"builds\": [";
   const std::vector<std::string> builds = st.builds();
   for (std::size_t k = 0; k < builds.size(); ++k) js << (k ? ", " : "") << '"' << json_escape(builds[k]) << '"';
   js << "],\n  \"strict\": " << (strict ? "true" : "false") << ",\n  \"exit_status\": " << exit_status(verdicts, strict)

@@ -55,7 +55,7 @@ TEST(Study, ReadsRunsAndMeasuresWhatTheyHold) {
 
   EXPECT_THROW(analyse_study(base.string()), ParameterError) << "no study.json and no preset";
   const Study st = analyse_study(base.string(), "nightly");
-  EXPECT_EQ(st.preset, "nightly");
+  EXPECT_EQ(st.record.preset, "nightly");
   ASSERT_EQ(st.runs.size(), 2u) << "the SPA runs";
   ASSERT_EQ(st.other_runs.size(), 1u);
   EXPECT_EQ(st.other_runs[0].id.rotation, RotationFrom::representative);

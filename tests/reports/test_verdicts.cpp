@@ -160,7 +160,7 @@ TEST(Verdicts, StudentQuantiles) {
 Study constructed_study(double umf1, double umf3, std::optional<double> t_b1, std::optional<double> t_b3) {
   Study st;
   st.dir = "constructed";
-  st.preset = "nightly";
+  st.record.preset = "nightly";
   for (const auto& [m, umf, t_b] : {std::tuple{1, umf1, t_b1}, std::tuple{3, umf3, t_b3}})
     for (const char* scenario : {"group_d_dry", "group_a_homogeneous"}) {
       RunAnalysis r;
@@ -240,7 +240,7 @@ TEST(Verdicts, BubbleSizesOfM3AgainstM1ByATwoSampleTest) {
   auto study = [](double shift, int n3) {
     Study st;
     st.dir = "constructed";
-    st.preset = "nightly";
+    st.record.preset = "nightly";
     for (int m : {1, 3, 6}) {
       RunAnalysis r;
       r.scenario = "group_d_dry";
