@@ -68,10 +68,24 @@ namespace {
 using nlohmann::json;
 
 json parse_json(const std::string& path) {
+  json j;
   try {
-    return json::parse(read_text(path));
+    j = json::parse(read_text(path));
   } catch (const json::exception& e) {
     throw ParameterError(path + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!j.is_object()) throw ParameterError(path + ": not a JSON object");
+  return j;
+}
+
+// An optional field: its value, or `fallback` when it is absent or of another type (a
+// record is never a reason to crash; a wrong schema reads as another schema).
+template <class T>
+T optional_field(const json& j, const char* key, T fallback) {
+  try {
+    return j.contains(key) ? j.at(key).get<T>() : fallback;
+  } catch (const json::exception&) {
+    return fallback;
   }
 }
 
@@ -114,7 +128,7 @@ std::string meta_json(const RunMeta& m) {
 RunMeta read_meta(const std::string& path) {
   const json j = parse_json(path);
   RunMeta m;
-  m.schema = j.value("schema", 0);
+  m.schema = optional_field(j, "schema", 0);
   if (m.schema != kRunRecordSchema)
     throw ParameterError(path + ": run record schema " + std::to_string(m.schema) + ", this build reads " +
                          std::to_string(kRunRecordSchema) + " (rerun the run to rewrite it)");
@@ -162,7 +176,7 @@ std::optional<StudyRecord> read_study_record(const std::string& dir) {
   if (!fs::exists(path)) return std::nullopt;
   const json j = parse_json(path);
   StudyRecord q;
-  q.schema = j.value("schema", 0);
+  q.schema = optional_field(j, "schema", 0);
   q.preset = field<std::string>(j, "preset", path);
   q.drag = field<std::string>(j, "drag", path);
   q.cohesion = field<std::string>(j, "cohesion", path);
@@ -172,10 +186,10 @@ std::optional<StudyRecord> read_study_record(const std::string& dir) {
   q.threads = field<int>(j, "threads", path);
   q.host = field<std::string>(j, "host", path);
   q.revision = field<std::string>(j, "revision", path);
-  q.build = j.value("build", std::string("unknown"));
+  q.build = optional_field(j, "build", std::string("unknown"));
   q.started = field<std::string>(j, "started", path);
   q.finished = field<std::string>(j, "finished", path);
-  q.strict = j.value("strict", false);
+  q.strict = optional_field(j, "strict", false);
   return q;
 }
 

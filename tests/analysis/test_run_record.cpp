@@ -93,6 +93,13 @@ TEST(RunMeta, ARecordOfAnotherSchemaOrADamagedOneIsNotAFinishedRun) {
   std::ofstream(cut) << meta_json(RunMeta{}).substr(0, 40);
   EXPECT_FALSE(meta_has_input_hash(cut.string(), ""));
   EXPECT_THROW(read_meta(cut.string()), ParameterError);
+  // Valid JSON that is no record: stale, and an error that names the file, not a crash.
+  for (const char* text : {"[1, 2]", "{\"schema\": \"two\", \"input_hash\": \"x\"}", "{\"schema\": 2, \"m\": \"three\"}"}) {
+    const fs::path odd = dir.path() / "odd.json";
+    std::ofstream(odd) << text;
+    EXPECT_FALSE(meta_has_input_hash(odd.string(), "x")) << text;
+    EXPECT_THROW(read_meta(odd.string()), ParameterError) << text;
+  }
 }
 
 TEST(StudyRecord, ReadsBackWhatWasWritten) {
