@@ -13,6 +13,7 @@
 
 #include "csv.hpp"
 #include "solver/params.hpp"
+#include "solver/registry.hpp"
 
 namespace spa::analysis {
 
@@ -49,17 +50,19 @@ std::vector<TimeseriesRow> read_timeseries(const std::string& path) {
 }
 
 std::string RunId::folder_name() const {
-  return std::string(mode == SpaMode::naive ? "naive" : "spa") + "_m" + std::to_string(m) +
+  return std::string(mode_name(mode)) + "_m" + std::to_string(m) +
          (rotation == RotationFrom::representative ? "_rotation-representative" : "") + "_seed" + std::to_string(seed);
 }
 
 std::string RunId::path() const { return scenario + "/" + folder_name(); }
 
 std::optional<RunId> RunId::parse(const std::string& scenario, const std::string& name) {
-  static const std::regex pattern("(spa|naive)_m([0-9]+)(_rotation-representative)?_seed([0-9]+)");
+  static const std::regex pattern("([a-z]+)_m([0-9]+)(_rotation-representative)?_seed([0-9]+)");
   std::smatch m;
   if (!std::regex_match(name, m, pattern)) return std::nullopt;
-  return RunId{scenario, std::stoi(m[2]), m[1] == "naive" ? SpaMode::naive : SpaMode::spa,
+  const auto mode = std::find_if(kSpaModes.begin(), kSpaModes.end(), [&](const SpaModeRow& r) { return r.name == m.str(1); });
+  if (mode == kSpaModes.end()) return std::nullopt;
+  return RunId{scenario, std::stoi(m[2]), mode->mode,
                m[3].matched ? RotationFrom::representative : RotationFrom::original, std::stoull(m[4])};
 }
 
@@ -106,7 +109,7 @@ std::string meta_json(const RunMeta& m) {
   const json j = {{"schema", m.schema},
                   {"scenario", m.id.scenario},
                   {"m", m.id.m},
-                  {"mode", m.id.mode == SpaMode::naive ? "naive" : "spa"},
+                  {"mode", std::string(mode_name(m.id.mode))},
                   {"rotation", m.id.rotation == RotationFrom::representative ? "representative" : "original"},
                   {"seed", m.id.seed},
                   {"spa", m.spa},
@@ -121,7 +124,8 @@ std::string meta_json(const RunMeta& m) {
                   {"finished", m.finished},
                   {"wall_s", m.wall_s},
                   {"dem_steps", m.dem_steps},
-                  {"particles", m.particles}};
+                  {"particles", m.particles},
+                  {"dP_weight", m.dP_weight}};
   return j.dump(2) + "\n";
 }
 
@@ -134,7 +138,7 @@ RunMeta read_meta(const std::string& path) {
                          std::to_string(kRunRecordSchema) + " (rerun the run to rewrite it)");
   m.id.scenario = field<std::string>(j, "scenario", path);
   m.id.m = field<int>(j, "m", path);
-  m.id.mode = field<std::string>(j, "mode", path) == "naive" ? SpaMode::naive : SpaMode::spa;
+  m.id.mode = find_by_name(kSpaModes, field<std::string>(j, "mode", path), "mode").mode;
   m.id.rotation = field<std::string>(j, "rotation", path) == "representative" ? RotationFrom::representative
                                                                                : RotationFrom::original;
   m.id.seed = field<std::uint64_t>(j, "seed", path);
@@ -151,6 +155,7 @@ RunMeta read_meta(const std::string& path) {
   m.wall_s = field<double>(j, "wall_s", path);
   m.dem_steps = field<std::int64_t>(j, "dem_steps", path);
   m.particles = field<long>(j, "particles", path);
+  m.dP_weight = optional_field(j, "dP_weight", 0.0);  // runs recorded before it was: unknown
   return m;
 }
 
@@ -163,11 +168,32 @@ bool meta_has_input_hash(const std::string& path, const std::string& input_hash)
   }
 }
 
+std::string failure_json(const RunFailure& f) {
+  const json j = {{"schema", f.schema}, {"build", f.build}, {"input_hash", f.input_hash}, {"error", f.error}, {"failed", f.failed}};
+  return j.dump(2) + "\n";
+}
+
+RunFailure read_failure(const std::string& path) {
+  const json j = parse_json(path);
+  RunFailure f;
+  f.schema = optional_field(j, "schema", 0);
+  if (f.schema != kRunRecordSchema)
+    throw ParameterError(path + ": failure record schema " + std::to_string(f.schema) + ", this build reads " +
+                         std::to_string(kRunRecordSchema));
+  f.build = field<std::string>(j, "build", path);
+  f.input_hash = field<std::string>(j, "input_hash", path);
+  f.error = field<std::string>(j, "error", path);
+  f.failed = field<std::string>(j, "failed", path);
+  return f;
+}
+
 std::string study_json(const StudyRecord& q) {
-  const json j = {{"schema", q.schema}, {"preset", q.preset},     {"drag", q.drag},   {"cohesion", q.cohesion},
+  json j = {{"schema", q.schema}, {"preset", q.preset},     {"drag", q.drag},   {"cohesion", q.cohesion},
                   {"sets", q.sets},     {"jobs", q.jobs},         {"seeds", q.seeds}, {"threads", q.threads},
                   {"host", q.host},     {"revision", q.revision}, {"build", q.build}, {"started", q.started},
                   {"finished", q.finished}, {"strict", q.strict}};
+  j["controls"] = json::array();
+  for (SpaMode c : q.controls) j["controls"].push_back(std::string(mode_name(c)));
   return j.dump(2) + "\n";
 }
 
@@ -190,6 +216,8 @@ std::optional<StudyRecord> read_study_record(const std::string& dir) {
   q.started = field<std::string>(j, "started", path);
   q.finished = field<std::string>(j, "finished", path);
   q.strict = optional_field(j, "strict", false);
+  for (const std::string& c : optional_field(j, "controls", std::vector<std::string>{}))
+    q.controls.push_back(find_by_name(kSpaModes, c, path + ": control").mode);
   return q;
 }
 

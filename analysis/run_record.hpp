@@ -7,6 +7,7 @@
 //   DIR/<scenario>/<RunId folder>/       one run (spa_m<m>_seed<s>, naive_m<m>_seed<s>, ...):
 //     meta.json                          every input, input hash, revision, host, times (RunMeta)
 //     timeseries.csv                     t (s), u0 (m/s), dP (Pa), H_L (m), bed_height (m)
+//     failed.json                        instead of meta.json: the solver could not go on (RunFailure)
 //     voidage_NNNN.vtk, particles_NNNN.vtk  snapshots (analysis/vtk.hpp, vtk_particles.hpp)
 
 #include <cstdint>
@@ -59,6 +60,7 @@ struct RunMeta {
   double wall_s = 0.0;
   std::int64_t dem_steps = 0;
   long particles = 0;
+  double dP_weight = 0.0;  // the bed's weight less buoyancy per area, Pa (0: not recorded)
 };
 std::string meta_json(const RunMeta& meta);
 // Throws ParameterError naming the file when it cannot be read or is not a run record.
@@ -67,12 +69,24 @@ RunMeta read_meta(const std::string& path);
 // complete and need not run again).
 bool meta_has_input_hash(const std::string& path, const std::string& input_hash);
 
+// failed.json: a run the solver could not integrate (a SimulationError: a blow-up, a
+// particle escaping, a singular pressure system), with the diagnosis. It stays until the
+// run is started again.
+struct RunFailure {
+  int schema = kRunRecordSchema;
+  std::string build, input_hash, error, failed;  // failed: when (now_iso)
+};
+std::string failure_json(const RunFailure& failure);
+// Throws ParameterError naming the file when it is not a failure record of this schema.
+RunFailure read_failure(const std::string& path);
+
 struct StudyRecord {
   int schema = kRunRecordSchema;
   std::string preset, drag, cohesion, host, revision, build, started, finished;
   std::vector<std::string> sets;
   int jobs = 0, seeds = 0, threads = 0;
   bool strict = false;
+  std::vector<SpaMode> controls;  // the control arms asked for (json: their mode names)
 };
 std::string study_json(const StudyRecord& study);
 // nullopt: no DIR/study.json. Throws ParameterError for one that cannot be read.

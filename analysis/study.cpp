@@ -39,6 +39,7 @@ std::vector<std::string> Study::builds() const {
   std::set<std::string> b;
   for (const std::vector<RunAnalysis>* set : {&runs, &other_runs})
     for (const RunAnalysis& r : *set) b.insert(r.build);
+  for (const FailedRun& f : failed) b.insert(f.build);
   return {b.begin(), b.end()};
 }
 
@@ -49,16 +50,41 @@ std::vector<std::string> Study::scenarios() const {
 }
 
 std::vector<int> Study::seeds_of(const std::string& scenario, int m) const {
-  std::vector<int> seeds;
+  std::set<int> seeds;
   for (const RunAnalysis& r : runs)
-    if (r.scenario == scenario && r.m == m) seeds.push_back(r.seed);
-  return seeds;
+    if (r.scenario == scenario && r.m == m) seeds.insert(r.seed);
+  for (const FailedRun& f : failed)
+    if (f.id.scenario == scenario && f.id.m == m && failure(scenario, m, static_cast<int>(f.id.seed)) == &f)
+      seeds.insert(static_cast<int>(f.id.seed));
+  return {seeds.begin(), seeds.end()};
 }
 
 const RunAnalysis* Study::find(const std::string& scenario, int m, int seed) const {
   for (const RunAnalysis& r : runs)
     if (r.scenario == scenario && r.m == m && r.seed == seed) return &r;
   return nullptr;
+}
+
+const FailedRun* Study::failure(const std::string& scenario, int m, int seed) const {
+  for (const FailedRun& f : failed)
+    if (f.id.scenario == scenario && f.id.m == m && f.id.seed == static_cast<std::uint64_t>(seed) &&
+        f.id.mode == (m == 1 ? SpaMode::spa : arm) && f.id.rotation == RotationFrom::original)
+      return &f;
+  return nullptr;
+}
+
+Study control_arm(const Study& st, SpaMode mode) {
+  Study view;
+  view.dir = st.dir;
+  view.record = st.record;
+  view.failed = st.failed;
+  view.unfinished = st.unfinished;
+  view.arm = mode;
+  for (const RunAnalysis& r : st.runs)
+    if (r.m == 1) view.runs.push_back(r);
+  for (const RunAnalysis& r : st.other_runs)
+    if (r.id.mode == mode && r.id.rotation == RotationFrom::original && r.m > 1) view.runs.push_back(r);
+  return view;
 }
 
 namespace {
@@ -91,15 +117,33 @@ RecordedInputs recorded_inputs(const std::string& inputs, const std::string& ori
   return r;
 }
 
+// Whether the gas ever carried the bed: dP averaged over the samples at the largest u0
+// (within 1%: the hold) against the bed's weight per area (kFluidizedWeightFraction).
+void check_fluidized(RunAnalysis& r) {
+  r.u0_max = *std::max_element(r.u0.begin(), r.u0.end());
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < r.u0.size(); ++k)
+    if (r.u0[k] >= 0.99 * r.u0_max) sum += r.dP[k], ++n;
+  r.dP_hold = sum / n;
+  r.never_fluidized = r.dP_weight > 0.0 && r.u0_max > 0.0 && r.dP_hold < kFluidizedWeightFraction * r.dP_weight;
+}
+
 // u_mf only where u0 falls after its maximum: a run that never defluidizes has no branch.
 void fit_defluidization(RunAnalysis& r) {
   std::vector<UmfSample> series(r.t.size());
   for (std::size_t k = 0; k < r.t.size(); ++k) series[k] = {r.t[k], r.u0[k], r.dP[k]};
-  const auto peak = std::max_element(r.u0.begin(), r.u0.end());
-  if (r.u0.back() >= 0.5 * *peak) return;
+  if (r.u0.back() >= 0.5 * r.u0_max) return;
   r.defluidization = defluidization_branch(series);
   if (r.defluidization.size() > UmfOptions{}.max_points)
     r.defluidization = bin_by_u0(r.defluidization, UmfOptions{}.max_points);
+  if (r.never_fluidized) {
+    char why[160];
+    std::snprintf(why, sizeof why, "the bed never fluidized: at u0 = %.3g m/s the gas carried %.0f%% of its weight",
+                  r.u0_max, 100.0 * r.dP_hold / r.dP_weight);
+    r.umf_error = why;
+    return;
+  }
   try {
     r.umf = fit_umf_curve(r.defluidization);
   } catch (const ParameterError& e) {
@@ -137,6 +181,7 @@ RunAnalysis analyse_run(const fs::path& dir, const RunId& id, const RunMeta& met
   r.threads = meta.threads;
   r.wall_s = meta.wall_s;
   r.particles = meta.particles;
+  r.dP_weight = meta.dP_weight;
   const RecordedInputs in = recorded_inputs(r.inputs, (dir / "meta.json").string() + " inputs");
   r.d = in.d;
   r.rho_p = in.rho_p;
@@ -152,6 +197,7 @@ RunAnalysis analyse_run(const fs::path& dir, const RunId& id, const RunMeta& met
     r.H_L.push_back(row.H_L);
     r.bed_height.push_back(row.bed_height);
   }
+  check_fluidized(r);
   fit_defluidization(r);
   // Mixing on H_L / H_bed: an expanding bed lifts H_L and H_bed together, which is not
   // mixing; the ratio starts near 1/4 and reaches 1/2 when the lower half is spread over the bed.
@@ -185,6 +231,11 @@ Study analyse_study(const std::string& dir, const std::string& preset) {
     for (const auto& run : fs::directory_iterator(scenario.path())) {
       const std::optional<RunId> id = RunId::parse(scenario.path().filename().string(), run.path().filename().string());
       if (!run.is_directory() || !id) continue;
+      if (!fs::exists(run.path() / "meta.json") && fs::exists(run.path() / "failed.json")) {
+        const RunFailure f = read_failure((run.path() / "failed.json").string());
+        st.failed.push_back({*id, run.path().string(), f.error, f.build});
+        continue;
+      }
       if (!fs::exists(run.path() / "meta.json")) {
         st.unfinished.push_back(run.path().string());
         continue;
@@ -201,7 +252,8 @@ Study analyse_study(const std::string& dir, const std::string& preset) {
            std::tie(std::get<0>(b), std::get<1>(b), std::get<2>(b), std::get<3>(b));
   });
   std::sort(st.unfinished.begin(), st.unfinished.end());
-  if (found.empty() && st.unfinished.empty()) throw ParameterError(dir + ": no runs found (expected <scenario>/spa_m<m>_seed<s>/)");
+  std::sort(st.failed.begin(), st.failed.end(), [](const FailedRun& a, const FailedRun& b) { return a.dir < b.dir; });
+  if (found.empty() && st.unfinished.empty() && st.failed.empty()) throw ParameterError(dir + ": no runs found (expected <scenario>/spa_m<m>_seed<s>/)");
   for (const auto& [scenario, m, seed, name, id, meta] : found) {
     const bool spa = id.mode == SpaMode::spa && id.rotation == RotationFrom::original;
     (spa ? st.runs : st.other_runs).push_back(analyse_run(fs::path(dir) / id.path(), id, meta));

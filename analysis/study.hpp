@@ -4,11 +4,12 @@
 // the bubbles of its voidage snapshots at each eps_bcl. This is the one data model the
 // verdicts, the plots and the report read; nothing here knows about bands.
 //
-// Layout read (analysis/run_record.hpp): DIR/study.json, and for each SPA run
-// DIR/<scenario>/spa_m<m>_seed<s>/ with meta.json, timeseries.csv, voidage_NNNN.vtk and
-// particles_NNNN.vtk. Runs without meta.json (unfinished) are listed in `unfinished` and
-// otherwise ignored. Analysing writes each run's bubbles.csv and
-// histogram.csv next to its snapshots (the same tables `spa-validate bubbles` writes).
+// Layout read (analysis/run_record.hpp): DIR/study.json, and for each run
+// DIR/<scenario>/<RunId folder>/ with meta.json, timeseries.csv, voidage_NNNN.vtk and
+// particles_NNNN.vtk. Runs with failed.json are listed in `failed`; other runs without
+// meta.json (unfinished) in `unfinished`; neither is otherwise analysed. Analysing writes
+// each run's bubbles.csv and histogram.csv next to its snapshots (the same tables
+// `spa-validate bubbles` writes).
 
 #include <optional>
 #include <string>
@@ -31,6 +32,14 @@ constexpr double kBreakthroughMargin = 0.02;
 // Histogram bins of D_b: the bed width / 50 (10 mm for the paper's Group D bed, as in its
 // Fig 7; 1 mm for its Group A bed), up to the bed width.
 constexpr double kBubbleBinsPerWidth = 50.0;
+
+// A bed that never fluidized: held at the largest u0 of its run, the gas carried less than
+// this fraction of the bed's weight (less buoyancy) per area, on average over the hold.
+// Its u_mf is then a bound, u_mf > max u0, not a fit (a fit would find a "plateau" in the
+// fixed-bed branch). Issue 12 reports the nightly Group D naive m = 3 and 6 beds peaking at
+// 1.0 and 0.44 kPa at 1.2 m/s against the SPA beds' 2.0 kPa plateau; a fluidized bed reads
+// its weight less what the walls carry.
+constexpr double kFluidizedWeightFraction = 0.8;
 
 struct Snapshot {
   std::string file;  // path
@@ -56,6 +65,12 @@ struct RunAnalysis {
   std::vector<UmfSample> defluidization;  // the branch, binned as the fit saw it
   std::optional<UmfFit> umf;
   std::string umf_error;     // why there is no fit, when there is a branch
+  // The bed's weight less buoyancy per area, (rho_p - rho_f) g V_s / (W depth), Pa: the
+  // plateau a fluidized bed reads. dP_hold: the mean dP over the samples at the run's
+  // largest u0 (the hold). never_fluidized: dP_hold < kFluidizedWeightFraction dP_weight;
+  // then there is no fit and u_mf > u0_max.
+  double dP_weight = 0.0, dP_hold = 0.0, u0_max = 0.0;
+  bool never_fluidized = false;
   double umf_wen_yu = 0.0;   // Wen & Yu (1966) for the original particle (correlations.hpp), m/s
   MixingTimes mixing;     // of H_L / H_bed (see kBreakthroughMargin)
   std::vector<BubbleLevel> bubbles;  // one per eps_bcl of the run's inputs
@@ -68,6 +83,12 @@ struct RunAnalysis {
 // D_b of every bubble of a level, m.
 std::vector<double> diameters(const BubbleLevel& level);
 
+// A run that the solver could not integrate (failed.json).
+struct FailedRun {
+  RunId id;
+  std::string dir, error, build;
+};
+
 struct Study {
   std::string dir;
   // What the matrix was asked to do (DIR/study.json); without one, only the preset given.
@@ -75,13 +96,24 @@ struct Study {
   StudyRecord record;
   std::vector<RunAnalysis> runs;     // the SPA runs (original rotation), sorted by scenario, m, seed
   std::vector<RunAnalysis> other_runs;  // every other arm (naive, representative rotation), sorted by folder
-  std::vector<std::string> unfinished;  // run folders without meta.json
+  std::vector<FailedRun> failed;        // runs with failed.json, sorted by folder
+  std::vector<std::string> unfinished;  // run folders without meta.json or failed.json
+  // The arm `runs` holds: spa for an analysed folder; a control's mode in control_arm's view.
+  SpaMode arm = SpaMode::spa;
 
   std::vector<std::string> scenarios() const;  // sorted, unique
   std::vector<std::string> builds() const;     // of every run, sorted, unique: more than one is a mixed set
-  std::vector<int> seeds_of(const std::string& scenario, int m) const;
+  std::vector<int> seeds_of(const std::string& scenario, int m) const;  // of this arm's runs, failed ones too
   const RunAnalysis* find(const std::string& scenario, int m, int seed) const;
+  // The failed run of this arm at (scenario, m, seed), or nullptr.
+  const FailedRun* failure(const std::string& scenario, int m, int seed) const;
 };
+
+// The study as the control arm `mode` sees it: `runs` holds the original beds (m = 1, which
+// a control shares with SPA) and the control's runs at every m > 1, `arm` is `mode`; so
+// every quantity measures the control against the same m = 1 as SPA. The seeds of m > 1
+// are the control's.
+Study control_arm(const Study& study, SpaMode mode);
 
 // Every comparison metric of the study (SPEC §5), per scenario, m and seed; the SPA
 // metrics are against the same seed's m = 1 run. Names: u_mf, u_mf/Wen-Yu, u_mf error vs

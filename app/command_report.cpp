@@ -7,6 +7,7 @@
 
 #include "app/cli.hpp"
 #include "reports/report.hpp"
+#include "reports/sensitivity.hpp"
 #include "solver/params.hpp"
 
 namespace po = boost::program_options;
@@ -23,12 +24,21 @@ int report_and_summarize(const std::string& results_dir, const std::string& pres
   if (!r.mixed_builds.empty()) std::printf("%s\n", r.mixed_builds.c_str());
   std::printf("\n%s\n", reports::verdict_table(r.verdicts).c_str());
   std::map<reports::Status, int> n;
-  for (const reports::Verdict& v : r.verdicts) ++n[v.status];
+  std::map<reports::Sensitivity, int> controls;
+  for (const reports::Verdict& v : r.verdicts)
+    if (!v.control()) ++n[v.status];
+  for (const reports::SensitivityRow& row : reports::sensitivity(r.verdicts)) ++controls[row.kind];
   std::printf("report: %s\nverdicts: %s%s%s\n", r.html.c_str(), r.verdicts_json.c_str(),
               junit_file.empty() ? "" : "\nJUnit: ", junit_file.c_str());
   std::printf("summary: %d PASS, %d FAIL, %d INCONCLUSIVE, %d NOT-RUN%s -> exit status %d\n", n[reports::Status::pass],
               n[reports::Status::fail], n[reports::Status::inconclusive], n[reports::Status::not_run],
               r.strict ? " (strict: INCONCLUSIVE fails)" : "", r.exit_status);
+  if (!controls.empty())
+    std::printf("negative control (not in the exit status): %d bands sensitive, %d INSENSITIVE, %d fail both, %d pass "
+                "the control and fail SPA, %d undecided\n",
+                controls[reports::Sensitivity::sensitive], controls[reports::Sensitivity::insensitive],
+                controls[reports::Sensitivity::both_fail], controls[reports::Sensitivity::control_closer],
+                controls[reports::Sensitivity::undecided]);
   return r.exit_status;
 }
 
@@ -68,14 +78,14 @@ int run_compare(const std::vector<std::string>& args) {
   const reports::CompareResult r = reports::build_comparison(q);
   // A verdict differs when its status or its measured value (as printed) does: a new model
   // that moves a value inside the same band is a difference a user wants to see.
-  std::printf("%-30s %-20s %2s  %-12s %-14s %-12s %-14s\n", "band", "scenario", "m", "A", "A value", "B", "B value");
+  std::printf("%-30s %-20s %-9s %-12s %-14s %-12s %-14s\n", "band", "scenario", "m", "A", "A value", "B", "B value");
   int differ = 0;
   for (std::size_t k = 0; k < r.a.size() && k < r.b.size(); ++k) {
     const reports::Verdict &a = r.a[k], &b = r.b[k];
-    const std::string value_a = reports::format_value(a.value, a.band.units), value_b = reports::format_value(b.value, b.band.units);
+    const std::string value_a = reports::value_text(a), value_b = reports::value_text(b);
     const bool differs = a.status != b.status || value_a != value_b;
     differ += differs;
-    std::printf("%-30s %-20s %2d  %-12s %-14s %-12s %-14s%s\n", a.band.id.c_str(), a.band.scenario.c_str(), a.m,
+    std::printf("%-30s %-20s %-9s %-12s %-14s %-12s %-14s%s\n", a.band.id.c_str(), a.band.scenario.c_str(), reports::arm_label(a).c_str(),
                 reports::status_name(a.status), value_a.c_str(), reports::status_name(b.status), value_b.c_str(),
                 differs ? "  <- differs" : "");
   }

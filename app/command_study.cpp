@@ -62,7 +62,8 @@ void write_study_json(const studies::MatrixRequest& q, const std::string& preset
                                      .jobs = q.jobs,
                                      .seeds = q.n_seeds,
                                      .threads = omp_get_max_threads(),
-                                     .strict = q.strict};
+                                     .strict = q.strict,
+                                     .controls = q.controls};
   std::filesystem::create_directories(q.out_dir);
   io::write_file_atomically((std::filesystem::path(q.out_dir) / "study.json").string(), analysis::study_json(record));
 }
@@ -239,6 +240,9 @@ int run_run(const std::vector<std::string>& args) {
     case studies::RunStatus::interrupted:
       std::printf("%s: interrupted; checkpoint written, run the same command to resume\n", r.dir.c_str());
       return 130;
+    case studies::RunStatus::failed:
+      std::fprintf(stderr, "spa-validate run: %s (recorded in %s/failed.json)\n", r.error.c_str(), r.dir.c_str());
+      return 2;
     case studies::RunStatus::completed:
       break;
   }
@@ -249,7 +253,7 @@ int run_run(const std::vector<std::string>& args) {
 int run_all(const std::vector<std::string>& args) {
   studies::MatrixRequest q;
   q.scenario_dir = SPA_SCENARIO_DIR;
-  std::string preset = "paper", junit;
+  std::string preset = "paper", junit, controls;
   double progress_every = 10.0;
   bool no_report = false;
   po::options_description opts(
@@ -270,6 +274,9 @@ int run_all(const std::vector<std::string>& args) {
       ("progress-every", po::value(&progress_every)->default_value(progress_every, "10"), kProgressHelp)
       ("junit", po::value(&junit), "also write the verdicts as a JUnit XML file")
       ("strict", po::bool_switch(&q.strict), "a band that applies and is INCONCLUSIVE fails (on in the nightly preset)")
+      ("controls", po::value(&controls),
+       "control arms run beside SPA at m = 3 and 6 and judged by the same bands, never changing the exit status:\n"
+       "naive (big particles with their own physics), or none (default: the preset's [study] controls; nightly: naive)")
       ("no-report", po::bool_switch(&no_report), "run the matrix only (build the report later with `report`)");
   po::variables_map vm;
   if (!parse_command(args, opts, vm)) return 0;
@@ -279,10 +286,12 @@ int run_all(const std::vector<std::string>& args) {
   if (!q.drag.empty()) drag::find_drag_model(q.drag);
   if (!q.cohesion.empty()) cohesion::find_cohesion_model(q.cohesion);
   q.preset_file = preset == "paper" ? std::string() : preset_path(preset);
-  q.strict = q.strict || studies::read_study_options(q.preset_file).strict;
+  const studies::StudyOptions options = studies::read_study_options(q.preset_file);
+  q.strict = q.strict || options.strict;
+  q.controls = vm.count("controls") ? studies::parse_controls(controls, "--controls") : options.controls;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  int complete = 0, skipped = 0, interrupted = 0, locked = 0;
+  int complete = 0, skipped = 0, interrupted = 0, locked = 0, failed = 0;
   const auto t0 = std::chrono::steady_clock::now();
   const std::string started = analysis::now_iso();
   write_study_json(q, preset, started, "");
@@ -294,12 +303,14 @@ int run_all(const std::vector<std::string>& args) {
         const std::string what = rep.status == RunStatus::completed ? "complete"
                                  : rep.status == RunStatus::skipped ? "skipped (already complete)"
                                  : rep.status == RunStatus::locked  ? "skipped (another process runs it: " + rep.holder + ")"
+                                 : rep.status == RunStatus::failed  ? "failed, a control: reported, not fatal: " + rep.error
                                                                     : "interrupted (checkpoint written)";
         (rep.status == RunStatus::completed ? complete
          : rep.status == RunStatus::skipped ? skipped
          : rep.status == RunStatus::locked  ? locked
+         : rep.status == RunStatus::failed  ? failed
                                             : interrupted)++;
-        char line[512];
+        char line[1024];
         std::snprintf(line, sizeof line, "  %s: %s [%s, %s]", studies::run_label(r).c_str(), what.c_str(),
                       rep.dir.c_str(),
                       studies::format_duration(
@@ -311,8 +322,8 @@ int run_all(const std::vector<std::string>& args) {
       [&](int slot, const studies::RunRequest& r, const studies::RunState& st) {
         board.update(slot, studies::run_label(r), st);
       });
-  std::printf("matrix: %d complete, %d skipped, %d interrupted, %d run by another process; results in %s\n", complete,
-              skipped, interrupted, locked, q.out_dir.c_str());
+  std::printf("matrix: %d complete, %d skipped, %d interrupted, %d run by another process, %d control runs failed; results in %s\n",
+              complete, skipped, interrupted, locked, failed, q.out_dir.c_str());
   if (interrupted) return 130;
   if (locked) {
     std::printf("not reporting a matrix that another process is still running: rerun when it ends\n");

@@ -133,10 +133,12 @@ Plot render(const Figure& f, const fs::path& dir) {
   return Plot{f.id, f.title, f.scenario, f.id + ".png", f.svg ? f.id + ".svg" : ""};
 }
 
-// A result set; the label is empty when there is only one.
+// A result set; the label is empty when there is only one. A control arm's view of the
+// study (analysis::control_arm) shares m = 1 with SPA, which is drawn once, from SPA.
 struct Source {
   const analysis::Study* study;
   std::string label;
+  bool shares_original = false;
 };
 
 // The run shown for one m of one source: its lowest seed.
@@ -152,6 +154,7 @@ std::vector<Curve> curves(const std::vector<Source>& sources, const std::string&
   std::vector<Curve> out;
   for (std::size_t s = 0; s < sources.size(); ++s) {
     for (int m : kPaperMagnifications) {
+      if (m == 1 && sources[s].shares_original) continue;
       const analysis::RunAnalysis* best = nullptr;
       for (const analysis::RunAnalysis& r : sources[s].study->runs)
         if (r.scenario == scenario && r.m == m && (!best || r.seed < best->seed)) best = &r;
@@ -560,7 +563,11 @@ std::vector<Plot> draw(const std::vector<Source>& sources, const std::string& ou
 }  // namespace
 
 std::vector<Plot> draw_plots(const analysis::Study& study, const std::string& out_dir) {
-  return draw({{&study, ""}}, out_dir);
+  // The naive control, when the study holds its runs, dashed beside SPA.
+  const analysis::Study naive = analysis::control_arm(study, SpaMode::naive);
+  const bool has_control = std::any_of(naive.runs.begin(), naive.runs.end(), [](const auto& r) { return r.m > 1; });
+  if (!has_control) return draw({{&study, ""}}, out_dir);
+  return draw({{&study, "SPA"}, {&naive, "naive control", true}}, out_dir);
 }
 
 std::vector<Plot> draw_comparison_plots(const analysis::Study& a, const analysis::Study& b, const std::string& label_a,

@@ -22,9 +22,20 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 Measured ok(double v) { return {Measured::ok, v, "", ""}; }
 Measured missing(const std::string& why) { return {Measured::missing, 0.0, why, ""}; }
 Measured unmeasurable(const std::string& why) { return {Measured::unmeasurable, 0.0, why, ""}; }
+Measured lower_bound(double v, const std::string& why) { return {Measured::lower_bound, v, why, ""}; }
 
-std::string label(int m) { return "m = " + std::to_string(m); }
-Measured no_run(const Band& b, int m) { return missing("no run of " + b.scenario + " at " + label(m)); }
+// "m = 3", or "naive m = 3" for a control arm's bed (m = 1 is the original bed of every arm).
+std::string label(SpaMode arm, int m) {
+  return (m == 1 || arm == SpaMode::spa ? "" : std::string(mode_name(arm)) + " ") + "m = " + std::to_string(m);
+}
+std::string label(const RunAnalysis& r) { return label(r.id.mode, r.m); }
+
+// Why a run the band needs is absent: it failed (the solver's diagnosis), or it was not run.
+Measured no_run(const Band& b, int m, int seed, const Study& st) {
+  if (const analysis::FailedRun* f = st.failure(b.scenario, m, seed))
+    return missing(b.scenario + " " + label(st.arm, m) + " failed: " + f->error);
+  return missing("no run of " + b.scenario + " at " + label(st.arm, m));
+}
 
 std::string eps_text(const Band& b) {
   char text[32];
@@ -32,45 +43,56 @@ std::string eps_text(const Band& b) {
   return text;
 }
 
-// u_mf of a run, or why not.
+// u_mf of a run, a lower bound when the bed never fluidized, or why neither.
 Measured umf_of(const RunAnalysis& r) {
   if (r.umf) return ok(r.umf->u_mf);
-  if (r.defluidization.empty()) return unmeasurable(label(r.m) + " has no defluidization branch");
-  return unmeasurable("u_mf fit at " + label(r.m) + ": " + r.umf_error);
+  if (r.never_fluidized) {
+    char why[200];
+    std::snprintf(why, sizeof why, "%s never fluidized (held at u0 = %.3g m/s, dP reached %.0f%% of the bed's weight): u_mf > %.3g m/s",
+                  label(r).c_str(), r.u0_max, 100.0 * r.dP_hold / r.dP_weight, r.u0_max);
+    return lower_bound(r.u0_max, why);
+  }
+  if (r.defluidization.empty()) return unmeasurable(label(r) + " has no defluidization branch");
+  return unmeasurable("u_mf fit at " + label(r) + ": " + r.umf_error);
 }
 
 Measured umf(const Band& b, int m, int seed, const Study& st) {
   const RunAnalysis* run = st.find(b.scenario, m, seed);
-  return run ? umf_of(*run) : no_run(b, m);
+  return run ? umf_of(*run) : no_run(b, m, seed, st);
 }
 
 Measured umf_over_wen_yu(const Band& b, int m, int seed, const Study& st) {
   const RunAnalysis* run = st.find(b.scenario, m, seed);
-  if (!run) return no_run(b, m);
+  if (!run) return no_run(b, m, seed, st);
   Measured u = umf_of(*run);
-  if (u.kind == Measured::ok) u.value /= run->umf_wen_yu;
+  if (u.kind == Measured::ok || u.kind == Measured::lower_bound) u.value /= run->umf_wen_yu;
   return u;
 }
 
 Measured umf_wen_yu(const Band& b, int m, int seed, const Study& st) {
   const RunAnalysis* run = st.find(b.scenario, m, seed);
-  return run ? ok(run->umf_wen_yu) : no_run(b, m);
+  return run ? ok(run->umf_wen_yu) : no_run(b, m, seed, st);
 }
 
+// A bed that never fluidized bounds its relative error from below; an original bed that
+// never fluidized leaves nothing to compare with.
 Measured umf_relative_to_m1(const Band& b, int m, int seed, const Study& st) {
   const RunAnalysis *run = st.find(b.scenario, m, seed), *ref = st.find(b.scenario, 1, seed);
-  if (!run) return no_run(b, m);
-  if (!ref) return no_run(b, 1);
-  const Measured u = umf_of(*run), u1 = umf_of(*ref);
-  if (u.kind != Measured::ok) return u;
+  if (!run) return no_run(b, m, seed, st);
+  if (!ref) return no_run(b, 1, seed, st);
+  Measured u = umf_of(*run);
+  const Measured u1 = umf_of(*ref);
+  if (u.kind != Measured::ok && u.kind != Measured::lower_bound) return u;
+  if (u1.kind == Measured::lower_bound) return unmeasurable(u1.why);
   if (u1.kind != Measured::ok) return u1;
-  return ok(analysis::relative_error(u.value, u1.value));
+  u.value = analysis::relative_error(u.value, u1.value);
+  return u;
 }
 
 Measured H_L_mean_relative_error(const Band& b, int m, int seed, const Study& st) {
   const RunAnalysis *run = st.find(b.scenario, m, seed), *ref = st.find(b.scenario, 1, seed);
-  if (!run) return no_run(b, m);
-  if (!ref) return no_run(b, 1);
+  if (!run) return no_run(b, m, seed, st);
+  if (!ref) return no_run(b, 1, seed, st);
   return ok(analysis::mean_relative_error(run->t, run->H_L, ref->t, ref->H_L));
 }
 
@@ -79,18 +101,18 @@ Measured breakthrough_delay(const Band& b, int m, int seed, const Study& st) {
   const auto rung = std::find(kPaperMagnifications.begin(), kPaperMagnifications.end(), m);
   const int previous = rung == kPaperMagnifications.begin() || rung == kPaperMagnifications.end() ? 1 : *(rung - 1);
   const RunAnalysis *run = st.find(b.scenario, m, seed), *ref = st.find(b.scenario, previous, seed);
-  if (!run) return no_run(b, m);
-  if (!ref) return no_run(b, previous);
+  if (!run) return no_run(b, m, seed, st);
+  if (!ref) return no_run(b, previous, seed, st);
   const double t = run->mixing.t_breakthrough.value_or(kInf), t_prev = ref->mixing.t_breakthrough.value_or(kInf);
   if (std::isinf(t) && std::isinf(t_prev))
-    return unmeasurable("neither " + label(previous) + " nor " + label(m) + " broke through within the run");
+    return unmeasurable("neither " + label(*ref) + " nor " + label(*run) + " broke through within the run");
   // A bed that has not broken through by the end of a run shorter than the paper's
   // breakthrough time may yet do so: +inf is then no evidence of a late breakthrough.
   for (const RunAnalysis* r : {run, ref})
     if (std::isinf(r->mixing.t_breakthrough.value_or(kInf)) && b.paper_at.count(r->m) && r->t.back() < b.paper_at.at(r->m)) {
       char why[160];
       std::snprintf(why, sizeof why, "%s did not break through within its %.3g s run, shorter than the paper's %.3g s",
-                    label(r->m).c_str(), r->t.back(), b.paper_at.at(r->m));
+                    label(*r).c_str(), r->t.back(), b.paper_at.at(r->m));
       return unmeasurable(why);
     }
   return ok(t - t_prev);
@@ -98,13 +120,13 @@ Measured breakthrough_delay(const Band& b, int m, int seed, const Study& st) {
 
 Measured bubble_area_median(const Band& b, int m, int seed, const Study& st) {
   const RunAnalysis* run = st.find(b.scenario, m, seed);
-  if (!run) return no_run(b, m);
+  if (!run) return no_run(b, m, seed, st);
   const BubbleLevel* l = run->level(b.eps_bcl.value_or(NAN));
-  if (!l) return unmeasurable(label(m) + " has no bubble analysis at " + eps_text(b));
+  if (!l) return unmeasurable(label(*run) + " has no bubble analysis at " + eps_text(b));
   std::vector<std::pair<double, double>> by_size;  // (D_b, area)
   double total = 0.0;
   for (const auto& bub : l->bubbles) by_size.emplace_back(bub.D_b, bub.area), total += bub.area;
-  if (by_size.empty()) return unmeasurable(label(m) + ": no bubbles at " + eps_text(b));
+  if (by_size.empty()) return unmeasurable(label(*run) + ": no bubbles at " + eps_text(b));
   std::sort(by_size.begin(), by_size.end());
   double below = 0.0;
   for (const auto& [d, a] : by_size)
@@ -115,9 +137,9 @@ Measured bubble_area_median(const Band& b, int m, int seed, const Study& st) {
 Measured bubble_w1_ratio_to_m6(const Band& b, int m, int seed, const Study& st) {
   const RunAnalysis *run = st.find(b.scenario, m, seed), *ref = st.find(b.scenario, 1, seed),
                     *six = st.find(b.scenario, 6, seed);
-  if (!run) return no_run(b, m);
-  if (!ref) return no_run(b, 1);
-  if (!six) return no_run(b, 6);
+  if (!run) return no_run(b, m, seed, st);
+  if (!ref) return no_run(b, 1, seed, st);
+  if (!six) return no_run(b, 6, seed, st);
   const double eps = b.eps_bcl.value_or(NAN);
   const BubbleLevel *l = run->level(eps), *l1 = ref->level(eps), *l6 = six->level(eps);
   if (!l || !l1 || !l6) return unmeasurable("no bubble analysis at " + eps_text(b));
@@ -126,7 +148,7 @@ Measured bubble_w1_ratio_to_m6(const Band& b, int m, int seed, const Study& st) 
   // A bed without bubbles is as far from the original as can be.
   const double w = d.empty() ? kInf : analysis::wasserstein1(d, d1);
   const double w6 = d6.empty() ? kInf : analysis::wasserstein1(d6, d1);
-  if (std::isinf(w) && std::isinf(w6)) return unmeasurable("no bubbles in the SPA beds at " + eps_text(b));
+  if (std::isinf(w) && std::isinf(w6)) return unmeasurable("no bubbles in the " + label(*run) + " and " + label(*six) + " beds at " + eps_text(b));
   if (w6 == 0.0) return ok(w == 0.0 ? 1.0 : kInf);
   return ok(std::isinf(w6) ? 0.0 : w / w6);
 }
@@ -134,7 +156,7 @@ Measured bubble_w1_ratio_to_m6(const Band& b, int m, int seed, const Study& st) 
 // The bubbles of a run at the band's eps_bcl, or why there are none to compare.
 const BubbleLevel* level_of(const Band& b, const RunAnalysis& run, std::string& why) {
   const BubbleLevel* l = run.level(b.eps_bcl.value_or(NAN));
-  if (!l) why = label(run.m) + " has no bubble analysis at " + eps_text(b);
+  if (!l) why = label(run) + " has no bubble analysis at " + eps_text(b);
   return l;
 }
 
@@ -150,13 +172,13 @@ std::vector<double> rise_velocities(const BubbleLevel& l) {
 Measured ks_p_vs_m1(const Band& b, int m, int seed, const Study& st, const char* what,
                     std::vector<double> (*values)(const BubbleLevel&)) {
   const RunAnalysis *run = st.find(b.scenario, m, seed), *ref = st.find(b.scenario, 1, seed);
-  if (!run) return no_run(b, m);
-  if (!ref) return no_run(b, 1);
+  if (!run) return no_run(b, m, seed, st);
+  if (!ref) return no_run(b, 1, seed, st);
   std::string why;
   const BubbleLevel *l = level_of(b, *run, why), *l1 = l ? level_of(b, *ref, why) : nullptr;
   if (!l || !l1) return unmeasurable(why);
   const std::vector<double> x = values(*l), x1 = values(*l1);
-  const std::string counts = std::to_string(x.size()) + " " + what + " at " + label(m) + ", " + std::to_string(x1.size()) +
+  const std::string counts = std::to_string(x.size()) + " " + what + " at " + label(*run) + ", " + std::to_string(x1.size()) +
                              " at m = 1";
   if (x.empty() || x1.empty()) return unmeasurable(counts + " (" + eps_text(b) + "): nothing to test");
   // The p-value is the asymptotic one (analysis/metrics.hpp), which holds from n_e = 4 on;

@@ -14,11 +14,11 @@ namespace spa::reports {
 
 struct Band;  // bands.hpp
 
-// A measurement on one seed: a value, or why there is none.
+// A measurement on one seed: a value, a lower bound of it, or why there is none.
 struct Measured {
-  enum Kind { ok, missing, unmeasurable } kind = ok;
+  enum Kind { ok, missing, unmeasurable, lower_bound } kind = ok;
   double value = 0.0;
-  std::string why;     // why there is no value
+  std::string why;     // why there is no value; for a lower bound, what bounds it
   std::string detail;  // what a value rests on, e.g. the sample sizes of a test
 };
 

@@ -1,6 +1,8 @@
 #include "report.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <tuple>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +11,7 @@
 #include <sstream>
 
 #include "reports/markup.hpp"
+#include "reports/sensitivity.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "analysis/run_record.hpp"
 
@@ -80,7 +83,7 @@ std::string models_of(const analysis::Study& st) {
 std::string verdict_rows(const std::vector<Verdict>& verdicts, const std::set<std::string>& plot_ids) {
   std::ostringstream h;
   for (const Verdict& v : verdicts) {
-    std::string measured = format_value(v.value, v.band.units);
+    std::string measured = value_text(v);
     if (std::isfinite(v.ci_low)) {
       measured += std::string(" (95%: ").append(format_value(v.ci_low, "-"));
       measured += std::string(" to ").append(format_value(v.ci_high, "-")).append(")");
@@ -88,7 +91,7 @@ std::string verdict_rows(const std::vector<Verdict>& verdicts, const std::set<st
     if (v.samples.size() > 1) measured += ", " + std::to_string(v.samples.size()) + " seeds";
     const std::string status = status_name(v.status);
     h << "<tr class=\"" << status << "\"><td><b>" << status << "</b></td><td>" << escape_markup(v.band.id)
-      << "</td><td>" << escape_markup(v.band.scenario) << "</td><td>" << v.m << "</td><td>"
+      << "</td><td>" << escape_markup(v.band.scenario) << "</td><td>" << (v.control() ? std::string(mode_name(v.arm)) + " " : "") << v.m << "</td><td>"
       << escape_markup(v.band.quantity) << (v.band.eps_bcl ? " at ε<sub>bcl</sub> = " : "")
       << (v.band.eps_bcl ? format_value(*v.band.eps_bcl, "-") : "")
       << "</td><td>" << escape_markup(measured) << "</td><td>" << escape_markup(v.band.describe())
@@ -105,6 +108,35 @@ constexpr const char* kVerdictHeader =
     "<tr><th>verdict</th><th>band</th><th>scenario</th><th>m</th><th>quantity</th><th>ours</th><th>band</th>"
     "<th>paper</th><th>source</th><th>note</th><th></th></tr>\n";
 
+// The negative control: every control verdict beside SPA's, with what the pair shows.
+std::string control_section(const std::vector<Verdict>& verdicts, const std::set<std::string>& plot_ids) {
+  const std::vector<SensitivityRow> rows = sensitivity(verdicts);
+  if (rows.empty()) return "";
+  std::map<Sensitivity, int> n;
+  for (const SensitivityRow& r : rows) ++n[r.kind];
+  std::vector<Verdict> controls;
+  for (const Verdict& v : verdicts)
+    if (v.control()) controls.push_back(v);
+  std::ostringstream h;
+  h << "<h2 id=\"controls\">Negative control: what the bands can detect</h2>\n<p>The naive coarse bed (big particles "
+       "with their own physics, d' for everything) runs beside SPA at every m &gt; 1 and is judged by the same bands "
+       "against the same m = 1. A band should fail it. These verdicts never change the exit status.</p>\n<p><b>"
+    << n[Sensitivity::sensitive] << " sensitive</b> (fail the control, pass SPA), <b>" << n[Sensitivity::insensitive]
+    << " INSENSITIVE</b> (pass both: cannot tell a good coarse graining from a bad one), " << n[Sensitivity::both_fail]
+    << " fail both, " << n[Sensitivity::control_closer] << " pass the control and fail SPA, "
+    << n[Sensitivity::undecided] << " undecided.</p>\n<table><tr><th>band</th><th>scenario</th><th>m</th><th>SPA</th>"
+       "<th>SPA value</th><th>control</th><th>control value</th><th>what it shows</th></tr>\n";
+  for (const SensitivityRow& r : rows)
+    h << "<tr><td>" << escape_markup(r.spa->band.id) << "</td><td>" << escape_markup(r.spa->band.scenario) << "</td><td>"
+      << r.spa->m << "</td><td class=\"" << status_name(r.spa->status) << "\">" << status_name(r.spa->status) << "</td><td>"
+      << escape_markup(value_text(*r.spa)) << "</td><td class=\"" << status_name(r.control->status) << "\">"
+      << escape_markup(arm_label(*r.control)) << ": " << status_name(r.control->status) << "</td><td>"
+      << escape_markup(value_text(*r.control)) << "</td><td><b>" << sensitivity_name(r.kind) << "</b>: "
+      << escape_markup(sensitivity_text(r.kind)) << "</td></tr>\n";
+  h << "</table>\n<h3>Control verdicts</h3>\n<table>" << kVerdictHeader << verdict_rows(controls, plot_ids) << "</table>\n";
+  return h.str();
+}
+
 std::string figures(const std::vector<Plot>& plots, const std::string& plot_dir, const std::string& link_prefix) {
   std::ostringstream h;
   for (const Plot& p : plots) {
@@ -119,6 +151,28 @@ std::string figures(const std::vector<Plot>& plots, const std::string& plot_dir,
 
 std::string metric_key(const analysis::MetricRow& r) {
   return r.scenario + "|" + std::to_string(r.m) + "|" + std::to_string(r.seed) + "|" + r.name;
+}
+
+// The verdicts of two sets paired by band, m and arm; a verdict one set lacks (say, a
+// control arm only B ran) is paired with a NOT-RUN that says so.
+std::pair<std::vector<Verdict>, std::vector<Verdict>> align(const std::vector<Verdict>& a, const std::vector<Verdict>& b) {
+  auto same = [](const Verdict& x, const Verdict& y) { return x.band.id == y.band.id && x.m == y.m && x.arm == y.arm; };
+  auto absent = [](const Verdict& x, const char* set) {
+    Verdict v = judge(x.band, x.m, {});
+    v.arm = x.arm;
+    v.note = std::string("not in ") + set;
+    return v;
+  };
+  std::vector<Verdict> out_a, out_b;
+  for (const Verdict& x : a) {
+    const auto y = std::find_if(b.begin(), b.end(), [&](const Verdict& v) { return same(x, v); });
+    out_a.push_back(x);
+    out_b.push_back(y == b.end() ? absent(x, "B") : *y);
+  }
+  for (const Verdict& y : b)
+    if (std::none_of(a.begin(), a.end(), [&](const Verdict& v) { return same(v, y); }))
+      out_a.push_back(absent(y, "A")), out_b.push_back(y);
+  return {out_a, out_b};
 }
 
 }  // namespace
@@ -141,7 +195,9 @@ std::string mixed_builds_warning(const analysis::Study& st) {
 std::string report_html(const analysis::Study& st, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
                         const std::vector<analysis::MetricRow>& metrics, const std::string& plot_dir) {
   std::map<Status, int> count;
-  for (const Verdict& v : verdicts) ++count[v.status];
+  std::vector<Verdict> spa;
+  for (const Verdict& v : verdicts)
+    if (!v.control()) ++count[v.status], spa.push_back(v);
   std::set<std::string> ids;
   for (const Plot& p : plots) ids.insert(p.id);
   std::ostringstream h;
@@ -165,13 +221,20 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
   if (!sets.empty()) h << "<tr><td>--set</td><td>" << escape_markup(sets) << "</td></tr>";
   h << "</table>\n<p><b>" << count[Status::pass] << " PASS, " << count[Status::fail] << " FAIL, "
     << count[Status::inconclusive] << " INCONCLUSIVE, " << count[Status::not_run] << " NOT-RUN</b> of "
-    << verdicts.size() << " verdicts (bands: reference/bands.ini; a verdict per band and m).</p>\n";
+    << spa.size() << " verdicts (bands: reference/bands.ini; a verdict per band and m)"
+    << (spa.size() < verdicts.size() ? "; the <a href=\"#controls\">negative control</a> is judged below" : "") << ".</p>\n";
   if (!st.unfinished.empty()) {
     h << "<p>Unfinished runs (not analysed): ";
     for (const std::string& u : st.unfinished) h << escape_markup(u) << " ";
     h << "</p>\n";
   }
-  h << "<h2>Verdicts</h2>\n<table>" << kVerdictHeader << verdict_rows(verdicts, ids) << "</table>\n";
+  if (!st.failed.empty()) {
+    h << "<p class=\"INCONCLUSIVE\">Runs the solver could not go on with (failed.json): ";
+    for (const analysis::FailedRun& f : st.failed) h << escape_markup(f.dir + ": " + f.error) << "<br>";
+    h << "</p>\n";
+  }
+  h << "<h2>Verdicts</h2>\n<table>" << kVerdictHeader << verdict_rows(spa, ids) << "</table>\n"
+    << control_section(verdicts, ids);
   h << "<h2>Plots</h2>\n" << figures(plots, plot_dir, "plots/");
   h << "<h2>Metrics</h2>\n<p>SPA metrics are against the same seed's m = 1 run; n/a: not measurable, +inf: not "
        "reached within the run.</p>\n<table><tr><th>scenario</th><th>m</th><th>seed</th><th>metric</th><th>value</th></tr>\n";
@@ -214,8 +277,7 @@ CompareResult build_comparison(const CompareRequest& q) {
   const analysis::Study a = analysis::analyse_study(q.dir_a, q.preset), b = analysis::analyse_study(q.dir_b, q.preset);
   const std::vector<Band> bands = load_bands(q.bands_file.empty() ? default_bands_file() : q.bands_file);
   CompareResult out;
-  out.a = evaluate(bands, a);
-  out.b = evaluate(bands, b);
+  std::tie(out.a, out.b) = align(evaluate(bands, a), evaluate(bands, b));
   out.metrics_a = analysis::study_metrics(a);
   out.metrics_b = analysis::study_metrics(b);
   const std::string name_a = fs::path(q.dir_a).lexically_normal().filename().string(),
@@ -236,10 +298,10 @@ CompareResult build_comparison(const CompareRequest& q) {
        "<th>B value</th><th>band</th><th>paper</th></tr>\n";
   for (std::size_t k = 0; k < out.a.size() && k < out.b.size(); ++k) {
     const Verdict &va = out.a[k], &vb = out.b[k];
-    h << "<tr><td>" << escape_markup(va.band.id) << "</td><td>" << escape_markup(va.band.scenario) << "</td><td>" << va.m
-      << "</td><td class=\"" << status_name(va.status) << "\">" << status_name(va.status) << "</td><td>"
-      << escape_markup(format_value(va.value, va.band.units)) << "</td><td class=\"" << status_name(vb.status) << "\">"
-      << status_name(vb.status) << "</td><td>" << escape_markup(format_value(vb.value, vb.band.units)) << "</td><td>"
+    h << "<tr><td>" << escape_markup(va.band.id) << "</td><td>" << escape_markup(va.band.scenario) << "</td><td>"
+      << escape_markup(arm_label(va)) << "</td><td class=\"" << status_name(va.status) << "\">" << status_name(va.status)
+      << "</td><td>" << escape_markup(value_text(va)) << "</td><td class=\"" << status_name(vb.status) << "\">"
+      << status_name(vb.status) << "</td><td>" << escape_markup(value_text(vb)) << "</td><td>"
       << escape_markup(va.band.describe()) << "</td><td>" << escape_markup(va.band.paper) << "</td></tr>\n";
   }
   h << "</table>\n<h2>Metrics</h2>\n<table><tr><th>scenario</th><th>m</th><th>seed</th><th>metric</th><th>A</th><th>B</th></tr>\n";

@@ -10,6 +10,7 @@
 
 #include "reports/markup.hpp"
 #include "reports/quantities.hpp"
+#include "reports/sensitivity.hpp"
 #include "analysis/json.hpp"
 
 namespace spa::reports {
@@ -41,11 +42,33 @@ double t_quantile_975(int dof) {
   return 1.960 + 2.4 / dof;  // within 0.1% of the exact quantile beyond 30 degrees of freedom
 }
 
-Verdict judge(const Band& band, int m, const std::vector<double>& samples) {
+namespace {
+
+// Samples that are infinite or only lower bounds: each seed judged alone.
+void judge_each_seed(Verdict& v, const Band& band) {
+  int inside = 0, outside = 0;
+  for (std::size_t k = 0; k < v.samples.size(); ++k) {
+    const double x = v.samples[k];
+    if (v.lower_bound && v.lower_bounds[k]) outside += x > band.high;  // a bound below the top decides nothing
+    else band.contains(x) ? ++inside : ++outside;
+  }
+  const int n = static_cast<int>(v.samples.size());
+  v.status = inside == n ? Status::pass : outside == n ? Status::fail : Status::inconclusive;
+  if (v.status != Status::inconclusive) return;
+  if (n == 1) v.note = "only a lower bound, and it lies below the band's top: it decides nothing";
+  else v.note = "seeds disagree or only bound the value (" + std::to_string(inside) + " inside the band, " +
+                std::to_string(outside) + " outside, of " + std::to_string(n) + ")";
+}
+
+}  // namespace
+
+Verdict judge(const Band& band, int m, const std::vector<double>& samples, const std::vector<bool>& lower_bounds) {
   Verdict v;
   v.band = band;
   v.m = m;
   v.samples = samples;
+  v.lower_bounds = lower_bounds;
+  v.lower_bound = std::find(lower_bounds.begin(), lower_bounds.end(), true) != lower_bounds.end();
   v.value = v.ci_low = v.ci_high = kNaN;
   v.plot = plot_for(band);
   if (samples.empty()) {
@@ -55,15 +78,12 @@ Verdict judge(const Band& band, int m, const std::vector<double>& samples) {
   const bool finite = std::all_of(samples.begin(), samples.end(), [](double x) { return std::isfinite(x); });
   const double n = static_cast<double>(samples.size());
   v.value = std::accumulate(samples.begin(), samples.end(), 0.0) / n;
-  if (samples.size() == 1) {
-    v.status = band.contains(samples[0]) ? Status::pass : Status::fail;
+  if (v.lower_bound || !finite) {
+    judge_each_seed(v, band);
     return v;
   }
-  if (!finite) {
-    const auto inside = std::count_if(samples.begin(), samples.end(), [&](double x) { return band.contains(x); });
-    v.status = inside == static_cast<long>(samples.size()) ? Status::pass : inside == 0 ? Status::fail : Status::inconclusive;
-    if (v.status == Status::inconclusive) v.note = "seeds disagree (" + std::to_string(inside) + " of " +
-                                                   std::to_string(samples.size()) + " inside the band)";
+  if (samples.size() == 1) {
+    v.status = band.contains(samples[0]) ? Status::pass : Status::fail;
     return v;
   }
   double ss = 0.0;
@@ -80,46 +100,76 @@ Verdict judge(const Band& band, int m, const std::vector<double>& samples) {
   return v;
 }
 
+std::string arm_label(const Verdict& v) {
+  return (v.control() ? std::string(mode_name(v.arm)) + " " : "") + "m = " + std::to_string(v.m);
+}
+
+namespace {
+
+std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : b.empty() ? a : a + "; " + b; }
+
+// One band at one m, measured on every seed of the study (or of a control's view of it).
+Verdict evaluate_one(const Band& b, int m, const analysis::Study& st) {
+  if (!b.applies_to(st.record.preset)) {
+    Verdict v = judge(b, m, {});
+    v.arm = st.arm;
+    v.applies = false;
+    std::string presets;
+    for (const std::string& p : b.presets) presets += (presets.empty() ? "" : ", ") + p;
+    v.note = "applies to the preset(s) " + presets + ", not " + st.record.preset;
+    return v;
+  }
+  std::vector<double> samples;
+  std::vector<bool> bounds;
+  std::vector<int> seeds;
+  std::string missing_why, unmeasurable_why, details;
+  const std::vector<int> all_seeds = st.seeds_of(b.scenario, m);
+  for (int seed : all_seeds) {
+    const Measured x = find_quantity(b.quantity).measure(b, m, seed, st);
+    const std::string per_seed = all_seeds.size() > 1 ? "seed " + std::to_string(seed) + ": " : "";
+    if (x.kind == Measured::ok || x.kind == Measured::lower_bound) {
+      samples.push_back(x.value), bounds.push_back(x.kind == Measured::lower_bound), seeds.push_back(seed);
+      details = join(details, x.detail.empty() ? "" : per_seed + x.detail);
+      details = join(details, x.kind == Measured::lower_bound ? per_seed + x.why : "");
+    } else (x.kind == Measured::missing ? missing_why : unmeasurable_why) = x.why;
+  }
+  Verdict v = judge(b, m, samples, bounds);
+  v.arm = st.arm;
+  v.seeds = seeds;
+  v.note = join(details, v.note);
+  if (samples.empty()) {
+    if (!unmeasurable_why.empty()) {
+      v.status = Status::inconclusive;
+      v.note = "not measurable: " + unmeasurable_why;
+    } else {
+      v.note = missing_why.empty() ? "no run of " + b.scenario + " at " + arm_label(v) : missing_why;
+    }
+  } else if (!unmeasurable_why.empty() || !missing_why.empty()) {
+    v.note = join(v.note, "some seeds left out: " + (unmeasurable_why.empty() ? missing_why : unmeasurable_why));
+  }
+  return v;
+}
+
+// The control arms of a study: those it asked for, and any it holds runs of.
+std::vector<SpaMode> control_arms(const analysis::Study& st) {
+  std::vector<SpaMode> arms = st.record.controls;
+  for (const analysis::RunAnalysis& r : st.other_runs)
+    if (r.id.mode != SpaMode::spa && std::find(arms.begin(), arms.end(), r.id.mode) == arms.end()) arms.push_back(r.id.mode);
+  return arms;
+}
+
+}  // namespace
+
 std::vector<Verdict> evaluate(const std::vector<Band>& bands, const analysis::Study& st) {
   std::vector<Verdict> out;
   for (const Band& b : bands)
-    for (int m : b.m) {
-      if (!b.applies_to(st.record.preset)) {
-        Verdict v = judge(b, m, {});
-        std::string presets;
-        for (const std::string& p : b.presets) presets += (presets.empty() ? "" : ", ") + p;
-        v.note = "applies to the preset(s) " + presets + ", not " + st.record.preset;
-        out.push_back(std::move(v));
-        continue;
-      }
-      std::vector<double> samples;
-      std::vector<int> seeds;
-      std::string missing_why, unmeasurable_why, details;
-      const std::vector<int> all_seeds = st.seeds_of(b.scenario, m);
-      for (int seed : all_seeds) {
-        const Measured x = find_quantity(b.quantity).measure(b, m, seed, st);
-        if (x.kind == Measured::ok) samples.push_back(x.value), seeds.push_back(seed);
-        else if (x.kind == Measured::missing) missing_why = x.why;
-        else unmeasurable_why = x.why;
-        if (x.kind == Measured::ok && !x.detail.empty())
-          details += (details.empty() ? "" : "; ") + (all_seeds.size() > 1 ? "seed " + std::to_string(seed) + ": " : "") + x.detail;
-      }
-      Verdict v = judge(b, m, samples);
-      v.seeds = seeds;
-      if (!details.empty()) v.note = details + (v.note.empty() ? "" : "; " + v.note);
-      if (samples.empty()) {
-        if (!unmeasurable_why.empty()) {
-          v.status = Status::inconclusive;
-          v.note = "not measurable: " + unmeasurable_why;
-        } else {
-          v.note = missing_why.empty() ? "no run of " + b.scenario + " at m = " + std::to_string(m) : missing_why;
-        }
-      } else if (!unmeasurable_why.empty() || !missing_why.empty()) {
-        v.note += (v.note.empty() ? "" : "; ") + std::string("some seeds left out: ") +
-                  (unmeasurable_why.empty() ? missing_why : unmeasurable_why);
-      }
-      out.push_back(std::move(v));
-    }
+    for (int m : b.m) out.push_back(evaluate_one(b, m, st));
+  for (SpaMode arm : control_arms(st)) {
+    const analysis::Study view = analysis::control_arm(st, arm);
+    for (const Band& b : bands)
+      for (int m : b.m)
+        if (m != 1) out.push_back(evaluate_one(b, m, view));  // the control's m = 1 is the original bed, judged above
+  }
   return out;
 }
 
@@ -130,6 +180,8 @@ std::string format_value(double v, const std::string& units) {
   std::snprintf(buf, sizeof buf, "%.4g", v);
   return units == "-" || units.empty() ? std::string(buf) : std::string(buf) + " " + units;
 }
+
+std::string value_text(const Verdict& v) { return (v.lower_bound ? "> " : "") + format_value(v.value, v.band.units); }
 
 std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::Study& st, bool strict) {
   using analysis::json_escape, analysis::json_number;
@@ -144,6 +196,7 @@ std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::
     const Verdict& v = verdicts[k];
     js << (k ? "," : "") << "\n    {\"band\": \"" << json_escape(v.band.id) << "\", \"quantity\": \""
        << json_escape(v.band.quantity) << "\", \"scenario\": \"" << json_escape(v.band.scenario) << "\", \"m\": " << v.m
+       << ", \"arm\": \"" << mode_name(v.arm) << "\", \"lower_bound\": " << (v.lower_bound ? "true" : "false")
        << ", \"eps_bcl\": " << (v.band.eps_bcl ? json_number(*v.band.eps_bcl) : "null") << ", \"status\": \""
        << status_name(v.status) << "\", \"value\": " << json_number(v.value) << ", \"ci\": [" << json_number(v.ci_low)
        << ", " << json_number(v.ci_high) << "], \"samples\": [";
@@ -156,38 +209,44 @@ std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::
        << json_escape(v.band.paper) << "\", \"source\": \"" << json_escape(v.band.source) << "\", \"note\": \""
        << json_escape(v.note) << "\", \"plot\": \"" << json_escape(v.plot) << "\"}";
   }
+  js << "\n  ],\n  \"sensitivity\": [";
+  const std::vector<SensitivityRow> rows = sensitivity(verdicts);
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    js << (k ? "," : "") << "\n    {\"band\": \"" << json_escape(rows[k].spa->band.id) << "\", \"m\": " << rows[k].spa->m
+       << ", \"arm\": \"" << mode_name(rows[k].control->arm) << "\", \"spa\": \"" << status_name(rows[k].spa->status)
+       << "\", \"control\": \"" << status_name(rows[k].control->status) << "\", \"sensitivity\": \""
+       << sensitivity_name(rows[k].kind) << "\"}";
   js << "\n  ]\n}\n";
   return js.str();
 }
 
 bool fails(const Verdict& v, bool strict) {
-  return v.status == Status::fail || (strict && v.status == Status::inconclusive);
+  return !v.control() && (v.status == Status::fail || (strict && v.status == Status::inconclusive));
 }
 
 std::string junit_xml(const std::vector<Verdict>& verdicts, const std::string& suite_name, bool strict) {
+  auto skips = [&](const Verdict& v) { return !fails(v, strict) && (v.status != Status::pass || v.control()); };
   int failures = 0, skipped = 0;
-  for (const Verdict& v : verdicts) {
-    failures += fails(v, strict);
-    skipped += !fails(v, strict) && v.status != Status::pass;
-  }
+  for (const Verdict& v : verdicts) failures += fails(v, strict), skipped += skips(v);
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"" << escape_markup(suite_name)
     << "\" tests=\"" << verdicts.size() << "\" failures=\"" << failures << "\" errors=\"0\" skipped=\"" << skipped
     << "\">\n";
   for (const Verdict& v : verdicts) {
-    const std::string detail = "measured " + format_value(v.value, v.band.units) + ", band " + v.band.describe() +
-                               ", paper: " + v.band.paper + " (" + v.band.source + ")" +
-                               (v.note.empty() ? "" : "; " + v.note);
+    const std::string detail = "measured " + value_text(v) + ", band " + v.band.describe() + ", paper: " + v.band.paper +
+                               " (" + v.band.source + ")" + (v.note.empty() ? "" : "; " + v.note);
     x << "    <testcase classname=\"" << escape_markup(v.band.scenario) << "\" name=\"" << escape_markup(v.band.id)
-      << " m=" << v.m << "\"";
-    if (v.status == Status::pass) {
+      << " m=" << v.m << (v.control() ? " control=" + std::string(mode_name(v.arm)) : "") << "\"";
+    if (!fails(v, strict) && !skips(v)) {
       x << "/>\n";
       continue;
     }
     x << ">\n      ";
     if (fails(v, strict))
       x << "<failure message=\"" << (v.status == Status::fail ? "" : "INCONCLUSIVE (strict): ") << escape_markup(detail) << "\"/>";
-    else x << "<skipped message=\"" << status_name(v.status) << ": " << escape_markup(detail) << "\"/>";
+    else
+      x << "<skipped message=\"" << (v.control() ? "control, not counted: " : "") << status_name(v.status) << ": "
+        << escape_markup(detail) << "\"/>";
     x << "\n    </testcase>\n";
   }
   x << "  </testsuite>\n</testsuites>\n";
@@ -201,14 +260,22 @@ std::string verdict_table(const std::vector<Verdict>& verdicts) {
                 "measured", "band", "paper");
   t << line;
   for (const Verdict& v : verdicts) {
-    std::string measured = format_value(v.value, v.band.units);
+    if (v.control()) continue;
+    std::string measured = value_text(v);
     if (std::isfinite(v.ci_low))
       measured += " [" + format_value(v.ci_low, "-") + ", " + format_value(v.ci_high, "-") + "]";
     std::snprintf(line, sizeof line, "%-12s %-30s %-20s %2d  %-22s %-16s %s\n", status_name(v.status),
                   v.band.id.c_str(), v.band.scenario.c_str(), v.m, measured.c_str(), v.band.describe().c_str(),
                   v.band.paper.c_str());
     t << line;
-    if (!v.note.empty() && v.status != Status::not_run) t << "             " << v.note << '\n';
+    if (!v.note.empty() && v.applies) t << "             " << v.note << '\n';
+  }
+  const std::vector<SensitivityRow> rows = sensitivity(verdicts);
+  if (rows.empty()) return t.str();
+  t << "\nnegative control (the same bands on the control arms' beds; never part of the exit status):\n";
+  for (const SensitivityRow& r : rows) {
+    t << "  " << r.control->band.id << ": " << control_line(r) << '\n';
+    if (!r.control->note.empty() && r.control->applies) t << "      " << r.control->note << '\n';
   }
   return t.str();
 }

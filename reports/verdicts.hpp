@@ -10,8 +10,14 @@
 //   NOT-RUN       the band does not apply to this preset, or the runs it needs are absent
 //
 // Edges belong to the band. With a sample that is infinite (a bed that never broke
-// through), the mean is meaningless: then each seed is judged alone, and the verdict is
-// PASS or FAIL when all seeds agree, INCONCLUSIVE otherwise.
+// through) or only a lower bound (a bed that never fluidized has u_mf > its largest u0),
+// the mean is meaningless: then each seed is judged alone — a bound above the band is
+// outside it, a bound below its top decides nothing — and the verdict is PASS or FAIL when
+// all seeds agree, INCONCLUSIVE otherwise.
+//
+// Control arms (`all --controls naive`): the same bands, measured on the control's beds
+// against the same m = 1, at every m > 1 of a band, in verdicts of their own (`arm`). They
+// show what the bands can detect (reports/sensitivity.hpp) and never change the exit status.
 // Exit status of a nightly job: 1 when any verdict is FAIL, else 0. NOT-RUN is reported,
 // not failed (a paper-scale band is NOT-RUN at every nightly). INCONCLUSIVE fails only in
 // strict mode (`--strict`, on in the nightly preset): a band that applies to the preset
@@ -32,31 +38,46 @@ const char* status_name(Status s);  // "PASS", "FAIL", "INCONCLUSIVE", "NOT-RUN"
 struct Verdict {
   Band band;
   int m = 1;
+  SpaMode arm = SpaMode::spa;    // spa, or the control arm measured
   Status status = Status::not_run;
   std::vector<int> seeds;        // the seeds measured
   std::vector<double> samples;   // one per seed
+  std::vector<bool> lower_bounds;  // per sample: only a lower bound of the quantity (empty: none is)
+  bool lower_bound = false;        // value (the mean) is a lower bound: some sample is one
   double value = 0.0;            // mean of the samples (NaN when none)
   double ci_low = 0.0, ci_high = 0.0;  // 95% interval of the mean; NaN for fewer than 2 finite samples
   std::string note;              // why, when not a plain PASS/FAIL
   std::string plot;              // plot id (reports/plots.hpp) that shows the quantity
+  bool applies = true;           // false: NOT-RUN because the band is for other presets
+
+  bool control() const { return arm != SpaMode::spa; }
 };
 
-// The pure decision on already measured samples (what the tests exercise).
-Verdict judge(const Band& band, int m, const std::vector<double>& samples);
+// The pure decision on already measured samples (what the tests exercise); lower_bounds,
+// when not empty, says per sample whether it is only a lower bound.
+Verdict judge(const Band& band, int m, const std::vector<double>& samples, const std::vector<bool>& lower_bounds = {});
 
-// Every band at every m: measured on the study and judged.
+// Every band at every m, measured on the study and judged; then the same for each control
+// arm the study asked for or holds runs of (m > 1 only), with `arm` set.
 std::vector<Verdict> evaluate(const std::vector<Band>& bands, const analysis::Study& study);
+
+// "m = 3", "naive m = 3".
+std::string arm_label(const Verdict& v);
 
 // Two-sided 95% Student t quantile for `dof` degrees of freedom (dof >= 1).
 double t_quantile_975(int dof);
 
 // Outputs: the machine-readable list, a JUnit file (one test case per band and m;
-// what fails → <failure>, the rest of NOT-RUN and INCONCLUSIVE → <skipped>), the table.
+// what fails → <failure>, the rest of NOT-RUN and INCONCLUSIVE → <skipped>; every control
+// verdict → <skipped> with its status, as it tests the harness, not the code), the table
+// (SPA's rows, then each control row with its sensitivity).
 std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::Study& study, bool strict);
 std::string junit_xml(const std::vector<Verdict>& verdicts, const std::string& suite_name, bool strict);
 std::string verdict_table(const std::vector<Verdict>& verdicts);
 std::string format_value(double v, const std::string& units);  // "0.0123", "+inf", "n/a"
-bool fails(const Verdict& v, bool strict);  // FAIL, or INCONCLUSIVE when strict
+std::string value_text(const Verdict& v);  // its value with units, "> 0.37" for a lower bound
+// FAIL, or INCONCLUSIVE when strict; never a control's verdict.
+bool fails(const Verdict& v, bool strict);
 int exit_status(const std::vector<Verdict>& verdicts, bool strict);
 
 }  // namespace spa::reports

@@ -18,6 +18,7 @@
 #include "analysis/vtk_particles.hpp"
 #include "scenario.hpp"
 #include "solver/bed.hpp"
+#include "solver/constants.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/binary_blocks.hpp"
 #include "solver/io/file_lock.hpp"
@@ -263,6 +264,15 @@ void record_due_outputs(const RunPlan& p, const RunRequest& q, RunProgressState&
   }
 }
 
+// The bed's weight less buoyancy per area, Pa: the dP a fluidized bed reads
+// (GasPhase::pressure_drop), for the analysis to tell a bed that never fluidized.
+double weight_per_area(const RunPlan& p, const CfdDem& sim) {
+  double mass = 0.0;
+  for (double m_i : sim.dem().particles().mass) mass += m_i;
+  const GasConfig& gas = sim.gas().config();
+  return mass * kGravity * (1.0 - gas.rho_f / p.setup.bed.rho_p) / (gas.width * gas.depth);
+}
+
 // timeseries.csv and meta.json of a finished run; the checkpoint is no longer needed.
 void record_finished(const RunPlan& p, const RunRequest& q, const RunProgressState& st, const std::string& started,
                      double wall_s) {
@@ -280,7 +290,8 @@ void record_finished(const RunPlan& p, const RunRequest& q, const RunProgressSta
                                .resumed = st.resumed,
                                .wall_s = wall_s,
                                .dem_steps = st.sim->dem().steps(),
-                               .particles = static_cast<long>(st.sim->dem().particles().size())};
+                               .particles = static_cast<long>(st.sim->dem().particles().size()),
+                               .dP_weight = weight_per_area(p, *st.sim)};
   io::write_file_atomically((p.dir / "meta.json").string(), analysis::meta_json(meta));
   fs::remove(p.dir / "state.ckpt");
 }
@@ -323,10 +334,16 @@ RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
   const std::optional<io::FileLock> lock = io::FileLock::try_lock(lock_path);
   if (!lock) return {.status = RunStatus::locked, .dir = p.dir.string(), .holder = io::FileLock::holder(lock_path)};
   if (analysis::meta_has_input_hash((p.dir / "meta.json").string(), hex(p.hash))) return {.status = RunStatus::skipped, .dir = p.dir.string()};
+  const fs::path failed = p.dir / "failed.json";
+  fs::remove(failed);  // a new attempt; it fails again, or it ends in meta.json
   try {
     return run_locked(p, q, progress);
   } catch (const Interrupted&) {
     return {.status = RunStatus::interrupted, .dir = p.dir.string()};
+  } catch (const SimulationError& e) {
+    io::write_file_atomically(failed.string(), analysis::failure_json({.build = q.build, .input_hash = hex(p.hash),
+                                                                        .error = e.what(), .failed = analysis::now_iso()}));
+    return {.status = RunStatus::failed, .dir = p.dir.string(), .error = e.what()};
   }
 }
 
@@ -348,7 +365,7 @@ std::string run_label(const RunRequest& q) {
   return label + " seed " + std::to_string(q.seed);
 }
 
-std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done, const MatrixProgress& progress) {
+std::vector<RunRequest> matrix_runs(const MatrixRequest& m) {
   std::vector<RunRequest> runs;
   // m = 1 runs first: they cost m^2 times more than the others, and starting the longest
   // first keeps the workers busy to the end.
@@ -369,9 +386,18 @@ std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done, c
         q.seed = static_cast<std::uint64_t>(seed);
         q.out_dir = m.out_dir;
         q.output_interval = m.output_interval;
-        runs.push_back(std::move(q));
+        runs.push_back(q);
+        if (mag == 1) continue;  // a control at m = 1 is the original bed itself
+        for (SpaMode control : m.controls) {
+          q.spa.mode = control;
+          runs.push_back(q);
+        }
       }
+  return runs;
+}
 
+std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done, const MatrixProgress& progress) {
+  const std::vector<RunRequest> runs = matrix_runs(m);
   std::vector<RunReport> reports(runs.size());
   std::atomic<std::size_t> next{0};
   std::mutex done_mutex;
@@ -385,6 +411,8 @@ std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done, c
         reports[k] = run_scenario(runs[k], [&](const RunState& st) {
           if (progress) progress(slot, runs[k], st);
         });
+        if (reports[k].status == RunStatus::failed && runs[k].spa.mode == SpaMode::spa)
+          throw SimulationError(run_label(runs[k]) + ": " + reports[k].error + " (" + reports[k].dir + "/failed.json)");
       } catch (...) {
         std::lock_guard<std::mutex> lock(done_mutex);
         if (!failure) failure = std::current_exception();

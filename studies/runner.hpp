@@ -50,7 +50,9 @@ struct RunRequest {
   int kill_after_checkpoints = -1;
 };
 
-enum class RunStatus { completed, skipped, interrupted, locked };
+// failed: the solver could not go on (SimulationError); `error` says why, and the run
+// folder holds failed.json instead of meta.json.
+enum class RunStatus { completed, skipped, interrupted, locked, failed };
 
 struct RunReport {
   RunStatus status;
@@ -60,6 +62,7 @@ struct RunReport {
   // other inputs, an unreadable checkpoint), one line each, for the user.
   std::vector<std::string> notices{};
   std::string holder{};              // locked: who holds the run folder ("pid N on HOST")
+  std::string error{};               // failed: the solver's diagnosis
 };
 
 // Set (from a signal handler) to stop every running run at its next step with a checkpoint.
@@ -70,10 +73,13 @@ using RunProgress = std::function<void(const RunState&)>;
 
 RunReport run_scenario(const RunRequest& request, const RunProgress& progress = {});
 
-// The matrix: every scenario file in scenario_dir x m in {1, 3, 6} x seeds 1..n_seeds, run
-// by `jobs` workers side by side (the OpenMP threads split among them). `drag` and
-// `cohesion` ("" = as in the files) replace the model of every scenario (cohesion: of the
-// scenarios that have one).
+// The matrix: every scenario file in scenario_dir x m in {1, 3, 6} x seeds 1..n_seeds (and
+// its control arms), run by `jobs` workers side by side (the OpenMP threads split among
+// them). `drag` and `cohesion` ("" = as in the files) replace the model of every scenario
+// (cohesion: of the scenarios that have one). A failed SPA run stops the matrix (every
+// other run checkpoints) and throws its SimulationError; a failed control run is reported
+// through `done` like any other and the matrix goes on: a coarse bed that cannot even be
+// integrated is a result about that control, not an error of the study.
 struct MatrixRequest {
   std::string scenario_dir;
   std::string preset_file;
@@ -84,7 +90,14 @@ struct MatrixRequest {
   std::string drag, cohesion;
   double output_interval = 0.01;
   bool strict = false;  // the report: INCONCLUSIVE fails (recorded in study.json)
+  // Control arms (solver/spa/scaling.hpp's modes other than spa), each run beside SPA at
+  // every m > 1 of the ladder, with the same seeds.
+  std::vector<SpaMode> controls;
 };
+
+// The runs of the matrix in the order they start: every scenario and seed at m = 1, then at
+// each larger m the SPA run followed by its control arms.
+std::vector<RunRequest> matrix_runs(const MatrixRequest& request);
 
 // Called as each run ends, from the worker (slot 0..jobs-1) that ran it; serialized.
 using RunDone = std::function<void(int slot, const RunRequest&, const RunReport&)>;

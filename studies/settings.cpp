@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+#include "solver/registry.hpp"
+
 namespace spa::studies {
 
 using analysis::IniValue, analysis::trim;
@@ -156,12 +158,31 @@ std::string Settings::write() const {
   return out.str();
 }
 
+std::vector<SpaMode> parse_controls(const std::string& list, const std::string& origin) {
+  std::vector<SpaMode> controls;
+  if (trim(list) == "none") return controls;
+  std::stringstream items(list);
+  for (std::string item; std::getline(items, item, ',');) {
+    item = trim(item);
+    if (item.empty()) continue;
+    const SpaModeRow& row = find_by_name(kSpaModes, item, origin + ": control");
+    if (row.mode == SpaMode::spa) throw ParameterError(origin + ": spa is the model under test, not a control");
+    if (std::find(controls.begin(), controls.end(), row.mode) == controls.end()) controls.push_back(row.mode);
+  }
+  return controls;
+}
+
 StudyOptions read_study_options(const std::string& preset_path) {
   StudyOptions o;
   if (preset_path.empty()) return o;
   for (const IniValue& v : analysis::read_ini_file(preset_path)) {
     if (v.key.rfind("study.", 0) != 0) continue;
-    if (v.key != "study.strict") throw ParameterError(v.origin + ": unknown key '" + v.key + "'; known in [study]: strict");
+    if (v.key == "study.controls") {
+      o.controls = parse_controls(v.value, v.origin + ": study.controls");
+      continue;
+    }
+    if (v.key != "study.strict")
+      throw ParameterError(v.origin + ": unknown key '" + v.key + "'; known in [study]: strict, controls");
     if (v.value != "true" && v.value != "false")
       throw ParameterError(v.origin + ": study.strict = '" + v.value + "'; allowed: true, false");
     o.strict = v.value == "true";

@@ -14,6 +14,7 @@
 
 #include "analysis/ini.hpp"
 #include "solver/params.hpp"
+#include "solver/spa/scaling.hpp"
 
 namespace spa::studies {
 
@@ -70,11 +71,18 @@ class Settings {
   std::map<std::string, Entry, std::less<>> values_;
 };
 
-// A preset's options for the matrix as a whole ([study] section): strict = true makes an
-// INCONCLUSIVE verdict fail the run (the nightly's setting). Unknown keys are errors.
+// A preset's options for the matrix as a whole ([study] section), each overridden by the
+// `all` option of the same name: strict = true makes an INCONCLUSIVE verdict fail the run;
+// controls = naive adds the control arms at every m > 1 (both the nightly's settings).
+// Unknown keys are errors.
 struct StudyOptions {
   bool strict = false;
+  std::vector<SpaMode> controls;
 };
 StudyOptions read_study_options(const std::string& preset_path);
+
+// "naive" (a comma-separated list of the modes of solver/spa/scaling.hpp other than spa),
+// or "none" / "" for no control arm. Throws ParameterError naming `origin`.
+std::vector<SpaMode> parse_controls(const std::string& list, const std::string& origin);
 
 }  // namespace spa::studies

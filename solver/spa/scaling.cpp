@@ -6,6 +6,12 @@
 
 namespace spa {
 
+std::string_view mode_name(SpaMode mode) {
+  for (const SpaModeRow& row : kSpaModes)
+    if (row.mode == mode) return row.name;
+  return "?";
+}
+
 void SpaScaling::validate() const { require_in("m (SPA magnification)", m, "", Interval{1.0, 1000.0, true, true}); }
 
 ContactMaterial SpaScaling::contact(const ContactMaterial& original) const {
@@ -25,7 +31,7 @@ ParticleSpec SpaScaling::particle(double x, double y, double d, double rho_p) co
 
 std::string SpaScaling::describe() const {
   std::ostringstream s;
-  s << (mode == SpaMode::spa ? "spa" : "naive") << " m=" << m
+  s << mode_name(mode) << " m=" << m
     << " rotation=" << (rotation == RotationFrom::original ? "original" : "representative");
   return s.str();
 }

@@ -26,6 +26,7 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 
 #include "../contact/hooke.hpp"
 #include "../dem.hpp"
@@ -39,6 +40,19 @@ inline constexpr std::array<int, 3> kPaperMagnifications{1, 3, 6};
 
 enum class SpaMode { spa, naive };
 enum class RotationFrom { original, representative };
+
+// The modes by name, as run folders, `all --controls` and the report spell them. Every mode
+// but spa is a control arm of the study matrix: a coarse bed the harness must tell from SPA.
+struct SpaModeRow {
+  std::string_view name;
+  SpaMode mode;
+  std::string_view description;
+};
+inline constexpr std::array kSpaModes{
+    SpaModeRow{"spa", SpaMode::spa, "similar particle assembly: forces of the original particle, times m^3"},
+    SpaModeRow{"naive", SpaMode::naive, "big particles with their own physics (d' everywhere): the negative control"},
+};
+std::string_view mode_name(SpaMode mode);
 
 struct SpaScaling {
   int m = 1;                                    // magnification, integer >= 1
