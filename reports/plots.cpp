@@ -233,6 +233,7 @@ std::optional<Figure> defluidization_plot(const std::vector<Source>& sources, co
   for (const Curve& c : cs) {
     for (const analysis::UmfSample& s : c.run->defluidization) max_dP = std::max(max_dP, s.dP);
     if (c.run->umf) max_dP = std::max(max_dP, c.run->umf->plateau_dP);
+    max_dP = std::max(max_dP, c.run->dP_weight);
   }
   // kPa once the numbers need four digits in Pa.
   const bool kPa = max_dP >= 1000.0;
@@ -266,6 +267,17 @@ std::optional<Figure> defluidization_plot(const std::vector<Source>& sources, co
     labels += "set label " + quote("u_mf " + label(sources, c, m_text(c))) + " at " + num(fit.u_mf) + "," +
               num(fit.plateau_dP * scale) + " point pt " + (c.source == 0 ? "5" : "4") + " ps 1.5 lc rgb '" + colour +
               "' tc rgb '" + colour + "' offset 0.8," + num(-1.2 * (static_cast<double>(i) + 1.0)) + "\n";
+  }
+  // The bed's weight per area, the plateau of a fluidized bed (the same for every m): a
+  // branch that stays well below it never fluidized (analysis::kFluidizedWeightFraction).
+  if (const double w = cs.front().run->dP_weight; w > 0.0) {
+    double max_u0 = 0.0;
+    for (const Curve& c : cs) max_u0 = std::max(max_u0, c.run->u0_max);
+    const int line = f.data.block("bed weight less buoyancy per area (Pa)");
+    f.data.row({0.0, w * scale});
+    f.data.row({max_u0, w * scale});
+    elements.push_back(element(line, "1:2", "with lines lc rgb '#888888' lw 1 dt 3",
+                               "bed weight per area = " + num(w * scale, 3) + (kPa ? " kPa" : " Pa")));
   }
   // Wen & Yu is a property of the original particle, the same for every m of a scenario.
   if (const double wy = cs.front().run->umf_wen_yu; wy > 0.0) {

@@ -7,8 +7,6 @@
 #include <limits>
 #include <sstream>
 
-#include "solver/registry.hpp"
-
 namespace spa::studies {
 
 using analysis::IniValue, analysis::trim;
@@ -165,9 +163,15 @@ std::vector<SpaMode> parse_controls(const std::string& list, const std::string& 
   for (std::string item; std::getline(items, item, ',');) {
     item = trim(item);
     if (item.empty()) continue;
-    const SpaModeRow& row = find_by_name(kSpaModes, item, origin + ": control");
-    if (row.mode == SpaMode::spa) throw ParameterError(origin + ": spa is the model under test, not a control");
-    if (std::find(controls.begin(), controls.end(), row.mode) == controls.end()) controls.push_back(row.mode);
+    if (item == "spa") throw ParameterError(origin + ": spa is the model under test, not a control");
+    const auto row = std::find_if(kSpaModes.begin(), kSpaModes.end(), [&](const SpaModeRow& r) { return r.name == item; });
+    if (row == kSpaModes.end()) {
+      std::string known;
+      for (const SpaModeRow& r : kSpaModes)
+        if (r.mode != SpaMode::spa) known += std::string(r.name) + ", ";
+      throw ParameterError(origin + ": unknown control '" + item + "'; known: " + known + "none");
+    }
+    if (std::find(controls.begin(), controls.end(), row->mode) == controls.end()) controls.push_back(row->mode);
   }
   return controls;
 }

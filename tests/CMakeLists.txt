@@ -58,6 +58,7 @@ spa_add_layer_tests(spa_regression_tests spa_studies regression/test_regression.
 spa_add_layer_tests(spa_reports_tests spa_reports
   reports/test_plots.cpp
   reports/test_verdicts.cpp
+  reports/test_controls.cpp
 )
 
 # The app: the commands called in-process, the executable spawned as a user would, and the

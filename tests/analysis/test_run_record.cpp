@@ -55,6 +55,7 @@ TEST(RunMeta, ReadsBackWhatWasWritten) {
   m.wall_s = 3601.25;
   m.dem_steps = 123456789012;
   m.particles = 270000;
+  m.dP_weight = 2013.5;
   const fs::path path = dir.path() / "meta.json";
   std::ofstream(path) << meta_json(m);
   const RunMeta r = read_meta(path.string());
@@ -72,6 +73,7 @@ TEST(RunMeta, ReadsBackWhatWasWritten) {
   EXPECT_EQ(r.wall_s, m.wall_s);
   EXPECT_EQ(r.dem_steps, m.dem_steps);
   EXPECT_EQ(r.particles, m.particles);
+  EXPECT_EQ(r.dP_weight, m.dP_weight);
   EXPECT_TRUE(meta_has_input_hash(path.string(), "0123456789abcdef"));
   EXPECT_FALSE(meta_has_input_hash(path.string(), "0123456789abcde")) << "a prefix is not the hash";
   EXPECT_FALSE(meta_has_input_hash((dir.path() / "absent.json").string(), "0123456789abcdef"));
@@ -107,7 +109,7 @@ TEST(StudyRecord, ReadsBackWhatWasWritten) {
   EXPECT_FALSE(read_study_record(dir.path().string())) << "no study.json";
   const StudyRecord q{.preset = "nightly", .drag = "di_felice", .cohesion = "", .host = "h", .revision = "r",
                       .build = "b", .started = "s", .finished = "f", .sets = {"a.b=1", "c.d=\"2\""},
-                      .jobs = 2, .seeds = 3, .threads = 16};
+                      .jobs = 2, .seeds = 3, .threads = 16, .strict = true, .controls = {SpaMode::naive}};
   std::ofstream(dir.path() / "study.json") << study_json(q);
   const std::optional<StudyRecord> r = read_study_record(dir.path().string());
   ASSERT_TRUE(r);
@@ -118,6 +120,25 @@ TEST(StudyRecord, ReadsBackWhatWasWritten) {
   EXPECT_EQ(r->jobs, 2);
   EXPECT_EQ(r->seeds, 3);
   EXPECT_EQ(r->threads, 16);
+  EXPECT_TRUE(r->strict);
+  EXPECT_EQ(r->controls, std::vector<SpaMode>{SpaMode::naive});
+  std::ofstream(dir.path() / "study.json") << "{\"schema\": 2, \"controls\": [\"lazy\"]}";
+  EXPECT_THROW(read_study_record(dir.path().string()), ParameterError) << "an unknown control";
+}
+
+TEST(RunFailure, ReadsBackWhatWasWrittenAndRefusesOtherRecords) {
+  const spa::testing::ScratchDir dir("spa_run_failure");
+  const RunFailure f{.build = "b", .input_hash = "0123", .error = "DEM blow-up at t = 0.03 s: an \"overlap\"",
+                     .failed = "2026-12-17T03:00:00Z"};
+  const fs::path path = dir.path() / "failed.json";
+  std::ofstream(path) << failure_json(f);
+  const RunFailure r = read_failure(path.string());
+  EXPECT_EQ(r.build, f.build);
+  EXPECT_EQ(r.input_hash, f.input_hash);
+  EXPECT_EQ(r.error, f.error);
+  EXPECT_EQ(r.failed, f.failed);
+  std::ofstream(path) << meta_json(RunMeta{});
+  EXPECT_THROW(read_failure(path.string()), ParameterError) << "a meta.json is not a failure";
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 // A results folder read back: a constructed run folder (meta.json with the run's inputs,
 // timeseries.csv with a known defluidization curve and H_L history) gives the u_mf of the
 // curve, Wen-Yu from the recorded inputs, and a breakthrough from H_L / H_bed that bed
-// expansion alone does not trigger; unfinished runs are listed, not analysed.
+// expansion alone does not trigger; unfinished runs are listed, not analysed; a bed whose
+// dP never reaches its weight never fluidized; a control arm sees the original beds and its
+// own; failed runs are listed with their diagnosis.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -22,7 +24,8 @@ namespace fs = std::filesystem;
 // u0: up to 1.2 m/s, hold, down to 0 at t = 5 s; dP = min(a u0 + b u0², W) with
 // u_mf = 0.7 m/s; the bed doubles its height at t = 0.5 s (expansion, H_L/H unchanged);
 // H_L / H then rises from 0.25 to 0.5 between t_mix and t_mix + 1.
-void write_run(const fs::path& dir, double t_mix) {
+// dP_weight: the weight per area meta.json records (W below: a fluidized bed; 0: unknown).
+void write_run(const fs::path& dir, double t_mix, double dP_cap = 0.0, double dP_weight = 0.0) {
   fs::create_directories(dir);
   // The inputs the analysis reads, as a run records them (the Group D particle in air).
   RunMeta meta;
@@ -32,8 +35,9 @@ void write_run(const fs::path& dir, double t_mix) {
   meta.build = "b1";
   meta.threads = 1;
   meta.wall_s = 12.5;
+  meta.dP_weight = dP_weight;
   std::ofstream(dir / "meta.json") << meta_json(meta);
-  const double a = 1500.0, b = 900.0, u_mf = 0.7, W = a * u_mf + b * u_mf * u_mf;
+  const double a = 1500.0, b = 900.0, u_mf = 0.7, W = dP_cap > 0.0 ? dP_cap : a * u_mf + b * u_mf * u_mf;
   std::ofstream csv(dir / "timeseries.csv");
   csv << "t,u0,dP,H_L,bed_height\n";
   for (int k = 0; k <= 500; ++k) {
@@ -74,6 +78,67 @@ TEST(Study, ReadsRunsAndMeasuresWhatTheyHold) {
   EXPECT_NEAR(*st.find("group_d_dry", 3, 1)->mixing.t_breakthrough, 2.08, 0.011);
   EXPECT_EQ(st.seeds_of("group_d_dry", 3), std::vector<int>{1});
   EXPECT_TRUE(st.seeds_of("group_d_dry", 6).empty());
+  EXPECT_FALSE(m1->never_fluidized) << "no recorded weight: not decided";
+  fs::remove_all(base);
+}
+
+// The weight the curve's plateau reaches: W = 1500 · 0.7 + 900 · 0.49 = 1491 Pa.
+constexpr double kPlateau = 1491.0;
+
+TEST(Study, ABedThatNeverCarriedItsWeightHasNoFitOnlyABound) {
+  const fs::path base = fs::temp_directory_path() / ("spa_study_bound_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  write_run(base / "group_d_dry/spa_m1_seed1", 1.0, 0.0, kPlateau);
+  // A coarse bed held at 1.2 m/s whose dP stops at 70% of its weight: the fixed-bed curve
+  // flattens there, which a fit would read as a plateau at u_mf ≈ 0.6 m/s.
+  write_run(base / "group_d_dry/naive_m3_seed1", 1.0, 0.7 * kPlateau, kPlateau);
+  write_run(base / "group_d_dry/naive_m6_seed1", 1.0, 0.85 * kPlateau, kPlateau);
+  const Study st = analyse_study(base.string(), "nightly");
+  const RunAnalysis* m1 = st.find("group_d_dry", 1, 1);
+  ASSERT_TRUE(m1);
+  EXPECT_FALSE(m1->never_fluidized);
+  EXPECT_NEAR(m1->dP_hold / m1->dP_weight, 1.0, 1e-9);
+  ASSERT_TRUE(m1->umf) << m1->umf_error;
+
+  const Study naive = control_arm(st, SpaMode::naive);
+  EXPECT_EQ(naive.arm, SpaMode::naive);
+  ASSERT_EQ(naive.runs.size(), 3u) << "m = 1 of SPA and the control's m = 3 and 6";
+  EXPECT_EQ(naive.find("group_d_dry", 1, 1)->id.mode, SpaMode::spa);
+  const RunAnalysis* n3 = naive.find("group_d_dry", 3, 1);
+  ASSERT_TRUE(n3);
+  EXPECT_EQ(n3->id.mode, SpaMode::naive);
+  EXPECT_TRUE(n3->never_fluidized);
+  EXPECT_DOUBLE_EQ(n3->u0_max, 1.2);
+  EXPECT_FALSE(n3->umf) << "no fit of a fixed bed";
+  EXPECT_FALSE(n3->defluidization.empty()) << "the branch is still there to plot";
+  EXPECT_NE(n3->umf_error.find("never fluidized: at u0 = 1.2 m/s the gas carried 70% of its weight"), std::string::npos)
+      << n3->umf_error;
+  const RunAnalysis* n6 = naive.find("group_d_dry", 6, 1);
+  EXPECT_FALSE(n6->never_fluidized) << "85% is above kFluidizedWeightFraction";
+  EXPECT_TRUE(n6->umf);
+  EXPECT_TRUE(control_arm(st, SpaMode::spa).find("group_d_dry", 3, 1) == nullptr) << "SPA holds no m = 3 here";
+  fs::remove_all(base);
+}
+
+TEST(Study, FailedRunsAreListedWithTheirDiagnosisAndTheirArm) {
+  const fs::path base = fs::temp_directory_path() / ("spa_study_failed_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  write_run(base / "group_a_bubbling/spa_m1_seed1", 1.0);
+  write_run(base / "group_a_bubbling/spa_m6_seed1", 1.0);
+  fs::create_directories(base / "group_a_bubbling/naive_m6_seed1");
+  std::ofstream(base / "group_a_bubbling/naive_m6_seed1/failed.json")
+      << failure_json({.build = "b2", .input_hash = "h", .error = "DEM blow-up at t = 0.03 s", .failed = "now"});
+  const Study st = analyse_study(base.string(), "nightly");
+  ASSERT_EQ(st.failed.size(), 1u);
+  EXPECT_TRUE(st.unfinished.empty()) << "a failed run is not an unfinished one";
+  EXPECT_EQ(st.failed[0].id.mode, SpaMode::naive);
+  EXPECT_EQ(st.failed[0].error, "DEM blow-up at t = 0.03 s");
+  EXPECT_EQ(st.builds(), (std::vector<std::string>{"b1", "b2"})) << "a failure of another build is part of the set";
+  EXPECT_EQ(st.failure("group_a_bubbling", 6, 1), nullptr) << "SPA's m = 6 ran";
+  const Study naive = control_arm(st, SpaMode::naive);
+  ASSERT_NE(naive.failure("group_a_bubbling", 6, 1), nullptr);
+  EXPECT_EQ(naive.seeds_of("group_a_bubbling", 6), std::vector<int>{1}) << "so the verdicts can say why it is missing";
+  EXPECT_EQ(naive.find("group_a_bubbling", 6, 1), nullptr);
   fs::remove_all(base);
 }
 

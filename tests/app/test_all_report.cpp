@@ -34,8 +34,8 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   fs::remove_all(base);
   fs::create_directories(base);
   const fs::path out = base / "results", junit = base / "junit.xml";
-  const int status = wait_for(spawn({SPA_CLI_PATH, "all", "--preset", "smoke", "--out", out.string(), "--junit",
-                                     junit.string()},
+  const int status = wait_for(spawn({SPA_CLI_PATH, "all", "--preset", "smoke", "--controls", "naive", "--out", out.string(),
+                                     "--junit", junit.string()},
                                     (base / "all.log").string()));
   const std::string log = read(base / "all.log");
   ASSERT_EQ(status, 0) << "no band FAILs at smoke scale\n" << log;
@@ -74,18 +74,35 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
     std::string line, status;
     while (std::getline(lines, line))
       if (line.find("\"band\": \"" + std::string(band) + "\"") != std::string::npos &&
-          line.find("\"m\": " + std::to_string(m) + ",") != std::string::npos) {
+          line.find("\"m\": " + std::to_string(m) + ", \"arm\": \"spa\"") != std::string::npos) {
         const std::size_t at = line.find("\"status\": \"") + 11;
         status = line.substr(at, line.find('"', at) - at);
       }
     EXPECT_EQ(status, want) << band << " m = " << m;
   }
   EXPECT_NE(log.find("summary: 4 PASS, 0 FAIL, 20 INCONCLUSIVE, 13 NOT-RUN -> exit status 0"), std::string::npos) << log;
+  // The naive control beside SPA: the smoke beds are too short for most bands, but the H_L
+  // band passes the naive beds as well (and the report says it cannot tell them apart); the
+  // naive Group A m = 6 beds blow up in the pour under the smoke's soft spring, and the
+  // matrix goes on with the failure recorded.
+  EXPECT_NE(log.find("2 control runs failed"), std::string::npos) << log;
+  EXPECT_NE(log.find("group_a_bubbling m=6 naive seed 1: failed, a control: reported, not fatal: DEM blow-up"),
+            std::string::npos) << log;
+  EXPECT_NE(log.find("H_L_group_d_dry: naive m = 3: H_L_mean_relative_error = "), std::string::npos) << log;
+  EXPECT_NE(log.find("negative control (not in the exit status): 0 bands sensitive, 2 INSENSITIVE, 0 fail both, 0 pass "
+                     "the control and fail SPA, 27 undecided"),
+            std::string::npos) << log;
+  EXPECT_NE(verdicts.find("\"band\": \"umf_spa_group_a\", \"m\": 6, \"arm\": \"naive\""), std::string::npos);
+  EXPECT_NE(verdicts.find("group_a_bubbling naive m = 6 failed: DEM blow-up"), std::string::npos) << verdicts;
+  EXPECT_NE(html.find("id=\"controls\""), std::string::npos);
+  EXPECT_NE(html.find("naive control dashed"), std::string::npos) << "the control's curves beside SPA's";
   EXPECT_NE(verdicts.find("\"exit_status\": " + std::to_string(status)), std::string::npos);
   const std::string xml = read(junit);
   EXPECT_EQ(xml.rfind("<?xml", 0), 0u);
   EXPECT_NE(xml.find("<testsuite name=\"spa-validate smoke\""), std::string::npos);
   EXPECT_NE(xml.find("</testsuites>"), std::string::npos);
+  EXPECT_NE(xml.find("H_L_group_d_dry m=3 control=naive\">\n      <skipped message=\"control, not counted: PASS"),
+            std::string::npos) << xml;
   for (const char* plot : {"defluidization_group_d_dry", "H_L_group_d_dry", "H_L_group_a_homogeneous",
                            "bubble_sizes_group_d_dry", "bed_group_d_dry_0", "voidage_group_d_dry"}) {
     const std::string png = read(out / "report/plots" / (std::string(plot) + ".png"));
@@ -121,7 +138,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
       << read(base / "compare.log");
   EXPECT_NE(read(base / "cmp/index.html").find("A against B"), std::string::npos);
   EXPECT_EQ(read(base / "compare.log").find("<- differs"), std::string::npos) << "a set against itself";
-  EXPECT_NE(read(base / "compare.log").find("0 of 37 verdicts differ"), std::string::npos) << read(base / "compare.log");
+  EXPECT_NE(read(base / "compare.log").find("0 of 66 verdicts differ"), std::string::npos) << read(base / "compare.log");
 
   // Strict: the same verdicts, and every INCONCLUSIVE band now fails the run.
   ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string(), "--strict"}, (base / "strict.log").string())), 1)
@@ -142,7 +159,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   const std::string cmp2 = read(base / "compare2.log");
   EXPECT_NE(cmp2.find("H_L_group_d_dry"), std::string::npos) << cmp2;
   EXPECT_NE(cmp2.find("<- differs"), std::string::npos) << "the H_L errors move with the drag law\n" << cmp2;
-  EXPECT_EQ(cmp2.find("0 of 37 verdicts differ"), std::string::npos) << cmp2;
+  EXPECT_EQ(cmp2.find("0 of 66 verdicts differ"), std::string::npos) << cmp2;
 
   EXPECT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", (base / "nothing").string()}, (base / "missing.log").string())), 2);
   EXPECT_NE(read(base / "missing.log").find("does not exist"), std::string::npos);

@@ -13,6 +13,7 @@
 
 #include "analysis/run_record.hpp"
 #include "solver/io/file_lock.hpp"
+#include "solver/params.hpp"
 #include "studies/runner.hpp"
 
 namespace spa::studies {
@@ -167,6 +168,70 @@ TEST(Presets, ScenarioKeysWinOverAllAndUnknownScenariosAreNamed) {
     EXPECT_NE(msg.find("group_z.bed.width"), std::string::npos) << msg;
   }
   fs::remove(bad);
+}
+
+// The control arms run beside SPA at every m > 1, with the same seeds, right after SPA's
+// run at that m; m = 1 is shared (a control at m = 1 is the original bed).
+TEST(Matrix, ControlArmsRunBesideSpaAtEveryLargerM) {
+  MatrixRequest m;
+  m.scenario_dir = kScenarioDir;
+  m.n_seeds = 2;
+  m.controls = {SpaMode::naive};
+  const std::vector<RunRequest> runs = matrix_runs(m);
+  const std::size_t scenarios = scenario_names(kScenarioDir).size();
+  ASSERT_EQ(runs.size(), scenarios * 2 * (1 + 2 + 2));
+  std::vector<std::string> labels;
+  for (const RunRequest& q : runs) labels.push_back(run_label(q));
+  const auto at = [&](const std::string& label) { return std::find(labels.begin(), labels.end(), label) - labels.begin(); };
+  EXPECT_EQ(at("group_d_dry m=1 naive seed 1"), static_cast<long>(labels.size())) << "no control at m = 1";
+  EXPECT_EQ(at("group_d_dry m=3 naive seed 2"), at("group_d_dry m=3 seed 2") + 1);
+  EXPECT_EQ(at("group_d_dry m=6 naive seed 1"), at("group_d_dry m=6 seed 1") + 1);
+  for (std::size_t k = 0; k < scenarios * 2; ++k) EXPECT_EQ(runs[k].spa.m, 1) << "the longest runs first";
+  m.controls.clear();
+  EXPECT_EQ(matrix_runs(m).size(), scenarios * 2 * 3);
+}
+
+// A control arm that the solver cannot integrate (the smoke's soft Group A spring under
+// the naive m = 6 bed's mass: the overlap runs away in the pour) is a result about that
+// control: recorded in failed.json, reported, and the matrix goes on. An SPA run that
+// fails stops the matrix with the diagnosis.
+TEST(Matrix, AFailedControlIsRecordedAndTheMatrixGoesOn) {
+  const fs::path base = fs::temp_directory_path() / ("spa_failed_control_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  fs::create_directories(base / "scenarios");
+  fs::copy_file(kScenarioDir + "/group_a_bubbling.ini", base / "scenarios/group_a_bubbling.ini");
+  std::ofstream(base / "smoke_a.ini") << "[all.bed]\nn_particles = 1080\nwidth = 0.005\nheight = 0.015\n"
+                                         "[all.contact]\nk_n = 0.05\n[all.run]\nt_end = 0.01\n"
+                                         "[all.analysis]\nsnapshot_start = 0.005\nsnapshot_span = 0.005\nsnapshot_count = 2\n";
+  MatrixRequest m;
+  m.scenario_dir = (base / "scenarios").string();
+  m.preset_file = (base / "smoke_a.ini").string();
+  m.out_dir = (base / "out").string();
+  m.controls = {SpaMode::naive};
+  std::vector<std::string> done;
+  const std::vector<RunReport> reports =
+      run_matrix(m, [&](int, const RunRequest& q, const RunReport& r) { done.push_back(run_label(q)); });
+  ASSERT_EQ(reports.size(), 5u);
+  EXPECT_EQ(done.size(), 5u) << "every run reported, the failed one too";
+  const RunReport& failed = reports[4];
+  EXPECT_EQ(failed.status, RunStatus::failed) << failed.dir;
+  EXPECT_NE(failed.error.find("DEM blow-up"), std::string::npos) << failed.error;
+  const analysis::RunFailure record = analysis::read_failure(failed.dir + "/failed.json");
+  EXPECT_EQ(record.error, failed.error);
+  EXPECT_FALSE(fs::exists(failed.dir + "/meta.json"));
+  for (std::size_t k : {0, 1, 3}) EXPECT_EQ(reports[k].status, RunStatus::completed) << "SPA " << reports[k].dir;
+
+  // The same bed as SPA's own m = 6: the matrix stops, naming the run and its diagnosis.
+  m.controls.clear();
+  m.sets = {"contact.k_n=0.002"};
+  m.out_dir = (base / "out_spa").string();
+  try {
+    run_matrix(m);
+    FAIL() << "expected SimulationError";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("failed.json"), std::string::npos) << e.what();
+  }
+  fs::remove_all(base);
 }
 
 // The CI smoke matrix, end to end: 4 scenarios x m = 1, 3, 6, every output present and

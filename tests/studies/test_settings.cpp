@@ -160,7 +160,25 @@ TEST(StudyOptions, NightlyIsStrictAndBadKeysAreNamed) {
             std::string::npos);
   std::ofstream(bad) << "[study]\nstrickt = true\n";
   EXPECT_NE(error_of([&] { read_study_options(bad.string()); }).find("unknown key 'study.strickt'"), std::string::npos);
+  std::ofstream(bad) << "[study]\ncontrols = naive, lazy\n";
+  EXPECT_NE(error_of([&] { read_study_options(bad.string()); }).find(":2: study.controls: unknown control 'lazy'; known: naive, none"), std::string::npos)
+      << error_of([&] { read_study_options(bad.string()); });
   fs::remove(bad);
+}
+
+// The control arms: the nightly runs the naive one, the smoke none; spa is what is tested,
+// never its own control; "none" switches a preset's controls off.
+TEST(StudyOptions, ControlArmsByName) {
+  EXPECT_EQ(read_study_options(SPA_SOURCE_DIR "/studies/presets/nightly.ini").controls, std::vector<SpaMode>{SpaMode::naive});
+  EXPECT_TRUE(read_study_options(SPA_SOURCE_DIR "/studies/presets/smoke.ini").controls.empty());
+  EXPECT_EQ(parse_controls("naive", "--controls"), std::vector<SpaMode>{SpaMode::naive});
+  EXPECT_EQ(parse_controls(" naive , naive ", "--controls"), std::vector<SpaMode>{SpaMode::naive}) << "once each";
+  EXPECT_TRUE(parse_controls("none", "--controls").empty());
+  EXPECT_TRUE(parse_controls("", "--controls").empty());
+  EXPECT_NE(error_of([] { parse_controls("spa", "--controls"); }).find("spa is the model under test, not a control"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_controls("navie", "--controls"); }).find("--controls: unknown control 'navie'; known: naive, none"),
+            std::string::npos) << error_of([] { parse_controls("navie", "--controls"); });
 }
 
 // The laws' parameters reach the schema from their declarations: defaults are the laws'
