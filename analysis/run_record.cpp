@@ -103,6 +103,15 @@ T field(const json& j, const char* key, const std::string& path) {
   }
 }
 
+// The record's schema, which must be this build's: another version is not this code's.
+int record_schema(const json& j, const std::string& path, const char* what) {
+  const int schema = optional_field(j, "schema", 0);
+  if (schema != kRunRecordSchema)
+    throw ParameterError(path + ": " + what + " schema " + std::to_string(schema) + ", this build reads " +
+                         std::to_string(kRunRecordSchema) + " (rerun the run to rewrite it)");
+  return schema;
+}
+
 }  // namespace
 
 std::string meta_json(const RunMeta& m) {
@@ -132,10 +141,7 @@ std::string meta_json(const RunMeta& m) {
 RunMeta read_meta(const std::string& path) {
   const json j = parse_json(path);
   RunMeta m;
-  m.schema = optional_field(j, "schema", 0);
-  if (m.schema != kRunRecordSchema)
-    throw ParameterError(path + ": run record schema " + std::to_string(m.schema) + ", this build reads " +
-                         std::to_string(kRunRecordSchema) + " (rerun the run to rewrite it)");
+  m.schema = record_schema(j, path, "run record");
   m.id.scenario = field<std::string>(j, "scenario", path);
   m.id.m = field<int>(j, "m", path);
   m.id.mode = find_by_name(kSpaModes, field<std::string>(j, "mode", path), "mode").mode;
@@ -176,10 +182,7 @@ std::string failure_json(const RunFailure& f) {
 RunFailure read_failure(const std::string& path) {
   const json j = parse_json(path);
   RunFailure f;
-  f.schema = optional_field(j, "schema", 0);
-  if (f.schema != kRunRecordSchema)
-    throw ParameterError(path + ": failure record schema " + std::to_string(f.schema) + ", this build reads " +
-                         std::to_string(kRunRecordSchema));
+  f.schema = record_schema(j, path, "failure record");
   f.build = field<std::string>(j, "build", path);
   f.input_hash = field<std::string>(j, "input_hash", path);
   f.error = field<std::string>(j, "error", path);

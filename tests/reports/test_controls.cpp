@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "reports/bands.hpp"
+#include "tests/reports/band_fixture.hpp"
 #include "reports/report.hpp"
 #include "reports/sensitivity.hpp"
 #include "reports/verdicts.hpp"
@@ -18,16 +19,7 @@ namespace {
 
 using analysis::Study, analysis::RunAnalysis;
 
-Band interval(double low, double high) {
-  Band b;
-  b.id = "b";
-  b.quantity = "umf_relative_to_m1";
-  b.scenario = "group_d_dry";
-  b.units = "-";
-  b.low = low;
-  b.high = high;
-  return b;
-}
+using testing::interval;
 
 TEST(Verdicts, ALowerBoundFailsAboveTheBandAndDecidesNothingBelowItsTop) {
   const Band b = interval(-0.1, 0.1);

@@ -17,6 +17,7 @@
 
 #include "analysis/correlations.hpp"
 #include "reports/bands.hpp"
+#include "tests/reports/band_fixture.hpp"
 #include "reports/report.hpp"
 #include "reports/verdicts.hpp"
 #include "solver/params.hpp"
@@ -45,17 +46,7 @@ fs::path write_band_file(const std::string& name, const std::string& text) {
   return p;
 }
 
-Band interval(double low, double high) {
-  Band b;
-  b.id = "test_band";
-  b.quantity = "umf_relative_to_m1";
-  b.scenario = "group_d_dry";
-  b.units = "-";
-  b.low = low;
-  b.high = high;
-  b.presets = {"all"};
-  return b;
-}
+using testing::interval;
 
 TEST(Bands, ShippedFileParsesAndEveryBandNamesItsSource) {
   const std::vector<Band> bands = load_bands(default_bands_file());
