@@ -331,6 +331,10 @@ int run_all(const std::vector<std::string>& args) {
   }
   write_study_json(q, preset, started, analysis::now_iso());
   if (no_report) return 0;
+  // The analysis has no checkpoint to write: Ctrl-C and SIGTERM end it at once, as they
+  // end `report` (every output is written atomically, so nothing is left half-written).
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   return report_and_summarize(q.out_dir, preset, junit, q.strict);
 }
 

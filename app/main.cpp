@@ -9,6 +9,7 @@
 #include <boost/version.hpp>
 #include <opencv2/core/version.hpp>
 #include <cstdio>
+#include <csignal>
 #include <iostream>
 #include <string>
 #include <string_view>
@@ -76,6 +77,9 @@ int main(int argc, char** argv) {
     std::cout << usage();
     return argc < 2 ? 2 : 0;
   }
+  // Past a file-size limit (ulimit -f, a batch system's quota) a write then fails with an
+  // error naming the file, as on a full disk, instead of the signal killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   const std::string name = argv[1];
   const spa::app::Args args(argv + 2, argv + argc);
   try {

@@ -46,7 +46,19 @@ void BedSpec::validate() const {
   require_in("bed lever_ratio", lever_ratio, "", open_closed(0.0, 1.0));
 }
 
-DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgress& progress) {
+namespace {
+
+// n steps, asking `stop` before each: stepping one at a time is the same integration.
+void run_unless_stopped(DemSystem& s, std::int64_t n, const StopRequested& stop) {
+  for (std::int64_t k = 0; k < n; ++k) {
+    if (stop && stop()) throw PourStopped{};
+    s.step();
+  }
+}
+
+}  // namespace
+
+DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgress& progress, const StopRequested& stop) {
   cfg.validate();
   bed.validate();
   const double a = kLatticeSpacing * bed.d;
@@ -96,7 +108,7 @@ DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgres
   // Let the pour reach the floor before testing for rest: a falling bed is not static.
   const double fall_time = std::sqrt(2.0 * top / std::max(g, 1e-300));
   while (true) {
-    s.run(chunk);
+    run_unless_stopped(s, chunk, stop);
     const double v_max = s.max_speed();
     if (progress) progress(s.time(), v_max);
     if (s.time() > fall_time && v_max < v_tol) break;
@@ -108,7 +120,7 @@ DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgres
     }
   }
   s.remove_external_force(drag);
-  s.run(static_cast<std::int64_t>(std::ceil(bed.relax_time / cfg.dt)));
+  run_unless_stopped(s, static_cast<std::int64_t>(std::ceil(bed.relax_time / cfg.dt)), stop);
   return s;
 }
 

@@ -29,10 +29,19 @@ struct BedSpec {
   void validate() const;
 };
 
-// Called now and then while settling: simulated time (s) and the current largest speed (m/s).
+// Called now and then while settling (every 0.01 s simulated): simulated time (s) and the
+// current largest speed (m/s).
 using SettleProgress = std::function<void(double t, double v_max)>;
+// Asked before every DEM step of the pour; true abandons it by throwing PourStopped (one
+// step of a 270,000-particle bed is tens of ms, so a stop request ends the pour at once).
+using StopRequested = std::function<bool()>;
+struct PourStopped {};
 
-DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgress& progress = {});
+// Places bed.n particles on a jittered lattice, lets them fall and settle under a settling
+// drag until every speed is below the threshold, then relaxes them without it. The bed
+// depends on cfg, bed and the thread count only, never on progress or stop.
+DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgress& progress = {},
+                   const StopRequested& stop = {});
 
 // The half-set of a particle in the static bed (the paper's H_L is the mean height of the
 // lower half), kept in Particles::tag.

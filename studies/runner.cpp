@@ -84,12 +84,16 @@ DemSystem poured_bed(const RunSetup& r, const Settings& s, const std::string& bu
     DemConfig pour = r.dem;
     pour.cohesion = CohesionConfig{};
     pour.dt = kMaxDtOverTc * HookeContact(pour.material).contact_time(0.5 * sphere_mass(r.bed.rho_p, r.bed.d));
-    // A stop request ends the pour at its next check (every 0.01 s of settling); the pour
-    // is not cached, so the same command pours again.
-    DemSystem bed = pour_bed(pour, r.bed, [&](double t, double) {
-      if (g_stop_requested) throw Interrupted{};
-      if (progress) progress({.pouring = true, .t = t});
-    });
+    // A stop request ends the pour before its next step; the pour is not cached, so the
+    // same command pours again.
+    DemSystem bed = [&] {
+      try {
+        return pour_bed(pour, r.bed, [&](double t, double) { if (progress) progress({.pouring = true, .t = t}); },
+                        [] { return g_stop_requested.load(); });
+      } catch (const PourStopped&) {
+        throw Interrupted{};
+      }
+    }();
     tag_half_sets(bed);
     bed.save_checkpoint(cached.string());
     return bed;

@@ -15,10 +15,13 @@ void write_file_atomically(const std::string& path, std::string_view content) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("cannot open '" + tmp + "' for writing: " + std::strerror(errno));
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
+    out.close();
     if (!out) {
+      // errno of the failed write (ENOSPC on a full disk, EFBIG past a file-size limit).
+      const std::string why = std::strerror(errno);
       std::remove(tmp.c_str());
-      throw std::runtime_error("writing '" + tmp + "' failed (disk full?)");
+      throw std::runtime_error("cannot write '" + path + "': " + why + " (nothing was replaced: its previous version, " +
+                               "if any, is intact)");
     }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {

@@ -4,9 +4,12 @@
 // result sets side by side; a missing folder is an error (status 2).
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <thread>
 #include <fstream>
 #include <sstream>
 #include <tuple>
@@ -160,6 +163,22 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   EXPECT_NE(cmp2.find("H_L_group_d_dry"), std::string::npos) << cmp2;
   EXPECT_NE(cmp2.find("<- differs"), std::string::npos) << "the H_L errors move with the drag law\n" << cmp2;
   EXPECT_EQ(cmp2.find("0 of 66 verdicts differ"), std::string::npos) << cmp2;
+
+  // SIGTERM in the analysis after the matrix (every run skipped) ends `all` at once, and the
+  // report of the last night stays whole.
+  const std::string verdicts_before = read(out / "report/verdicts.json");
+  const pid_t again = spawn({SPA_CLI_PATH, "all", "--preset", "smoke", "--controls", "naive", "--out", out.string()},
+                            (base / "again.log").string());
+  for (int k = 0; k < 600 && read(base / "again.log").find("analysing") == std::string::npos; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_NE(read(base / "again.log").find("analysing"), std::string::npos) << read(base / "again.log");
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(again, SIGTERM);
+  EXPECT_EQ(wait_for(again), -SIGTERM) << read(base / "again.log");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  const std::string verdicts_after = read(out / "report/verdicts.json");
+  EXPECT_TRUE(verdicts_after == verdicts_before || verdicts_after.find("\n  ]\n}\n") != std::string::npos)
+      << "the old report or a whole new one";
 
   EXPECT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", (base / "nothing").string()}, (base / "missing.log").string())), 2);
   EXPECT_NE(read(base / "missing.log").find("does not exist"), std::string::npos);

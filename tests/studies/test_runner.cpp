@@ -210,7 +210,7 @@ TEST(Matrix, AFailedControlIsRecordedAndTheMatrixGoesOn) {
   m.controls = {SpaMode::naive};
   std::vector<std::string> done;
   const std::vector<RunReport> reports =
-      run_matrix(m, [&](int, const RunRequest& q, const RunReport& r) { done.push_back(run_label(q)); });
+      run_matrix(m, [&](int, const RunRequest& q, const RunReport&) { done.push_back(run_label(q)); });
   ASSERT_EQ(reports.size(), 5u);
   EXPECT_EQ(done.size(), 5u) << "every run reported, the failed one too";
   const RunReport& failed = reports[4];

@@ -61,6 +61,34 @@ TEST(StaticBed, HalfSetsSplitTheBedAtItsMedianHeight) {
   EXPECT_EQ(still_lower, 150);
 }
 
+// A stop request is asked before every DEM step of the pour (so a 270,000 bed stops within
+// one step, not at the next 0.01 s of settling), and asking changes nothing in the bed.
+TEST(StaticBed, APourStopsBeforeItsNextStepAndAskingChangesNothing) {
+  DemConfig cfg;
+  cfg.width = 0.06;
+  cfg.height = 0.1;
+  cfg.dt = 0.05 * HookeContact(cfg.material).contact_time(0.5 * kMass());
+  const BedSpec bed{.n = 301, .d = kD, .rho_p = kRho};
+  const auto steps_per_progress = static_cast<long>(0.01 / cfg.dt);
+  long asked = 0, asked_at_first_progress = -1;
+  const DemSystem a = pour_bed(
+      cfg, bed, [&](double, double) { if (asked_at_first_progress < 0) asked_at_first_progress = asked; },
+      [&] { return ++asked < 0; });
+  EXPECT_EQ(asked_at_first_progress, steps_per_progress) << "asked once per step";
+  EXPECT_EQ(asked, a.steps());
+  const DemSystem b = pour_bed(cfg, bed);
+  ASSERT_EQ(a.particles().size(), b.particles().size());
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    EXPECT_EQ(a.particles().x[i], b.particles().x[i]) << i;
+    EXPECT_EQ(a.particles().vy[i], b.particles().vy[i]) << i;
+  }
+  // Stop on the 7th question: no progress report comes, the pour ends there.
+  long calls = 0, progress_calls = 0;
+  EXPECT_THROW(pour_bed(cfg, bed, [&](double, double) { ++progress_calls; }, [&] { return ++calls == 7; }), PourStopped);
+  EXPECT_EQ(calls, 7);
+  EXPECT_EQ(progress_calls, 0);
+}
+
 TEST(StaticBed, TooManyParticlesForTheBoxIsAnError) {
   DemConfig cfg;
   cfg.width = 0.02;
