@@ -149,6 +149,12 @@ void fit_defluidization(RunAnalysis& r) {
   } catch (const ParameterError& e) {
     r.umf_error = e.what();
   }
+  if (r.dP_weight <= 0.0) return;
+  try {
+    r.umf_weight_line = fit_umf_weight_line(r.defluidization, r.dP_weight);
+  } catch (const ParameterError& e) {
+    r.umf_weight_line_error = e.what();
+  }
 }
 
 // Bubbles of every voidage snapshot at the run's eps_bcl levels, written beside them.
@@ -273,6 +279,7 @@ std::vector<MetricRow> study_metrics(const Study& st) {
     const RunAnalysis* ref = r.m == 1 ? nullptr : st.find(r.scenario, 1, r.seed);
     if (!r.defluidization.empty()) {
       add("u_mf", "m/s", r.umf ? r.umf->u_mf : nan);
+      if (r.dP_weight > 0.0) add("u_mf (weight line)", "m/s", r.umf_weight_line ? r.umf_weight_line->u_mf : nan);
       add("u_mf/Wen-Yu", "-", r.umf ? r.umf->u_mf / r.umf_wen_yu : nan);
       if (ref) add("u_mf error vs m=1", "-", r.umf && ref->umf ? relative_error(r.umf->u_mf, ref->umf->u_mf) : nan);
     }

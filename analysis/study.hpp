@@ -65,6 +65,10 @@ struct RunAnalysis {
   std::vector<UmfSample> defluidization;  // the branch, binned as the fit saw it
   std::optional<UmfFit> umf;
   std::string umf_error;     // why there is no fit, when there is a branch
+  // The weight-line estimator (umf.hpp) on the same branch, when the run recorded its
+  // weight; beside the fit in the metrics and the plot, not (yet) in the verdicts.
+  std::optional<UmfFit> umf_weight_line;
+  std::string umf_weight_line_error;  // why not, when the run recorded its weight
   // The bed's weight less buoyancy per area, (rho_p - rho_f) g V_s / (W depth), Pa: the
   // plateau a fluidized bed reads. dP_hold: the mean dP over the samples at the run's
   // largest u0 (the hold). never_fluidized: dP_hold < kFluidizedWeightFraction dP_weight;
@@ -116,8 +120,8 @@ struct Study {
 Study control_arm(const Study& study, SpaMode mode);
 
 // Every comparison metric of the study (SPEC §5), per scenario, m and seed; the SPA
-// metrics are against the same seed's m = 1 run. Names: u_mf, u_mf/Wen-Yu, u_mf error vs
-// m=1, t_breakthrough, t_mixed, H_L error vs m=1, and per eps_bcl: bubbles, bubble count
+// metrics are against the same seed's m = 1 run. Names: u_mf, u_mf (weight line), u_mf/Wen-Yu,
+// u_mf error vs m=1, t_breakthrough, t_mixed, H_L error vs m=1, and per eps_bcl: bubbles, bubble count
 // ratio vs m=1, D_b W1 vs m=1, D_b KS vs m=1, mean u_b; wall time.
 struct MetricRow {
   std::string scenario;

@@ -95,8 +95,9 @@ std::vector<UmfSample> fit_points(std::span<const UmfSample> points, std::size_t
 }
 
 // The split of the sorted points with the least total squared residual, at least m points
-// on each side.
-Split best_split(const std::vector<UmfSample>& pts, std::size_t m, bool inertial) {
+// on each side; the plateau is their mean, or `known_plateau` when given.
+Split best_split(const std::vector<UmfSample>& pts, std::size_t m, bool inertial,
+                 std::optional<double> known_plateau = std::nullopt) {
   const std::size_t n = pts.size();
   const double umax = pts.back().u0;
   Split best;
@@ -105,7 +106,7 @@ Split best_split(const std::vector<UmfSample>& pts, std::size_t m, bool inertial
     if (!ab) continue;
     double P = 0.0;
     for (std::size_t i = k; i < n; ++i) P += pts[i].dP;
-    P /= static_cast<double>(n - k);
+    P = known_plateau.value_or(P / static_cast<double>(n - k));
     double sf = 0.0, sp = 0.0;
     for (std::size_t i = 0; i < k; ++i) {
       const double x = pts[i].u0 / umax;
@@ -235,15 +236,27 @@ std::vector<UmfSample> bin_by_u0(std::span<const UmfSample> samples, std::size_t
   return out;
 }
 
-UmfFit fit_umf(std::span<const UmfSample> run, const UmfOptions& opt) {
+UmfFit fit_umf(std::span<const UmfSample> run, const UmfOptions& opt, std::optional<double> dP_weight) {
   std::vector<UmfSample> branch = defluidization_branch(run);
   if (branch.size() > opt.max_points) branch = bin_by_u0(branch, opt.max_points);
-  return fit_umf_curve(branch, opt);
+  return dP_weight ? fit_umf_weight_line(branch, *dP_weight, opt) : fit_umf_curve(branch, opt);
 }
 
 UmfFit fit_umf_curve(std::span<const UmfSample> points, const UmfOptions& opt) {
   const std::vector<UmfSample> pts = fit_points(points, opt.min_branch_points);
   UmfFit f = split_fit(best_split(pts, opt.min_branch_points, opt.inertial_term), pts);
+  f.u_mf = checked_umf(f, pts.back().u0, opt.max_plateau_slope_ratio);
+  return f;
+}
+
+UmfFit fit_umf_weight_line(std::span<const UmfSample> points, double dP_weight, const UmfOptions& opt) {
+  if (!(dP_weight > 0.0) || !std::isfinite(dP_weight)) {
+    std::ostringstream s;
+    s << "fit_umf_weight_line: the bed's weight per area is " << dP_weight << " Pa; it must be positive";
+    fail(s.str());
+  }
+  const std::vector<UmfSample> pts = fit_points(points, opt.min_branch_points);
+  UmfFit f = split_fit(best_split(pts, opt.min_branch_points, opt.inertial_term, dP_weight), pts);
   f.u_mf = checked_umf(f, pts.back().u0, opt.max_plateau_slope_ratio);
   return f;
 }

@@ -39,6 +39,7 @@
 // the CSV reader, naming the file and line.
 
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -76,11 +77,25 @@ std::vector<UmfSample> defluidization_branch(std::span<const UmfSample> run);
 // Mean of the samples in each of n_bins equal-width u0 bins (empty bins dropped), by u0.
 std::vector<UmfSample> bin_by_u0(std::span<const UmfSample> samples, std::size_t n_bins);
 
-// Branch selection, binning (if longer than max_points) and fit of a run in time order.
-UmfFit fit_umf(std::span<const UmfSample> run, const UmfOptions& opt = {});
+// Branch selection, binning (if longer than max_points) and fit of a run in time order;
+// with dP_weight, the weight-line estimator below instead of the fitted plateau.
+UmfFit fit_umf(std::span<const UmfSample> run, const UmfOptions& opt = {}, std::optional<double> dP_weight = std::nullopt);
 
 // The fit alone, on points already chosen (any order; sorted by u0 here, never binned).
 UmfFit fit_umf_curve(std::span<const UmfSample> points, const UmfOptions& opt = {});
+
+// The weight-line estimator: the same split and checks, but the plateau is not fitted: it
+// is the bed's weight less buoyancy per area, dP_weight (Pa), which physics fixes and the
+// run records (meta.json). u_mf is where the fixed-bed fit meets that line; plateau_dP =
+// dP_weight, rms_plateau the scatter about it. On a slugging bed the fitted plateau moves
+// with the slugs that happen to pass last (issue 13: 224 Pa rms on the paper's Group D
+// m = 3 bed), and u_mf with it; the weight does not move. Which estimator the verdicts use
+// is chosen from the scatter over seeds (not yet measured: they use fit_umf_curve). Where
+// the walls carry part of the bed, its plateau lies below the weight; the fixed-bed fit
+// then takes in the top points and this u_mf moves up (on the calm test curve of
+// tests/app/test_commands.cpp, u_mf = 0.65 m/s, a weight 10% above its plateau gave
+// 0.707 m/s).
+UmfFit fit_umf_weight_line(std::span<const UmfSample> points, double dP_weight, const UmfOptions& opt = {});
 
 // Comma-separated file: '#' lines and blank lines skipped; the first other line is a header
 // naming at least u0 (m/s) and dP (Pa), optionally t (s), in any order; other columns are

@@ -47,15 +47,21 @@ std::vector<double> parse_levels(const std::string& text) {
 int run_umf(const std::vector<std::string>& args) {
   std::string file;
   bool json = false;
+  double weight = 0.0;
   po::options_description opts(
       "spa-validate umf FILE.csv: minimum fluidization velocity from the defluidization branch\n"
       "FILE.csv has a header naming u0 (m/s) and dP (Pa), optionally t (s); other columns are ignored");
-  opts.add_options()("help,h", "show this help")("json", po::bool_switch(&json), "print the result as JSON");
+  opts.add_options()("help,h", "show this help")("json", po::bool_switch(&json), "print the result as JSON")
+      ("weight", po::value(&weight),
+       "the bed's weight less buoyancy per area, Pa (a run's meta.json: dP_weight): fit the fixed bed only and "
+       "meet it with this line instead of a fitted plateau (steadier on a slugging bed)");
   po::variables_map vm;
   if (!parse_command(args, opts, vm, "file", 1, po::value(&file))) return 0;
   if (file.empty()) throw ParameterError("give the CSV file (see --help)");
+  if (vm.count("weight")) require_in("--weight", weight, "Pa", positive());
 
-  const analysis::UmfFit f = analysis::fit_umf(analysis::read_umf_csv(file));
+  const analysis::UmfFit f = analysis::fit_umf(analysis::read_umf_csv(file), {},
+                                               vm.count("weight") ? std::optional<double>(weight) : std::nullopt);
   if (json) {
     std::printf("{\"u_mf\": %s, \"plateau_dP\": %s, \"a\": %s, \"b\": %s, \"rms_plateau\": %s, \"rms_fixed_bed\": %s, "
                 "\"n_plateau\": %zu, \"n_fixed_bed\": %zu}\n",
@@ -63,7 +69,8 @@ int run_umf(const std::vector<std::string>& args) {
                 analysis::json_number(f.rms_plateau).c_str(), analysis::json_number(f.rms_fixed_bed).c_str(), f.n_plateau, f.n_fixed_bed);
   } else {
     std::printf("u_mf              %.5g m/s\n", f.u_mf);
-    std::printf("plateau dP        %.5g Pa  (rms residual %.3g Pa, %zu points)\n", f.plateau_dP, f.rms_plateau, f.n_plateau);
+    std::printf("plateau dP        %.5g Pa  (%s; rms residual %.3g Pa, %zu points)\n", f.plateau_dP,
+                vm.count("weight") ? "the given weight" : "fitted", f.rms_plateau, f.n_plateau);
     std::printf("fixed bed         dP = %.5g u0 + %.5g u0^2  (rms residual %.3g Pa, %zu points)\n", f.a, f.b,
                 f.rms_fixed_bed, f.n_fixed_bed);
   }

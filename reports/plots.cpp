@@ -252,6 +252,13 @@ std::optional<Figure> defluidization_plot(const std::vector<Source>& sources, co
       max_u0 = std::max(max_u0, s.u0);
     }
     elements.push_back(element(points, "1:2", "with points " + point_style(c, colour), label(sources, c, m_text(c))));
+    // The weight-line estimator (analysis/umf.hpp): where the fixed-bed fit meets the weight.
+    if (const auto& w = c.run->umf_weight_line) {
+      const int mark = f.data.block(label(sources, c, m_text(c)) + ": weight-line u_mf (m/s), weight per area");
+      f.data.row({w->u_mf, w->plateau_dP * scale});
+      elements.push_back(element(mark, "1:2", "with points lc rgb '" + colour + "' pt " + (c.source == 0 ? "9" : "8") + " ps 2",
+                                 label(sources, c, m_text(c) + " weight line, u_mf = " + num(w->u_mf, 3) + " m/s")));
+    }
     if (!c.run->umf) continue;
     const analysis::UmfFit& fit = *c.run->umf;
     // The fitted model: a u0 + b u0² up to u_mf, then the plateau to the largest u0.

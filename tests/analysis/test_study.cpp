@@ -79,6 +79,7 @@ TEST(Study, ReadsRunsAndMeasuresWhatTheyHold) {
   EXPECT_EQ(st.seeds_of("group_d_dry", 3), std::vector<int>{1});
   EXPECT_TRUE(st.seeds_of("group_d_dry", 6).empty());
   EXPECT_FALSE(m1->never_fluidized) << "no recorded weight: not decided";
+  EXPECT_FALSE(m1->umf_weight_line) << "nor a weight line";
   fs::remove_all(base);
 }
 
@@ -99,6 +100,9 @@ TEST(Study, ABedThatNeverCarriedItsWeightHasNoFitOnlyABound) {
   EXPECT_FALSE(m1->never_fluidized);
   EXPECT_NEAR(m1->dP_hold / m1->dP_weight, 1.0, 1e-9);
   ASSERT_TRUE(m1->umf) << m1->umf_error;
+  ASSERT_TRUE(m1->umf_weight_line) << m1->umf_weight_line_error;
+  EXPECT_NEAR(m1->umf_weight_line->u_mf, 0.7, 0.007) << "the fixed bed meets the recorded weight at u_mf";
+  EXPECT_EQ(m1->umf_weight_line->plateau_dP, kPlateau);
 
   const Study naive = control_arm(st, SpaMode::naive);
   EXPECT_EQ(naive.arm, SpaMode::naive);

@@ -112,6 +112,45 @@ TEST(Umf, GroupAFromAFullRun) {
   }
 }
 
+// A slugging bed: while fluidized, dP swings about the bed's weight as slugs pass (here
+// ±A at a slug period of 1/2.5 of the sweep's plateau part, at every phase), on top of the
+// ±1% noise. The fitted plateau follows whichever swings the plateau points catch; the
+// weight line does not move. Group D, sweep 1.3 m/s → 0 in 200 points, A = 600 Pa (8% of
+// the plateau): measured, the fitted plateau puts u_mf up to 2.0% off over 16 phases, the
+// weight line 0.14%.
+std::vector<UmfSample> slugging_sweep(const Bed& bed, double amplitude, double phase, std::uint32_t seed) {
+  Noise noise(seed);
+  std::vector<UmfSample> s;
+  const double u_hi = 2.0 * bed.u_mf();
+  for (int i = 0; i < 200; ++i) {
+    const double u = u_hi * (1.0 - i / 199.0);
+    const double slug = u > bed.u_mf() ? amplitude * std::sin(2.5 * 2.0 * M_PI * (u_hi - u) / (u_hi - bed.u_mf()) + phase) : 0.0;
+    s.push_back({static_cast<double>(i), u, std::min(bed.dP(u) * (1.0 + 0.01 * noise()), bed.plateau + slug)});
+  }
+  return s;
+}
+
+TEST(Umf, TheWeightLineHoldsOnASluggingBed) {
+  double worst_fit = 0.0, worst_weight = 0.0;
+  for (int k = 0; k < 16; ++k) {
+    const std::vector<UmfSample> s = slugging_sweep(kGroupD, 600.0, 2.0 * M_PI * k / 16.0, 10u + k);
+    const UmfFit fitted = fit_umf_curve(s), weight = fit_umf_weight_line(s, kGroupD.plateau);
+    EXPECT_EQ(weight.plateau_dP, kGroupD.plateau);
+    worst_fit = std::max(worst_fit, std::abs(fitted.u_mf / 0.65 - 1.0));
+    worst_weight = std::max(worst_weight, std::abs(weight.u_mf / 0.65 - 1.0));
+  }
+  std::printf("worst |u_mf error| over 16 slug phases: fitted plateau %.4f, weight line %.4f\n", worst_fit, worst_weight);
+  EXPECT_LT(worst_weight, 0.01);
+  EXPECT_GT(worst_fit, 2.0 * worst_weight);
+  // Without slugs both find the same u_mf.
+  const std::vector<UmfSample> calm = sweep(kGroupD, 1.3, 200, 7u);
+  expect_rel(fit_umf_weight_line(calm, kGroupD.plateau).u_mf, 0.65, 0.005);
+  expect_rel(fit_umf_curve(calm).u_mf, 0.65, 0.005);
+  EXPECT_THROW(fit_umf_weight_line(calm, 0.0), ParameterError);
+  EXPECT_THROW(fit_umf_weight_line(sweep(kGroupD, 0.5, 50, 8u), kGroupD.plateau), ParameterError)
+      << "a fixed bed that never reaches its weight below the largest u0";
+}
+
 TEST(Umf, FewPointsNoBinning) {
   // 25 points, below max_points: fitted as they are.
   const UmfFit f = fit_umf(sweep(kGroupD, 1.3, 25, 9));

@@ -44,6 +44,13 @@ TEST(UmfCommand, ReportsUmfOfASyntheticDefluidizationCurve) {
   const auto at = out.find("\"u_mf\": ");
   ASSERT_NE(at, std::string::npos) << out;
   EXPECT_NEAR(std::stod(out.substr(at + 8)), 0.65, 0.02 * 0.65) << out;
+  // The weight-line estimator, given the weight: the same u_mf on this calm curve.
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(run_umf({(dir / "run.csv").string(), "--weight", "7800"}), 0);
+  const std::string weighed = ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(weighed.find("plateau dP        7800 Pa  (the given weight"), std::string::npos) << weighed;
+  EXPECT_NE(weighed.find("u_mf              0.649"), std::string::npos) << weighed;  // 9231 is 9230.77 rounded
+  EXPECT_THROW(run_umf({(dir / "run.csv").string(), "--weight", "-1"}), ParameterError);
   fs::remove_all(dir);
 }
 
