@@ -134,7 +134,9 @@ std::string meta_json(const RunMeta& m) {
                   {"wall_s", m.wall_s},
                   {"dem_steps", m.dem_steps},
                   {"particles", m.particles},
-                  {"dP_weight", m.dP_weight}};
+                  {"dP_weight", m.dP_weight},
+                  {"packing", {{"area_fraction", m.packing.area_fraction}, {"voidage", m.packing.voidage},
+                               {"coordination", m.packing.coordination}, {"height", m.packing.height}}}};
   return j.dump(2) + "\n";
 }
 
@@ -162,6 +164,11 @@ RunMeta read_meta(const std::string& path) {
   m.dem_steps = field<std::int64_t>(j, "dem_steps", path);
   m.particles = field<long>(j, "particles", path);
   m.dP_weight = optional_field(j, "dP_weight", 0.0);  // runs recorded before it was: unknown
+  if (j.contains("packing") && j["packing"].is_object()) {
+    const json& k = j["packing"];
+    m.packing = {optional_field(k, "area_fraction", 0.0), optional_field(k, "voidage", 0.0),
+                 optional_field(k, "coordination", 0.0), optional_field(k, "height", 0.0)};
+  }
   return m;
 }
 

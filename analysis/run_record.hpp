@@ -44,6 +44,13 @@ struct RunId {
   bool operator==(const RunId&) const = default;
 };
 
+// The settled bed a run started from (meta.json "packing"): the disc area fraction of its
+// bulk (solver/bed.hpp's measure_bed), the voidage the coupling sees (pseudo-2D: 1 − 2/3 of
+// the area fraction), contacts per particle, the surface height (m). Zeros: not recorded.
+struct BedPacking {
+  double area_fraction = 0.0, voidage = 0.0, coordination = 0.0, height = 0.0;
+};
+
 // meta.json: a finished run. `schema` is the record's version (kRunRecordSchema when
 // written); a record of another version is not this code's and reads as not finished.
 inline constexpr int kRunRecordSchema = 2;
@@ -61,6 +68,7 @@ struct RunMeta {
   std::int64_t dem_steps = 0;
   long particles = 0;
   double dP_weight = 0.0;  // the bed's weight less buoyancy per area, Pa (0: not recorded)
+  BedPacking packing;
 };
 std::string meta_json(const RunMeta& meta);
 // Throws ParameterError naming the file when it cannot be read or is not a run record.

@@ -129,6 +129,17 @@ void check_fluidized(RunAnalysis& r) {
   r.never_fluidized = r.dP_weight > 0.0 && r.u0_max > 0.0 && r.dP_hold < kFluidizedWeightFraction * r.dP_weight;
 }
 
+// eps_mf from the bed height where u0 first falls to u_mf after its maximum.
+void voidage_at_umf(RunAnalysis& r) {
+  if (!r.umf || !(r.packing.height > 0.0)) return;
+  const auto peak = static_cast<std::size_t>(std::max_element(r.u0.begin(), r.u0.end()) - r.u0.begin());
+  for (std::size_t k = peak; k < r.u0.size(); ++k)
+    if (r.u0[k] <= r.umf->u_mf) {
+      r.eps_mf = 1.0 - (1.0 - r.packing.voidage) * r.packing.height / r.bed_height[k];
+      return;
+    }
+}
+
 // u_mf only where u0 falls after its maximum: a run that never defluidizes has no branch.
 void fit_defluidization(RunAnalysis& r) {
   std::vector<UmfSample> series(r.t.size());
@@ -188,6 +199,7 @@ RunAnalysis analyse_run(const fs::path& dir, const RunId& id, const RunMeta& met
   r.wall_s = meta.wall_s;
   r.particles = meta.particles;
   r.dP_weight = meta.dP_weight;
+  r.packing = meta.packing;
   const RecordedInputs in = recorded_inputs(r.inputs, (dir / "meta.json").string() + " inputs");
   r.d = in.d;
   r.rho_p = in.rho_p;
@@ -205,6 +217,7 @@ RunAnalysis analyse_run(const fs::path& dir, const RunId& id, const RunMeta& met
   }
   check_fluidized(r);
   fit_defluidization(r);
+  voidage_at_umf(r);
   // Mixing on H_L / H_bed: an expanding bed lifts H_L and H_bed together, which is not
   // mixing; the ratio starts near 1/4 and reaches 1/2 when the lower half is spread over the bed.
   std::vector<MixingSample> mixing(r.t.size());
@@ -280,6 +293,7 @@ std::vector<MetricRow> study_metrics(const Study& st) {
     if (!r.defluidization.empty()) {
       add("u_mf", "m/s", r.umf ? r.umf->u_mf : nan);
       if (r.dP_weight > 0.0) add("u_mf (weight line)", "m/s", r.umf_weight_line ? r.umf_weight_line->u_mf : nan);
+      add("eps_mf", "-", r.eps_mf);
       add("u_mf/Wen-Yu", "-", r.umf ? r.umf->u_mf / r.umf_wen_yu : nan);
       if (ref) add("u_mf error vs m=1", "-", r.umf && ref->umf ? relative_error(r.umf->u_mf, ref->umf->u_mf) : nan);
     }
@@ -303,6 +317,11 @@ std::vector<MetricRow> study_metrics(const Study& st) {
       add(std::string("bubble count ratio vs m=1") + eps, "-", c.count_ratio);
       add(std::string("D_b W1 vs m=1") + eps, "m", c.wasserstein1);
       add(std::string("D_b KS vs m=1") + eps, "-", c.ks);
+    }
+    if (r.packing.height > 0.0) {
+      add("eps_0 (settled bed)", "-", r.packing.voidage);
+      add("area fraction (settled bed)", "-", r.packing.area_fraction);
+      add("coordination (settled bed)", "-", r.packing.coordination);
     }
     add("wall time", "s", r.wall_s);
   }

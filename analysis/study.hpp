@@ -11,6 +11,7 @@
 // each run's bubbles.csv and histogram.csv next to its snapshots (the same tables
 // `spa-validate bubbles` writes).
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,6 +76,11 @@ struct RunAnalysis {
   // then there is no fit and u_mf > u0_max.
   double dP_weight = 0.0, dP_hold = 0.0, u0_max = 0.0;
   bool never_fluidized = false;
+  // The settled bed it started from (meta.json), and its voidage at u_mf on the way down:
+  // the same solids over the bed height then, eps_mf = 1 − (1 − eps_0) H_0 / H(u_mf), with
+  // H the run's bed_height (NaN without a u_mf or a recorded packing).
+  BedPacking packing;
+  double eps_mf = std::numeric_limits<double>::quiet_NaN();
   double umf_wen_yu = 0.0;   // Wen & Yu (1966) for the original particle (correlations.hpp), m/s
   MixingTimes mixing;     // of H_L / H_bed (see kBreakthroughMargin)
   std::vector<BubbleLevel> bubbles;  // one per eps_bcl of the run's inputs

@@ -56,9 +56,28 @@ Measured umf_of(const RunAnalysis& r) {
   return unmeasurable("u_mf fit at " + label(r) + ": " + r.umf_error);
 }
 
+// "eps_0 = 0.452, eps_mf = 0.471 at m = 3": the packing beside a u_mf (issue 13: through
+// Ergun, 0.01 in eps moves a Group A u_mf by about 10%).
+std::string packing_text(const RunAnalysis& r) {
+  if (!(r.packing.height > 0.0)) return "";
+  char text[96];
+  if (std::isnan(r.eps_mf)) std::snprintf(text, sizeof text, "eps_0 = %.3f at %s", r.packing.voidage, label(r).c_str());
+  else std::snprintf(text, sizeof text, "eps_0 = %.3f, eps_mf = %.3f at %s", r.packing.voidage, r.eps_mf, label(r).c_str());
+  return text;
+}
+
+// Beside a u_mf whether measured or not: the packing is the first thing to look at either way.
+Measured with_packing(Measured u, std::initializer_list<const RunAnalysis*> runs) {
+  for (const RunAnalysis* r : runs) {
+    const std::string p = packing_text(*r);
+    if (!p.empty()) u.detail += (u.detail.empty() ? "" : "; ") + p;
+  }
+  return u;
+}
+
 Measured umf(const Band& b, int m, int seed, const Study& st) {
   const RunAnalysis* run = st.find(b.scenario, m, seed);
-  return run ? umf_of(*run) : no_run(b, m, seed, st);
+  return run ? with_packing(umf_of(*run), {run}) : no_run(b, m, seed, st);
 }
 
 Measured umf_over_wen_yu(const Band& b, int m, int seed, const Study& st) {
@@ -66,7 +85,7 @@ Measured umf_over_wen_yu(const Band& b, int m, int seed, const Study& st) {
   if (!run) return no_run(b, m, seed, st);
   Measured u = umf_of(*run);
   if (u.kind == Measured::ok || u.kind == Measured::lower_bound) u.value /= run->umf_wen_yu;
-  return u;
+  return with_packing(u, {run});
 }
 
 Measured umf_wen_yu(const Band& b, int m, int seed, const Study& st) {
@@ -82,11 +101,11 @@ Measured umf_relative_to_m1(const Band& b, int m, int seed, const Study& st) {
   if (!ref) return no_run(b, 1, seed, st);
   Measured u = umf_of(*run);
   const Measured u1 = umf_of(*ref);
-  if (u.kind != Measured::ok && u.kind != Measured::lower_bound) return u;
-  if (u1.kind == Measured::lower_bound) return unmeasurable(u1.why);
-  if (u1.kind != Measured::ok) return u1;
+  if (u.kind != Measured::ok && u.kind != Measured::lower_bound) return with_packing(u, {run, ref});
+  if (u1.kind == Measured::lower_bound) return with_packing(unmeasurable(u1.why), {run, ref});
+  if (u1.kind != Measured::ok) return with_packing(u1, {run, ref});
   u.value = analysis::relative_error(u.value, u1.value);
-  return u;
+  return with_packing(u, {run, ref});
 }
 
 Measured H_L_mean_relative_error(const Band& b, int m, int seed, const Study& st) {

@@ -127,9 +127,9 @@ Verdict evaluate_one(const Band& b, int m, const analysis::Study& st) {
   for (int seed : all_seeds) {
     const Measured x = find_quantity(b.quantity).measure(b, m, seed, st);
     const std::string per_seed = all_seeds.size() > 1 ? "seed " + std::to_string(seed) + ": " : "";
+    details = join(details, x.detail.empty() ? "" : per_seed + x.detail);
     if (x.kind == Measured::ok || x.kind == Measured::lower_bound) {
       samples.push_back(x.value), bounds.push_back(x.kind == Measured::lower_bound), seeds.push_back(seed);
-      details = join(details, x.detail.empty() ? "" : per_seed + x.detail);
       details = join(details, x.kind == Measured::lower_bound ? per_seed + x.why : "");
     } else (x.kind == Measured::missing ? missing_why : unmeasurable_why) = x.why;
   }
@@ -140,7 +140,7 @@ Verdict evaluate_one(const Band& b, int m, const analysis::Study& st) {
   if (samples.empty()) {
     if (!unmeasurable_why.empty()) {
       v.status = Status::inconclusive;
-      v.note = "not measurable: " + unmeasurable_why;
+      v.note = join("not measurable: " + unmeasurable_why, details);
     } else {
       v.note = missing_why.empty() ? "no run of " + b.scenario + " at " + arm_label(v) : missing_why;
     }

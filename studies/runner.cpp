@@ -66,7 +66,22 @@ Row sample(const CfdDem& sim) {
 // build that poured it, so it is
 // cached under a hash of exactly those: runs that differ in gas, inlet or run length share
 // one pour.
-DemSystem poured_bed(const RunSetup& r, const Settings& s, const std::string& build, const fs::path& cache_dir,
+struct PouredBed {
+  DemSystem bed;
+  analysis::BedPacking packing;  // of the settled bed, before fluidization
+};
+
+// Area fraction, voidage as the coupling sees it, coordination and height of a settled bed.
+analysis::BedPacking packing_of(DemSystem& settled) {
+  settled.prepare();  // the contacts of the settled state (this copy is not the run's bed)
+  const BedStats st = measure_bed(settled);
+  // Pseudo-2D: a sphere's volume π/6 d'³ over the cell volume times the depth d' is 2/3 of
+  // its disc's area fraction (solver/coupling/cfd_dem.hpp).
+  return {.area_fraction = st.packing_fraction, .voidage = 1.0 - 2.0 / 3.0 * st.packing_fraction,
+          .coordination = st.coordination, .height = st.height};
+}
+
+PouredBed poured_bed(const RunSetup& r, const Settings& s, const std::string& build, const fs::path& cache_dir,
                      const RunProgress& progress) {
   std::ostringstream shape;
   for (const KeyDecl& d : scenario_schema())
@@ -102,7 +117,7 @@ DemSystem poured_bed(const RunSetup& r, const Settings& s, const std::string& bu
   const Particles& p = settled.particles();
   for (std::size_t i = 0; i < p.size(); ++i)
     bed.add_particle({.x = p.x[i], .y = p.y[i], .d = 2.0 * p.radius[i], .mass = p.mass[i], .tag = p.tag[i], .lever = p.lever[i]});
-  return bed;
+  return {std::move(bed), packing_of(settled)};
 }
 
 }  // namespace
@@ -167,6 +182,7 @@ struct RunProgressState {
   std::int64_t next_snapshot = 0, next_particles = 0;
   bool resumed = false;
   int checkpoints = 0;  // written by this process
+  analysis::BedPacking packing;  // of the settled bed the run started from
 };
 
 void write_checkpoint(const RunPlan& p, const RunRequest& q, RunProgressState& st) {
@@ -177,6 +193,8 @@ void write_checkpoint(const RunPlan& p, const RunRequest& q, RunProgressState& s
   w.add_scalar("runner.next_output", st.next_output);
   w.add_scalar("runner.next_snapshot", st.next_snapshot);
   w.add_scalar("runner.next_particles", st.next_particles);
+  w.add("runner.packing", std::vector<double>{st.packing.area_fraction, st.packing.voidage, st.packing.coordination,
+                                              st.packing.height});
   if (st.checkpoints == q.kill_after_checkpoints) {
     const std::string bytes = w.bytes();
     std::ofstream((p.dir / ("state.ckpt.tmp." + std::to_string(::getpid()))).string(), std::ios::binary)
@@ -217,6 +235,9 @@ RunProgressState resume_or_start(const RunPlan& p, const RunRequest& q, const Ru
         st.next_output = r.get_scalar<double>("runner.next_output");
         st.next_snapshot = r.get_scalar<std::int64_t>("runner.next_snapshot");
         st.next_particles = r.get_scalar<std::int64_t>("runner.next_particles");
+        const std::vector<double> packing = r.get<double>("runner.packing");
+        if (packing.size() != 4) throw std::runtime_error("runner.packing holds " + std::to_string(packing.size()) + " values, not 4");
+        st.packing = {packing[0], packing[1], packing[2], packing[3]};
         st.resumed = true;
         return st;
       }
@@ -227,8 +248,9 @@ RunProgressState resume_or_start(const RunPlan& p, const RunRequest& q, const Ru
       notices.push_back(ckpt.string() + ": unreadable (" + e.what() + "), removed; the run starts afresh");
     }
   }
-  st.sim = std::make_unique<CfdDem>(poured_bed(p.setup, p.settings, q.build, fs::path(q.out_dir) / "beds", progress), p.setup.gas,
-                                    p.setup.coupling);
+  PouredBed poured = poured_bed(p.setup, p.settings, q.build, fs::path(q.out_dir) / "beds", progress);
+  st.sim = std::make_unique<CfdDem>(std::move(poured.bed), p.setup.gas, p.setup.coupling);
+  st.packing = poured.packing;
   return st;
 }
 
@@ -295,7 +317,8 @@ void record_finished(const RunPlan& p, const RunRequest& q, const RunProgressSta
                                .wall_s = wall_s,
                                .dem_steps = st.sim->dem().steps(),
                                .particles = static_cast<long>(st.sim->dem().particles().size()),
-                               .dP_weight = weight_per_area(p, *st.sim)};
+                               .dP_weight = weight_per_area(p, *st.sim),
+                               .packing = st.packing};
   io::write_file_atomically((p.dir / "meta.json").string(), analysis::meta_json(meta));
   fs::remove(p.dir / "state.ckpt");
 }

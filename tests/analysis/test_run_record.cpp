@@ -56,6 +56,7 @@ TEST(RunMeta, ReadsBackWhatWasWritten) {
   m.dem_steps = 123456789012;
   m.particles = 270000;
   m.dP_weight = 2013.5;
+  m.packing = {.area_fraction = 0.83, .voidage = 0.4467, .coordination = 3.6, .height = 0.125};
   const fs::path path = dir.path() / "meta.json";
   std::ofstream(path) << meta_json(m);
   const RunMeta r = read_meta(path.string());
@@ -74,6 +75,10 @@ TEST(RunMeta, ReadsBackWhatWasWritten) {
   EXPECT_EQ(r.dem_steps, m.dem_steps);
   EXPECT_EQ(r.particles, m.particles);
   EXPECT_EQ(r.dP_weight, m.dP_weight);
+  EXPECT_EQ(r.packing.area_fraction, m.packing.area_fraction);
+  EXPECT_EQ(r.packing.voidage, m.packing.voidage);
+  EXPECT_EQ(r.packing.coordination, m.packing.coordination);
+  EXPECT_EQ(r.packing.height, m.packing.height);
   EXPECT_TRUE(meta_has_input_hash(path.string(), "0123456789abcdef"));
   EXPECT_FALSE(meta_has_input_hash(path.string(), "0123456789abcde")) << "a prefix is not the hash";
   EXPECT_FALSE(meta_has_input_hash((dir.path() / "absent.json").string(), "0123456789abcdef"));

@@ -25,7 +25,8 @@ namespace fs = std::filesystem;
 // u_mf = 0.7 m/s; the bed doubles its height at t = 0.5 s (expansion, H_L/H unchanged);
 // H_L / H then rises from 0.25 to 0.5 between t_mix and t_mix + 1.
 // dP_weight: the weight per area meta.json records (W below: a fluidized bed; 0: unknown).
-void write_run(const fs::path& dir, double t_mix, double dP_cap = 0.0, double dP_weight = 0.0) {
+void write_run(const fs::path& dir, double t_mix, double dP_cap = 0.0, double dP_weight = 0.0,
+               BedPacking packing = {}) {
   fs::create_directories(dir);
   // The inputs the analysis reads, as a run records them (the Group D particle in air).
   RunMeta meta;
@@ -36,6 +37,7 @@ void write_run(const fs::path& dir, double t_mix, double dP_cap = 0.0, double dP
   meta.threads = 1;
   meta.wall_s = 12.5;
   meta.dP_weight = dP_weight;
+  meta.packing = packing;
   std::ofstream(dir / "meta.json") << meta_json(meta);
   const double a = 1500.0, b = 900.0, u_mf = 0.7, W = dP_cap > 0.0 ? dP_cap : a * u_mf + b * u_mf * u_mf;
   std::ofstream csv(dir / "timeseries.csv");
@@ -89,7 +91,9 @@ constexpr double kPlateau = 1491.0;
 TEST(Study, ABedThatNeverCarriedItsWeightHasNoFitOnlyABound) {
   const fs::path base = fs::temp_directory_path() / ("spa_study_bound_" + std::to_string(::getpid()));
   fs::remove_all(base);
-  write_run(base / "group_d_dry/spa_m1_seed1", 1.0, 0.0, kPlateau);
+  // Settled at eps_0 = 0.45 and 0.4 m; at u_mf on the way down the bed stands 0.8 m high
+  // (write_run), so the same solids give eps_mf = 1 − 0.55 · 0.4 / 0.8 = 0.725.
+  write_run(base / "group_d_dry/spa_m1_seed1", 1.0, 0.0, kPlateau, {.area_fraction = 0.825, .voidage = 0.45, .height = 0.4});
   // A coarse bed held at 1.2 m/s whose dP stops at 70% of its weight: the fixed-bed curve
   // flattens there, which a fit would read as a plateau at u_mf ≈ 0.6 m/s.
   write_run(base / "group_d_dry/naive_m3_seed1", 1.0, 0.7 * kPlateau, kPlateau);
@@ -103,6 +107,7 @@ TEST(Study, ABedThatNeverCarriedItsWeightHasNoFitOnlyABound) {
   ASSERT_TRUE(m1->umf_weight_line) << m1->umf_weight_line_error;
   EXPECT_NEAR(m1->umf_weight_line->u_mf, 0.7, 0.007) << "the fixed bed meets the recorded weight at u_mf";
   EXPECT_EQ(m1->umf_weight_line->plateau_dP, kPlateau);
+  EXPECT_NEAR(m1->eps_mf, 0.725, 1e-12);
 
   const Study naive = control_arm(st, SpaMode::naive);
   EXPECT_EQ(naive.arm, SpaMode::naive);
@@ -120,6 +125,7 @@ TEST(Study, ABedThatNeverCarriedItsWeightHasNoFitOnlyABound) {
   const RunAnalysis* n6 = naive.find("group_d_dry", 6, 1);
   EXPECT_FALSE(n6->never_fluidized) << "85% is above kFluidizedWeightFraction";
   EXPECT_TRUE(n6->umf);
+  EXPECT_TRUE(std::isnan(n6->eps_mf)) << "no recorded packing";
   EXPECT_TRUE(control_arm(st, SpaMode::spa).find("group_d_dry", 3, 1) == nullptr) << "SPA holds no m = 3 here";
   fs::remove_all(base);
 }

@@ -59,6 +59,8 @@ Study study_with_control() {
     st.runs.push_back(run(m, SpaMode::spa));
     st.runs.back().umf = analysis::UmfFit{};
     st.runs.back().umf->u_mf = u;
+    st.runs.back().packing = {.area_fraction = 0.8, .voidage = m == 1 ? 0.45 : 0.46, .height = 0.1};
+    st.runs.back().eps_mf = 0.47;
   }
   RunAnalysis naive = run(3, SpaMode::naive);
   naive.never_fluidized = true;
@@ -85,6 +87,8 @@ TEST(Controls, TheNaiveArmIsJudgedBesideSpaAndNeverChangesTheExitStatus) {
   const std::vector<Verdict> vs = evaluate(bands, st);
   const Verdict& spa = find(vs, "umf_spa_group_d_dry", 3, SpaMode::spa);
   EXPECT_EQ(spa.status, Status::pass);
+  EXPECT_NE(spa.note.find("eps_0 = 0.460, eps_mf = 0.470 at m = 3; eps_0 = 0.450, eps_mf = 0.470 at m = 1"),
+            std::string::npos) << "the packing beside every u_mf verdict: " << spa.note;
   const Verdict& naive = find(vs, "umf_spa_group_d_dry", 3, SpaMode::naive);
   EXPECT_EQ(naive.status, Status::fail);
   EXPECT_TRUE(naive.lower_bound);

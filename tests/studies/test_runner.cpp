@@ -54,6 +54,12 @@ TEST(Runner, RunsResumesBitwiseAndSkipsFinishedRuns) {
   for (const char* key : {"\"input_hash\"", "\"inputs\"", "\"revision\"", "\"host\"", "\"threads\"", "\"wall_s\"", "\"dem_steps\""})
     EXPECT_NE(meta.find(key), std::string::npos) << key;
   EXPECT_FALSE(fs::exists(dir / "state.ckpt")) << "the checkpoint goes once the outputs are written";
+  // The settled bed it started from (75 discs of 6 mm on a 0.5 m floor: one sparse layer,
+  // so no bulk to take an area fraction of; the smoke matrix below checks a real packing).
+  const analysis::RunMeta record = analysis::read_meta((dir / "meta.json").string());
+  EXPECT_NEAR(record.packing.voidage, 1.0 - 2.0 / 3.0 * record.packing.area_fraction, 1e-12);
+  EXPECT_NEAR(record.packing.height, 6e-3, 1e-3) << "one layer";
+  EXPECT_GT(record.dP_weight, 0.0);
   const std::string particles = read(dir / "particles_0000.vtk");
   EXPECT_NE(particles.find("DATASET POLYDATA\n"), std::string::npos);
   EXPECT_NE(particles.find("POINTS 75 double"), std::string::npos) << "2,700 / 6² particles";
@@ -86,6 +92,9 @@ TEST(Runner, RunsResumesBitwiseAndSkipsFinishedRuns) {
   ASSERT_EQ(second.status, RunStatus::completed);
   EXPECT_TRUE(second.resumed);
   EXPECT_EQ(read(fs::path(second.dir) / "timeseries.csv"), series) << "resumed output equals the uninterrupted one";
+  const analysis::BedPacking resumed = analysis::read_meta((fs::path(second.dir) / "meta.json").string()).packing;
+  EXPECT_EQ(resumed.area_fraction, record.packing.area_fraction) << "the packing travels in the checkpoint";
+  EXPECT_EQ(resumed.coordination, record.packing.coordination);
   for (int k = 0; k < 3; ++k)
     EXPECT_TRUE(read(fs::path(second.dir) / ("voidage_000" + std::to_string(k) + ".vtk")) == snapshots[static_cast<std::size_t>(k)])
         << "snapshot " << k << " (written before and after the stop) equals the uninterrupted run's";
@@ -254,6 +263,13 @@ TEST(Matrix, SmokePresetRunsEndToEnd) {
     const std::string meta = read(fs::path(r.dir) / "meta.json");
     EXPECT_EQ(meta.front(), '{');
     EXPECT_NE(meta.find("\"input_hash\""), std::string::npos);
+    // A dense random disc packing resting on its contacts (m = 6 is 8 discs across: no bulk).
+    const analysis::RunMeta record = analysis::read_meta((fs::path(r.dir) / "meta.json").string());
+    if (r.dir.find("_m6_") == std::string::npos) {
+      EXPECT_GT(record.packing.area_fraction, 0.78) << r.dir;
+      EXPECT_LT(record.packing.area_fraction, 0.907) << r.dir;
+      EXPECT_GT(record.packing.coordination, 2.5) << r.dir;
+    }
     for (int k = 0; k < 5; ++k) {
       const analysis::ScalarField f = analysis::read_vtk_scalar(r.dir + "/voidage_000" + std::to_string(k) + ".vtk");
       EXPECT_TRUE(f.time.has_value());
