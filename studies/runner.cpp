@@ -429,6 +429,7 @@ std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done, c
   std::atomic<std::size_t> next{0};
   std::mutex done_mutex;
   std::exception_ptr failure;
+  bool stopped_for_failure = false;
   const int jobs = std::max(1, std::min<int>(m.jobs, static_cast<int>(runs.size())));
   const int threads_each = std::max(1, omp_get_max_threads() / jobs);
   auto worker = [&](int slot) {
@@ -443,7 +444,9 @@ std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done, c
       } catch (...) {
         std::lock_guard<std::mutex> lock(done_mutex);
         if (!failure) failure = std::current_exception();
-        g_stop_requested = true;  // stop the others at their next step, with checkpoints
+        // Stop the others at their next step, with checkpoints; a stop that was not asked
+        // for by a signal is lifted again once they have (below).
+        stopped_for_failure = stopped_for_failure || !g_stop_requested.exchange(true);
         return;
       }
       std::lock_guard<std::mutex> lock(done_mutex);
@@ -454,6 +457,7 @@ std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done, c
   for (int j = 1; j < jobs; ++j) pool.emplace_back(worker, j);
   worker(0);
   for (std::thread& t : pool) t.join();
+  if (stopped_for_failure) g_stop_requested = false;
   if (failure) std::rethrow_exception(failure);
   return reports;
 }

@@ -68,8 +68,12 @@ Study study_with_control() {
   naive.dP_hold = 1000.0;
   naive.dP_weight = 2000.0;
   st.other_runs.push_back(naive);
-  st.failed.push_back({{"group_d_dry", 6, SpaMode::naive, RotationFrom::original, 1}, "x/naive_m6_seed1",
-                       "DEM blow-up at t = 0.03 s", "b"});
+  analysis::FailedRun failed;
+  failed.id = {"group_d_dry", 6, SpaMode::naive, RotationFrom::original, 1};
+  failed.dir = "x/naive_m6_seed1";
+  failed.error = "DEM blow-up at t = 0.03 s";
+  failed.build = "b";
+  st.failed.push_back(failed);
   return st;
 }
 

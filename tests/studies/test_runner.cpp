@@ -240,6 +240,7 @@ TEST(Matrix, AFailedControlIsRecordedAndTheMatrixGoesOn) {
   } catch (const SimulationError& e) {
     EXPECT_NE(std::string(e.what()).find("failed.json"), std::string::npos) << e.what();
   }
+  EXPECT_FALSE(g_stop_requested) << "the stop the failure asked of the other runs is lifted: the next matrix runs";
   fs::remove_all(base);
 }
 
