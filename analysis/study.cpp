@@ -293,7 +293,7 @@ std::vector<MetricRow> study_metrics(const Study& st) {
     if (!r.defluidization.empty()) {
       add("u_mf", "m/s", r.umf ? r.umf->u_mf : nan);
       if (r.dP_weight > 0.0) add("u_mf (weight line)", "m/s", r.umf_weight_line ? r.umf_weight_line->u_mf : nan);
-      add("eps_mf", "-", r.eps_mf);
+      if (r.packing.height > 0.0) add("eps_mf", "-", r.eps_mf);
       add("u_mf/Wen-Yu", "-", r.umf ? r.umf->u_mf / r.umf_wen_yu : nan);
       if (ref) add("u_mf error vs m=1", "-", r.umf && ref->umf ? relative_error(r.umf->u_mf, ref->umf->u_mf) : nan);
     }

@@ -37,9 +37,9 @@ constexpr double kBubbleBinsPerWidth = 50.0;
 // A bed that never fluidized: held at the largest u0 of its run, the gas carried less than
 // this fraction of the bed's weight (less buoyancy) per area, on average over the hold.
 // Its u_mf is then a bound, u_mf > max u0, not a fit (a fit would find a "plateau" in the
-// fixed-bed branch). Issue 12 reports the nightly Group D naive m = 3 and 6 beds peaking at
-// 1.0 and 0.44 kPa at 1.2 m/s against the SPA beds' 2.0 kPa plateau; a fluidized bed reads
-// its weight less what the walls carry.
+// fixed-bed branch). Measured on the nightly (a0a4d1f): held at 1.2 m/s the naive Group D
+// beds carry 48% (m = 3) and 21% (m = 6) of their weight; every SPA bed 98-100% (the walls
+// take the rest), the wet Group D plugs 104-132% (lifted against wall friction).
 constexpr double kFluidizedWeightFraction = 0.8;
 
 struct Snapshot {
