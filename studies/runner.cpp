@@ -60,12 +60,7 @@ Row sample(const CfdDem& sim) {
   return {last.t, last.u0, last.dp, h_l, measure_bed(sim.dem()).height};
 }
 
-// The bed of representative particles, poured dry at the largest stable step and tagged by
-// half-set, then re-created at the run's step with its cohesion. The settled bed depends
-// only on the inputs that shape it (bed, contact, magnification, rotation, seed) and on the
-// build that poured it, so it is
-// cached under a hash of exactly those: runs that differ in gas, inlet or run length share
-// one pour.
+// A settled bed, ready for the run, and how it packed.
 struct PouredBed {
   DemSystem bed;
   analysis::BedPacking packing;  // of the settled bed, before fluidization
@@ -81,6 +76,11 @@ analysis::BedPacking packing_of(DemSystem& settled) {
           .coordination = st.coordination, .height = st.height};
 }
 
+// The bed of representative particles, poured dry at the largest stable step and tagged by
+// half-set, then re-created at the run's step with its cohesion. The settled bed depends
+// only on the inputs that shape it (bed, contact, magnification, rotation, seed) and on the
+// build that poured it, so it is cached under a hash of exactly those: runs that differ in
+// gas, inlet or run length share one pour. Returned with the packing it settled to.
 PouredBed poured_bed(const RunSetup& r, const Settings& s, const std::string& build, const fs::path& cache_dir,
                      const RunProgress& progress) {
   std::ostringstream shape;
