@@ -167,9 +167,8 @@ RunPlan plan_run(const RunRequest& q) {
   sn.span = s.real("analysis.snapshot_span");
   sn.count = s.integer("analysis.snapshot_count");
   sn.particle_interval = s.real("analysis.particle_interval");
-  const double cell = s.real("analysis.cell_over_d") * p.setup.bed.d;
-  sn.nx = std::max(1, static_cast<int>(p.setup.dem.width / cell));
-  sn.ny = std::max(1, static_cast<int>(p.setup.dem.height / cell));
+  sn.nx = p.setup.analysis_nx;
+  sn.ny = p.setup.analysis_ny;
   return p;
 }
 

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <vector>
 
+#include "solver/coupling/weights.hpp"
+
 namespace spa::studies {
 
 namespace {
@@ -27,7 +29,9 @@ constexpr KeyDecl kBedKeys[] = {
 };
 constexpr KeyDecl kFlowKeys[] = {
     {"gas.cell_over_d", ValueType::real, "", "4", Interval{1.0, 100.0, true, true},
-     "gas cell size over the representative diameter d'"},
+     "gas cell size over the representative diameter d' (when gas.cell_size is 0)"},
+    {"gas.cell_size", ValueType::real, "m", "0", non_negative(),
+     "gas cell size, the same for every m (0: gas.cell_over_d d'); at least the footprint of the ladder's largest d'"},
     {"gas.walls", ValueType::text, "", "no_slip", kAny, "side walls: no_slip or free_slip"},
     {"inlet.u0", ValueType::text, "m/s", "", kAny,
      "superficial inlet velocity u0(t): piecewise-linear 't:u0' points, comma separated (s:m/s)"},
@@ -48,7 +52,9 @@ constexpr KeyDecl kRunKeys[] = {
     {"analysis.particle_interval", ValueType::real, "s", "0.1", positive(),
      "time between particle snapshots (VTK PolyData, for pictures)"},
     {"analysis.cell_over_d", ValueType::real, "", "2", Interval{1.0, 100.0, true, true},
-     "voidage snapshot (analysis grid) cell size over d', independent of the gas grid"},
+     "voidage snapshot (analysis grid) cell size over d', independent of the gas grid (when analysis.cell_size is 0)"},
+    {"analysis.cell_size", ValueType::real, "m", "0", non_negative(),
+     "analysis grid cell size, the same for every m (0: analysis.cell_over_d d'); at least the largest d's footprint"},
 };
 
 // A law's default as a scenario file would spell it: 10 significant digits, exponent
@@ -128,6 +134,29 @@ InletTable parse_inlet(const std::string& text, const std::string& origin) {
   return table;
 }
 
+namespace {
+
+// The cell of a grid (section "gas" or "analysis"): <section>.cell_size when set, one
+// physical mesh for every m of a scenario, else <section>.cell_over_d d'. A physical cell
+// must hold the footprint of the ladder's largest representative particle (the coupling's
+// rule, coupling/weights.hpp), or m = 6 could not run on the mesh m = 1 ran on.
+double grid_cell(const Settings& s, const std::string& section, double d, int m) {
+  const double size = s.real(section + ".cell_size");
+  if (size == 0.0) return s.real(section + ".cell_over_d") * (m * d);  // as d' = m d elsewhere, to the bit
+  const double d_largest = std::max(m, kPaperMagnifications.back()) * d;
+  if (size < footprint_side(d_largest)) {
+    char why[256];
+    std::snprintf(why, sizeof why, ": %s.cell_size = %g m is smaller than the footprint %g m of d' = %g m at m = %d",
+                  section.c_str(), size, footprint_side(d_largest), d_largest, std::max(m, kPaperMagnifications.back()));
+    throw ParameterError(s.origin(section + ".cell_size") + why + " (the same mesh serves every m of the ladder)");
+  }
+  return size;
+}
+
+int cells_across(double length, double cell) { return std::max(1, static_cast<int>(std::floor(length / cell))); }
+
+}  // namespace
+
 RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t seed) {
   s.validate();
   spa.validate();
@@ -155,9 +184,11 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
 
   r.gas.width = r.dem.width;
   r.gas.height = r.dem.height;
-  const double cell = s.real("gas.cell_over_d") * d_rep;
-  r.gas.nx = std::max(1, static_cast<int>(std::floor(r.gas.width / cell)));
-  r.gas.ny = std::max(1, static_cast<int>(std::floor(r.gas.height / cell)));
+  const double cell = grid_cell(s, "gas", d, spa.m), analysis_cell = grid_cell(s, "analysis", d, spa.m);
+  r.gas.nx = cells_across(r.gas.width, cell);
+  r.gas.ny = cells_across(r.gas.height, cell);
+  r.analysis_nx = cells_across(r.gas.width, analysis_cell);
+  r.analysis_ny = cells_across(r.gas.height, analysis_cell);
   r.gas.depth = d_rep;
   for (const auto& d : kGasParams) r.gas.*d.field = s.real("gas." + std::string(d.name));
   const std::string& walls = s.text("gas.walls");

@@ -21,9 +21,10 @@ struct RunSetup {
   SpaScaling spa;
   BedSpec bed;         // representative particles: n/m², d' = m d
   DemConfig dem;       // k' = m³ k (spa mode), cohesion through the layer, dt = dt_over_tc · t_c
-  GasConfig gas;       // depth d', cells cell_over_d · d'
+  GasConfig gas;       // depth d', cells gas.cell_size, or gas.cell_over_d · d'
   CouplingConfig coupling;
   double t_end = 0.0;  // s
+  int analysis_nx = 1, analysis_ny = 1;  // the voidage snapshots' grid (analysis.cell_size or cell_over_d)
 };
 
 // Throws ParameterError when the settings do not validate, a model name is unknown, or the

@@ -139,6 +139,36 @@ TEST(RunSetup, EveryScenarioAtEveryMagnificationBecomesASolverSetUp) {
   }
 }
 
+// The grids: by default cell_over_d d' (4 d' gas, 2 d' analysis: coarser with m); with
+// gas.cell_size and analysis.cell_size one physical mesh for every m, refused when a cell
+// cannot hold the footprint of the ladder's largest d' (6 mm at m = 6 for 1 mm: 5.32 mm).
+TEST(RunSetup, OnePhysicalMeshForEveryMagnification) {
+  Settings s(scenario_schema());
+  s.load_file((kScenarios / "group_d_dry.ini").string());
+  const RunSetup m1 = make_run_setup(s, SpaScaling{.m = 1}, 1), m6 = make_run_setup(s, SpaScaling{.m = 6}, 1);
+  EXPECT_EQ(m1.gas.nx, 125) << "0.5 m in cells of 4 mm";
+  EXPECT_EQ(m6.gas.nx, 20) << "0.5 m in cells of 24 mm";
+  EXPECT_EQ(m1.analysis_nx, 250);
+  EXPECT_EQ(m6.analysis_nx, 41);
+  s.set("gas.cell_size=0.0125");
+  s.set("analysis.cell_size=0.00625");
+  for (int m : {1, 3, 6}) {
+    const RunSetup r = make_run_setup(s, SpaScaling{.m = m}, 1);
+    EXPECT_EQ(r.gas.nx, 40) << m;
+    EXPECT_EQ(r.gas.ny, 120) << m;
+    EXPECT_EQ(r.analysis_nx, 80) << m;
+    EXPECT_EQ(r.analysis_ny, 240) << m;
+  }
+  s.set("gas.cell_size=0.005", "test.ini:3");
+  EXPECT_NE(error_of([&] { make_run_setup(s, SpaScaling{.m = 1}, 1); })
+                .find("test.ini:3: gas.cell_size = 0.005 m is smaller than the footprint 0.0053"),
+            std::string::npos)
+      << "refused at m = 1 too: the mesh must serve m = 6. " << error_of([&] { make_run_setup(s, SpaScaling{.m = 1}, 1); });
+  s.set("gas.cell_size=0.006");
+  s.set("analysis.cell_size=0.004");
+  EXPECT_NE(error_of([&] { make_run_setup(s, SpaScaling{.m = 3}, 1); }).find("analysis.cell_size = 0.004 m"), std::string::npos);
+}
+
 TEST(RunSetup, InletTableAndBadValuesAreNamed) {
   const InletTable t = parse_inlet("0:0, 0.26:1.2, 3.23:1.2, 5.23:0", "test");
   EXPECT_NEAR(t.at(0.13), 0.6, 1e-12);
