@@ -40,7 +40,7 @@ Sensitivity classify(Status spa, Status control) {
 std::vector<SensitivityRow> sensitivity(const std::vector<Verdict>& verdicts) {
   std::vector<SensitivityRow> rows;
   for (const Verdict& c : verdicts) {
-    if (!c.control()) continue;
+    if (!c.control() || !c.applies) continue;  // a band for other presets shows nothing here
     for (const Verdict& s : verdicts)
       if (!s.control() && s.band.id == c.band.id && s.m == c.m) {
         rows.push_back({&s, &c, classify(s.status, c.status)});

@@ -27,7 +27,8 @@ struct SensitivityRow {
   Sensitivity kind;
 };
 
-// One row per control verdict that has its SPA verdict (same band and m) in `verdicts`.
+// One row per control verdict of a band that applies to the preset and has its SPA verdict
+// (same band and m) in `verdicts`.
 std::vector<SensitivityRow> sensitivity(const std::vector<Verdict>& verdicts);
 
 // "naive m = 3: umf_relative_to_m1 = 0.37: FAIL, as expected (SPA: PASS; sensitive)".

@@ -93,7 +93,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
             std::string::npos) << log;
   EXPECT_NE(log.find("H_L_group_d_dry: naive m = 3: H_L_mean_relative_error = "), std::string::npos) << log;
   EXPECT_NE(log.find("negative control (not in the exit status): 0 bands sensitive, 2 INSENSITIVE, 0 fail both, 0 pass "
-                     "the control and fail SPA, 27 undecided"),
+                     "the control and fail SPA, 20 undecided"),
             std::string::npos) << log;
   EXPECT_NE(verdicts.find("\"band\": \"umf_spa_group_a\", \"m\": 6, \"arm\": \"naive\""), std::string::npos);
   EXPECT_NE(verdicts.find("group_a_bubbling naive m = 6 failed: DEM blow-up"), std::string::npos) << verdicts;

@@ -128,6 +128,7 @@ TEST(Controls, TheNaiveArmIsJudgedBesideSpaAndNeverChangesTheExitStatus) {
   EXPECT_EQ(kind_of("umf_spa_group_d_dry", 3), Sensitivity::sensitive);
   EXPECT_EQ(kind_of("H_L_group_d_dry", 3), Sensitivity::insensitive);
   EXPECT_EQ(kind_of("umf_spa_group_d_dry", 6), Sensitivity::undecided);
+  for (const SensitivityRow& r : rows) EXPECT_TRUE(r.control->applies) << r.spa->band.id << ": not a band of this preset";
   const std::string table = verdict_table(vs);
   EXPECT_NE(table.find("naive m = 3: umf_relative_to_m1 = > 0.7143: FAIL, as expected (SPA: PASS; sensitive)"),
             std::string::npos) << table;
