@@ -582,11 +582,15 @@ std::vector<Plot> draw(const std::vector<Source>& sources, const std::string& ou
 }  // namespace
 
 std::vector<Plot> draw_plots(const analysis::Study& study, const std::string& out_dir) {
-  // The naive control, when the study holds its runs, dashed beside SPA.
-  const analysis::Study naive = analysis::control_arm(study, SpaMode::naive);
-  const bool has_control = std::any_of(naive.runs.begin(), naive.runs.end(), [](const auto& r) { return r.m > 1; });
-  if (!has_control) return draw({{&study, ""}}, out_dir);
-  return draw({{&study, "SPA"}, {&naive, "naive control", true}}, out_dir);
+  // The first control arm the study holds runs of, dashed beside SPA (the styles tell two
+  // sources apart).
+  for (const SpaModeRow& arm : kSpaModes) {
+    if (arm.mode == SpaMode::spa) continue;
+    const analysis::Study control = analysis::control_arm(study, arm.mode);
+    if (std::any_of(control.runs.begin(), control.runs.end(), [](const auto& r) { return r.m > 1; }))
+      return draw({{&study, "SPA"}, {&control, std::string(arm.name) + " control", true}}, out_dir);
+  }
+  return draw({{&study, ""}}, out_dir);
 }
 
 std::vector<Plot> draw_comparison_plots(const analysis::Study& a, const analysis::Study& b, const std::string& label_a,

@@ -13,8 +13,8 @@
 //   bed_<scenario>_<k>         particles to scale coloured by half set, at the paper's k-th
 //                              instant (k = 0, 1, …; the last snapshot when the paper has none)
 //   voidage_<scenario>         voidage map of the middle snapshot with eps_bcl contours
-// Curves are m = 1, 3, 6, each from its lowest seed; a study holding naive control runs
-// gets them dashed (open points) beside SPA's at m = 3 and 6. Only the struct members of Study are
+// Curves are m = 1, 3, 6, each from its lowest seed; a study holding control-arm runs
+// (naive) gets them dashed (open points) beside SPA's at m = 3 and 6. Only the struct members of Study are
 // read. Missing data drops that curve, panel or plot; an unreadable snapshot file, or
 // gnuplot failing, throws (naming the file).
 
