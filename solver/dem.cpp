@@ -46,6 +46,7 @@ void DemConfig::validate() const {
   model.validate(cohesion.params);
   require_in("cohesion radius_ratio (law radius / contact radius)", cohesion.radius_ratio, "", open_closed(0.0, 1.0));
   require_in("cohesion force_factor", cohesion.force_factor, "", positive());
+  require_in("cohesion gap_ratio (law gap / pair gap)", cohesion.gap_ratio, "", open_closed(0.0, 1.0));
 }
 
 std::string TimestepReport::text() const {
@@ -119,8 +120,9 @@ void DemSystem::prepare() {
   if (prepared_) return;
   timestep_report();
   const double d_max = 2.0 * *std::max_element(p_.radius.begin(), p_.radius.end());
-  // The list reaches as far as the cohesion law acts (0 when dry).
-  list_.set_cutoff(cfg_.skin_over_d * d_max, cohesion_law_->range(cfg_.cohesion.radius_ratio * 0.5 * d_max));
+  // The list reaches as far as the cohesion law acts (0 when dry), in the pair's own gap.
+  const CohesionConfig& coh = cfg_.cohesion;
+  list_.set_cutoff(cfg_.skin_over_d * d_max, cohesion_law_->range(coh.radius_ratio * 0.5 * d_max) / coh.gap_ratio);
   f_.resize(p_.size());
   v_pred_ = {p_.vx, p_.vy, p_.omega};  // at t = 0 the prediction is the velocity itself
   wall_history_.assign(p_.size(), {0.0, 0.0, 0.0, 0.0});
@@ -209,7 +211,7 @@ double DemSystem::pair_forces(double dt_history) {
   const HookeContact law = law_;
   const cohesion::CohesionLaw& coh = *cohesion_law_;
   const bool forms_on_contact = cohesion_->forms_on_contact;
-  const double ratio = cfg_.cohesion.radius_ratio, factor = cfg_.cohesion.force_factor;
+  const double ratio = cfg_.cohesion.radius_ratio, factor = cfg_.cohesion.force_factor, gap_ratio = cfg_.cohesion.gap_ratio;
   const double contact_cohesion = contact_cohesion_;
   const double reach = list_.range();  // largest gap with a cohesive force, m
   double max_ratio = 0.0;
@@ -236,7 +238,7 @@ double DemSystem::pair_forces(double dt_history) {
         if (dist >= r_sum) {  // apart, within the cohesion range
           pair_history_[k] = 0.0;
           const bool acts = pair_bridge_[k] != 0 || !forms_on_contact;
-          f_coh = acts ? factor * coh.force(ratio * std::sqrt(rad[i] * rad[j]), dist - r_sum) : 0.0;
+          f_coh = acts ? factor * coh.force(ratio * std::sqrt(rad[i] * rad[j]), gap_ratio * (dist - r_sum)) : 0.0;
           if (f_coh == 0.0) pair_bridge_[k] = 0;  // ruptured, or never formed
           pair_force_[k] = {f_coh * nx, f_coh * ny, 0.0};
           continue;

@@ -56,6 +56,7 @@ struct CohesionConfig {
   cohesion::CohesionParams params{};
   double radius_ratio = 1.0;  // radius the law sees / contact radius, -
   double force_factor = 1.0;  // factor on the law's force, -
+  double gap_ratio = 1.0;     // gap the law sees / the pair's surface gap, - (spa/scaling.hpp's BridgeGap)
 };
 
 struct DemConfig {

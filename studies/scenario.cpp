@@ -41,6 +41,8 @@ constexpr KeyDecl kFlowKeys[] = {
     {"coupling.dem_substeps", ValueType::integer, "", "20", Interval{1.0, 1000.0, true, true},
      "DEM steps per gas step"},
     {"cohesion.model", ValueType::text, "", "none", kAny, "cohesion law (spa-validate list)"},
+    {"cohesion.gap", ValueType::text, "", "representative", kAny,
+     "gap the law sees for a representative pair h' apart: representative (h') or scaled (h'/m); see solver/spa/scaling.hpp"},
 };
 constexpr KeyDecl kRunKeys[] = {
     {"run.t_end", ValueType::real, "s", "", positive(), "simulated time"},
@@ -176,8 +178,13 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
   r.dem.width = s.real("bed.width");
   r.dem.height = s.real("bed.height");
   r.dem.material = spa.contact(original);
-  r.dem.cohesion = spa.cohesion(s.text("cohesion.model"), coh);
-  r.dem.dt = s.real("coupling.dt_over_tc") * HookeContact(r.dem.material).contact_time(0.5 * sphere_mass(rho_p, d_rep));
+  r.dem.cohesion = spa.cohesion(s.text("cohesion.model"), coh,
+                                parse_bridge_gap(s.text("cohesion.gap"), s.origin("cohesion.gap") + ": cohesion.gap"));
+  // Every bed of a scenario steps with the original pair's contact time, so that neither the
+  // DEM step nor the gas step (dem_substeps of it) varies with m or arm: an SPA pair's t_c
+  // equals the original's (k' = m³ k, M' = m³ M), a naive pair's is m^1.5 longer, and its
+  // own step would let the control run its gas 15 times coarser in time at m = 6.
+  r.dem.dt = s.real("coupling.dt_over_tc") * HookeContact(original).contact_time(0.5 * sphere_mass(rho_p, d));
   r.dem.validate();
 
   r.bed = {.n = static_cast<std::int32_t>(n), .d = d_rep, .rho_p = rho_p, .seed = seed, .lever_ratio = spa.rotation_ratio()};

@@ -20,7 +20,7 @@ std::span<const KeyDecl> scenario_schema();
 struct RunSetup {
   SpaScaling spa;
   BedSpec bed;         // representative particles: n/m², d' = m d
-  DemConfig dem;       // k' = m³ k (spa mode), cohesion through the layer, dt = dt_over_tc · t_c
+  DemConfig dem;       // k' = m³ k (spa mode), cohesion through the layer, dt = dt_over_tc · t_c of the original pair
   GasConfig gas;       // depth d', cells gas.cell_size, or gas.cell_over_d · d'
   CouplingConfig coupling;
   double t_end = 0.0;  // s

@@ -20,8 +20,20 @@ ContactMaterial SpaScaling::contact(const ContactMaterial& original) const {
   return c;
 }
 
-CohesionConfig SpaScaling::cohesion(const std::string& model, const cohesion::CohesionParams& params) const {
-  return {.model = model, .params = params, .radius_ratio = law_diameter(1.0), .force_factor = force_factor()};
+BridgeGap parse_bridge_gap(std::string_view name, const std::string& origin) {
+  std::string allowed;
+  for (const BridgeGapRow& row : kBridgeGaps) {
+    if (row.name == name) return row.gap;
+    allowed += (allowed.empty() ? "" : ", ") + std::string(row.name);
+  }
+  throw ParameterError(origin + ": '" + std::string(name) + "' is no bridge gap; allowed: " + allowed);
+}
+
+CohesionConfig SpaScaling::cohesion(const std::string& model, const cohesion::CohesionParams& params,
+                                    BridgeGap gap) const {
+  const double gap_ratio = gap == BridgeGap::scaled ? law_diameter(1.0) : 1.0;
+  return {.model = model, .params = params, .radius_ratio = law_diameter(1.0), .force_factor = force_factor(),
+          .gap_ratio = gap_ratio};
 }
 
 ParticleSpec SpaScaling::particle(double x, double y, double d, double rho_p) const {

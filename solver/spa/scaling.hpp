@@ -22,7 +22,20 @@
 //            contact time equals the original's (t_c ∝ sqrt(M/k));
 //   drag:    F' = m³ · β(d) V_p(d) (u − v)/(1 − ε), i.e. β with the original d and the
 //            representative volume V_p' = m³ V_p(d);
-//   cohesion: m³ F(r = d/2, gap of the representative particles).
+//   cohesion: m³ F(r = d/2, h), h per BridgeGap below.
+//
+// The gap a cohesion law sees (the paper does not say; SPEC §7), for a representative pair
+// whose surfaces are h' apart:
+//   representative — h = h'. Rupture at the same absolute gap ĥ_c r for every m, so at a
+//           strain h'/d' m times smaller than the original pair's: at bed scale wet SPA
+//           beds break m times more easily. The work to part a bridge is m³ the original's
+//           on m³ the mass, so the capture velocity (the parting speed a bridge just holds)
+//           equals the original's, as v' = v asks of every other force.
+//   scaled — h = h'/m, geometrically similar: rupture at the same fraction of d' as the
+//           original (h' = ĥ_c r'), the same bed-scale strain. The force acts over an m
+//           times longer gap, so the work is m⁴ the original's and the capture velocity
+//           √m times the original's: stickier collisions.
+// Naive beds have no original particle: their law sees their own gap and radius.
 
 #include <array>
 #include <string>
@@ -54,6 +67,20 @@ inline constexpr std::array kSpaModes{
 };
 std::string_view mode_name(SpaMode mode);
 
+enum class BridgeGap { representative, scaled };
+struct BridgeGapRow {
+  std::string_view name;
+  BridgeGap gap;
+  std::string_view description;
+};
+inline constexpr std::array kBridgeGaps{
+    BridgeGapRow{"representative", BridgeGap::representative,
+                 "the pair's own gap h': rupture at the original's absolute gap (capture velocity kept)"},
+    BridgeGapRow{"scaled", BridgeGap::scaled, "h'/m: rupture at the original's strain (capture velocity sqrt(m) larger)"},
+};
+// The row named `name`; ParameterError naming `origin` and the allowed names otherwise.
+BridgeGap parse_bridge_gap(std::string_view name, const std::string& origin);
+
 struct SpaScaling {
   int m = 1;                                    // magnification, integer >= 1
   SpaMode mode = SpaMode::spa;
@@ -72,8 +99,9 @@ struct SpaScaling {
   // The contact law of the representative particles from the original material.
   ContactMaterial contact(const ContactMaterial& original) const;
   // The cohesion of the representative particles: the named law with the original radius
-  // (r'/m) and m³ its force, or the big particles' own in naive mode.
-  CohesionConfig cohesion(const std::string& model, const cohesion::CohesionParams& params) const;
+  // (r'/m), the gap per `gap` and m³ its force, or the big particles' own in naive mode.
+  CohesionConfig cohesion(const std::string& model, const cohesion::CohesionParams& params,
+                          BridgeGap gap = BridgeGap::representative) const;
   // A representative particle at (x, y) standing for originals of diameter d (m) and density
   // rho_p: diameter m d, mass m³ M (both modes), rotation radius per `rotation`.
   ParticleSpec particle(double x, double y, double d, double rho_p) const;

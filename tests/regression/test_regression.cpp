@@ -3,7 +3,8 @@
 // cohesion) fails a named test instead of drifting through the nightly unnoticed.
 //
 // Provenance: the `smoke` preset at m = 3, seed 1, run by `spa-validate all --preset smoke`
-// at commit c208341 (2026-12-12) on the development machine (x86-64, GCC 12, -march=native,
+// at the commit after 94e42a7 (2026-12-17: the scenarios' 7 d mesh, common to every m, in place
+// of 4 d' cells) on the development machine (x86-64, GCC 12, -march=native,
 // Release), last row of each run's timeseries.csv (t = 0.05 s: u0 back at 0 after the
 // smoke protocol), and for the dry bed also its third row (t = 0.02 s, at the top of the
 // ramp to 1.2 m/s). The
@@ -55,15 +56,15 @@ void expect_regression(const std::string& scenario, const std::vector<Stored>& s
 }
 
 TEST(Regression, GroupDDrySmokeAtM3) {
-  expect_regression("group_d_dry", {{2, 0.02008704084, 1090.95234, 0.01376744328, 0.05405110889}, {5, 0.05007875158, 1.493153965, 0.01497072523, 0.05522217685}});
+  expect_regression("group_d_dry", {{2, 0.02008704084, 1127.56719, 0.01377156245, 0.0540609264}, {5, 0.05007875158, -3.823392004, 0.01516050004, 0.05566693931}});
 }
 
 TEST(Regression, GroupDWetSmokeAtM3) {
-  expect_regression("group_d_wet", {{5, 0.05007875158, 3.734529364, 0.01487810795, 0.0551659843}});
+  expect_regression("group_d_wet", {{5, 0.05007875158, -1.186211907, 0.01521124187, 0.05550263701}});
 }
 
 TEST(Regression, GroupABubblingSmokeAtM3) {
-  expect_regression("group_a_bubbling", {{5, 0.05006134603, 18.77070009, 0.001928530432, 0.005991519848}});
+  expect_regression("group_a_bubbling", {{5, 0.05006134603, 18.03711434, 0.001913813639, 0.00603929138}});
 }
 
 }  // namespace

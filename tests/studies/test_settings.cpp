@@ -139,17 +139,20 @@ TEST(RunSetup, EveryScenarioAtEveryMagnificationBecomesASolverSetUp) {
   }
 }
 
-// The grids: by default cell_over_d d' (4 d' gas, 2 d' analysis: coarser with m); with
-// gas.cell_size and analysis.cell_size one physical mesh for every m, refused when a cell
-// cannot hold the footprint of the ladder's largest d' (6 mm at m = 6 for 1 mm: 5.32 mm).
+// The grids: the shipped scenarios give one physical mesh for every m (7 mm for the 1 mm
+// Group D particles: 71 cells across the paper's 0.5 m at m = 1, 3 and 6); other physical
+// sizes are refused when a cell cannot hold the footprint of the ladder's largest d' (6 mm
+// at m = 6 for 1 mm: 5.32 mm); cell_size = 0 falls back to cell_over_d d' (4 d' gas, 2 d'
+// analysis: coarser with m), the option a mesh study varies.
 TEST(RunSetup, OnePhysicalMeshForEveryMagnification) {
   Settings s(scenario_schema());
   s.load_file((kScenarios / "group_d_dry.ini").string());
-  const RunSetup m1 = make_run_setup(s, SpaScaling{.m = 1}, 1), m6 = make_run_setup(s, SpaScaling{.m = 6}, 1);
-  EXPECT_EQ(m1.gas.nx, 125) << "0.5 m in cells of 4 mm";
-  EXPECT_EQ(m6.gas.nx, 20) << "0.5 m in cells of 24 mm";
-  EXPECT_EQ(m1.analysis_nx, 250);
-  EXPECT_EQ(m6.analysis_nx, 41);
+  for (int m : {1, 3, 6}) {
+    const RunSetup r = make_run_setup(s, SpaScaling{.m = m}, 1);
+    EXPECT_EQ(r.gas.nx, 71) << "0.5 m in cells of 7 mm, m = " << m;
+    EXPECT_EQ(r.gas.ny, 214) << m;
+    EXPECT_EQ(r.analysis_nx, 71) << "the bubbles are drawn on the fluid cells, m = " << m;
+  }
   s.set("gas.cell_size=0.0125");
   s.set("analysis.cell_size=0.00625");
   for (int m : {1, 3, 6}) {
@@ -167,6 +170,41 @@ TEST(RunSetup, OnePhysicalMeshForEveryMagnification) {
   s.set("gas.cell_size=0.006");
   s.set("analysis.cell_size=0.004");
   EXPECT_NE(error_of([&] { make_run_setup(s, SpaScaling{.m = 3}, 1); }).find("analysis.cell_size = 0.004 m"), std::string::npos);
+  s.set("gas.cell_size=0");
+  s.set("analysis.cell_size=0");
+  const RunSetup m1 = make_run_setup(s, SpaScaling{.m = 1}, 1), m6 = make_run_setup(s, SpaScaling{.m = 6}, 1);
+  EXPECT_EQ(m1.gas.nx, 125) << "0.5 m in cells of 4 mm";
+  EXPECT_EQ(m6.gas.nx, 20) << "0.5 m in cells of 24 mm";
+  EXPECT_EQ(m1.analysis_nx, 250);
+  EXPECT_EQ(m6.analysis_nx, 41);
+}
+
+// The time step is not something the comparison varies: every m and arm of a scenario
+// steps with the original pair's dt (a naive m = 6 pair's own t_c is 6^1.5 = 15 times longer).
+TEST(RunSetup, EveryBedOfAScenarioStepsWithTheOriginalTimeStep) {
+  Settings s(scenario_schema());
+  s.load_file((kScenarios / "group_d_dry.ini").string());
+  const double dt = make_run_setup(s, SpaScaling{.m = 1}, 1).dem.dt;
+  for (SpaMode mode : {SpaMode::spa, SpaMode::naive})
+    for (int m : {3, 6}) {
+      const RunSetup r = make_run_setup(s, SpaScaling{.m = m, .mode = mode}, 1);
+      EXPECT_EQ(r.dem.dt, dt) << mode_name(mode) << " m = " << m;
+      EXPECT_EQ(r.coupling.dem_substeps, 20) << "so the gas step is the same too";
+    }
+}
+
+// cohesion.gap reaches the DEM as the ratio of the gap the law sees to the pair's gap.
+TEST(RunSetup, TheBridgeGapIsAScenarioKey) {
+  Settings s(scenario_schema());
+  s.load_file((kScenarios / "group_d_wet.ini").string());
+  EXPECT_EQ(make_run_setup(s, SpaScaling{.m = 3}, 1).dem.cohesion.gap_ratio, 1.0) << "default: representative";
+  s.set("cohesion.gap=scaled");
+  EXPECT_DOUBLE_EQ(make_run_setup(s, SpaScaling{.m = 3}, 1).dem.cohesion.gap_ratio, 1.0 / 3.0);
+  EXPECT_EQ(make_run_setup(s, SpaScaling{.m = 1}, 1).dem.cohesion.gap_ratio, 1.0);
+  s.set("cohesion.gap=similar", "wet.ini:9");
+  EXPECT_NE(error_of([&] { make_run_setup(s, SpaScaling{.m = 3}, 1); })
+                .find("wet.ini:9: cohesion.gap: 'similar' is no bridge gap; allowed: representative, scaled"),
+            std::string::npos);
 }
 
 TEST(RunSetup, InletTableAndBadValuesAreNamed) {

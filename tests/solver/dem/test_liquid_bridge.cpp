@@ -116,5 +116,55 @@ TEST(LiquidBridge, EveryCohesionLawSeesTheOriginalRadiusAndMCubed) {
   }
 }
 
+// The bridge-gap switch (spa/scaling.hpp's BridgeGap), on a representative pair at m = 3
+// parting from contact: `representative` ruptures at the original's absolute gap ĥ_c r,
+// `scaled` at m times that (the original's strain, ĥ_c r'), and the neighbour list reaches
+// as far as the bridge does in each.
+TEST(LiquidBridge, TheBridgeGapSwitchSetsWhereARepresentativeBridgeRuptures) {
+  const int m = 3;
+  const SpaScaling spa{.m = m};
+  const double r = 0.5 * kD1, h_c = cohesion::LiquidBridgeMikami(cohesion::CohesionParams{}).range(r);
+  for (const auto& [gap, expected] : {std::pair{BridgeGap::representative, h_c}, std::pair{BridgeGap::scaled, m * h_c}}) {
+    DemConfig c = wet_config("liquid_bridge_mikami", 0.06, 0.02);
+    c.cohesion = spa.cohesion("liquid_bridge_mikami", cohesion::CohesionParams{}, gap);
+    c.material = spa.contact(c.material);
+    DemSystem s(c);
+    const double d_rep = m * kD1, v0 = 0.3;  // each, m/s: above either capture velocity
+    ParticleSpec a = spa.particle(0.03 - 0.5 * d_rep + 1e-9, 0.01, kD1, kRho1);
+    ParticleSpec b = spa.particle(0.03 + 0.5 * d_rep - 1e-9, 0.01, kD1, kRho1);
+    a.vx = -v0;
+    b.vx = v0;
+    s.add_particle(a);
+    s.add_particle(b);
+    double gap_at_rupture = -1.0;
+    for (int k = 0; k < 40000 && gap_at_rupture < 0.0; ++k) {
+      const double v = s.particles().vx[1] - s.particles().vx[0];
+      s.step();
+      const double g = std::abs(s.particles().x[1] - s.particles().x[0]) - d_rep;
+      if (g > 0.0 && s.particles().vx[1] - s.particles().vx[0] == v) gap_at_rupture = g;
+    }
+    const char* name = gap == BridgeGap::scaled ? "scaled" : "representative";
+    EXPECT_NEAR(s.neighbor_list().range(), expected, 1e-12 * expected) << name;
+    ASSERT_GT(gap_at_rupture, 0.0) << name << ": the bridge never ruptured";
+    EXPECT_NEAR(gap_at_rupture, expected, 0.02 * expected) << name;
+  }
+}
+
+TEST(LiquidBridge, ABridgeGapIsNamedFromItsTable) {
+  EXPECT_EQ(parse_bridge_gap("scaled", "x"), BridgeGap::scaled);
+  EXPECT_EQ(parse_bridge_gap("representative", "x"), BridgeGap::representative);
+  try {
+    parse_bridge_gap("h/m", "test.ini:4: cohesion.gap");
+    FAIL() << "an unknown gap was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("test.ini:4: cohesion.gap: 'h/m' is no bridge gap; allowed: representative, scaled"),
+              std::string::npos)
+        << e.what();
+  }
+  const SpaScaling naive{.m = 3, .mode = SpaMode::naive};
+  EXPECT_EQ(naive.cohesion("liquid_bridge_mikami", {}, BridgeGap::scaled).gap_ratio, 1.0)
+      << "a naive bed has no original pair to be similar to";
+}
+
 }  // namespace
 }  // namespace spa::test
