@@ -6,6 +6,7 @@
 #include <map>
 
 #include "app/cli.hpp"
+#include "reports/findings.hpp"
 #include "reports/report.hpp"
 #include "reports/sensitivity.hpp"
 #include "solver/params.hpp"
@@ -91,6 +92,26 @@ int run_compare(const std::vector<std::string>& args) {
   }
   std::printf("%d of %zu verdicts differ in status or value\n", differ, std::min(r.a.size(), r.b.size()));
   std::printf("comparison: %s\n", r.html.c_str());
+  return 0;
+}
+
+int run_findings(const std::vector<std::string>& args) {
+  std::vector<std::string> dirs;
+  std::string preset;
+  po::options_description opts(
+      "spa-validate findings DIR...: per results folder, a Markdown table of u_mf for each scenario with a\n"
+      "defluidization branch and each m: both estimators (fitted plateau, weight line), SPA's error against the\n"
+      "same seed's m = 1 as mean +- 95% interval over the seeds, the seeds' spread, eps_0, eps_mf, W/d' and gas\n"
+      "cells across. Folders that differ in one confounder (mesh, width, spring, bridge gap) side by side show\n"
+      "what it does (studies/findings.md)");
+  opts.add_options()("help,h", "show this help")("preset", po::value(&preset), "preset of folders without study.json");
+  po::variables_map vm;
+  if (!parse_command(args, opts, vm, "dirs", -1, po::value(&dirs))) return 0;
+  if (dirs.empty()) throw ParameterError("give one or more results folders (see --help)");
+  for (const std::string& dir : dirs) {
+    const analysis::Study st = analysis::analyse_study(dir, preset);
+    std::printf("%s\n", reports::umf_findings_markdown(st, reports::umf_findings(st)).c_str());
+  }
   return 0;
 }
 

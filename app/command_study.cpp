@@ -219,6 +219,8 @@ int run_run(const std::vector<std::string>& args) {
            .rotation = rotation == "original" ? RotationFrom::original : RotationFrom::representative};
   q.out_dir = out;
   q.preset_file = q.preset_file == "paper" ? std::string() : preset_path(q.preset_file);
+  const std::vector<int> ladder = studies::read_study_options(q.preset_file).magnifications;
+  q.largest_m = *std::max_element(ladder.begin(), ladder.end());
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
 
@@ -253,7 +255,7 @@ int run_run(const std::vector<std::string>& args) {
 int run_all(const std::vector<std::string>& args) {
   studies::MatrixRequest q;
   q.scenario_dir = SPA_SCENARIO_DIR;
-  std::string preset = "paper", junit, controls;
+  std::string preset = "paper", junit, controls, scenarios, magnifications;
   double progress_every = 10.0;
   bool no_report = false;
   po::options_description opts(
@@ -277,6 +279,10 @@ int run_all(const std::vector<std::string>& args) {
       ("controls", po::value(&controls),
        "control arms run beside SPA at m = 3 and 6 and judged by the same bands, never changing the exit status:\n"
        "naive (big particles with their own physics), or none (default: the preset's [study] controls; nightly: naive)")
+      ("scenarios", po::value(&scenarios),
+       "only these scenarios, comma-separated (default: the preset's [study] scenarios, else every one)")
+      ("magnifications", po::value(&magnifications),
+       "only these m of 1, 3, 6, comma-separated (default: the preset's [study] magnifications, else all)")
       ("no-report", po::bool_switch(&no_report), "run the matrix only (build the report later with `report`)");
   po::variables_map vm;
   if (!parse_command(args, opts, vm)) return 0;
@@ -289,6 +295,10 @@ int run_all(const std::vector<std::string>& args) {
   const studies::StudyOptions options = studies::read_study_options(q.preset_file);
   q.strict = q.strict || options.strict;
   q.controls = vm.count("controls") ? studies::parse_controls(controls, "--controls") : options.controls;
+  q.scenarios = vm.count("scenarios") ? studies::parse_scenario_list(scenarios) : options.scenarios;
+  q.magnifications =
+      vm.count("magnifications") ? studies::parse_magnifications(magnifications, "--magnifications") : options.magnifications;
+  studies::matrix_runs(q);  // a scenario the folder does not hold is an error before anything runs
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   int complete = 0, skipped = 0, interrupted = 0, locked = 0, failed = 0;

@@ -37,6 +37,8 @@ constexpr Command kCommands[] = {
      &spa::app::run_all},
     {"report", "rebuild the report (verdicts, plots, HTML) of a results folder", &spa::app::run_report},
     {"compare", "two results folders side by side (verdicts, metrics, plots overlaid)", &spa::app::run_compare},
+    {"findings", "the u_mf table of results folders: SPA error with 95% intervals, packing, W/d', mesh",
+     &spa::app::run_findings},
     {"umf", "minimum fluidization velocity from a u0, dP defluidization record (CSV)", &spa::app::run_umf},
     {"bubbles", "bubble sizes and rise velocities from voidage snapshots (VTK)", &spa::app::run_bubbles},
     {"mixing", "mixing breakthrough and fully mixed times from an H_L(t) record (CSV)", &spa::app::run_mixing},

@@ -156,7 +156,7 @@ RunPlan plan_run(const RunRequest& q) {
     s.load_preset(q.preset_file, s.text("scenario.name"), scenario_names(fs::path(q.scenario_file).parent_path().string()));
   for (const std::string& a : q.sets) s.set(a);
   s.validate();
-  p.setup = make_run_setup(s, q.spa, q.seed);
+  p.setup = make_run_setup(s, q.spa, q.seed, q.largest_m);
   p.inputs = s.write() + "\n# " + q.spa.describe() + " seed=" + std::to_string(q.seed) +
              " output_interval=" + std::to_string(q.output_interval) + "\n# build " + q.build + "\n";
   p.hash = fnv1a(p.inputs);
@@ -395,8 +395,17 @@ std::vector<RunRequest> matrix_runs(const MatrixRequest& m) {
   std::vector<RunRequest> runs;
   // m = 1 runs first: they cost m^2 times more than the others, and starting the longest
   // first keeps the workers busy to the end.
-  for (int mag : kPaperMagnifications)
-    for (const std::string& name : scenario_names(m.scenario_dir))
+  const std::vector<std::string> known = scenario_names(m.scenario_dir);
+  for (const std::string& name : m.scenarios)
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw ParameterError("no scenario '" + name + "' in " + m.scenario_dir + "; known: " + list);
+    }
+  const std::vector<std::string>& names = m.scenarios.empty() ? known : m.scenarios;
+  const int largest_m = *std::max_element(m.magnifications.begin(), m.magnifications.end());
+  for (int mag : m.magnifications)
+    for (const std::string& name : names)
       for (int seed = 1; seed <= m.n_seeds; ++seed) {
         RunRequest q;
         q.scenario_file = (fs::path(m.scenario_dir) / (name + ".ini")).string();
@@ -410,6 +419,7 @@ std::vector<RunRequest> matrix_runs(const MatrixRequest& m) {
         }
         q.spa = SpaScaling{.m = mag};
         q.seed = static_cast<std::uint64_t>(seed);
+        q.largest_m = largest_m;
         q.out_dir = m.out_dir;
         q.output_interval = m.output_interval;
         runs.push_back(q);

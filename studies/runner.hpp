@@ -40,6 +40,9 @@ struct RunRequest {
   std::vector<std::string> sets;  // "section.key=value" overrides, in order
   SpaScaling spa;
   std::uint64_t seed = 1;
+  // The largest m that shares this run's grids (its study's magnifications): a physical
+  // cell must hold that m's footprint (studies/scenario.hpp).
+  int largest_m = kPaperMagnifications.back();
   std::string out_dir = "results";
   double output_interval = 0.01;  // simulated time between time-series rows, s
   double checkpoint_wall = 60.0;  // wall time between checkpoints, s
@@ -73,8 +76,8 @@ using RunProgress = std::function<void(const RunState&)>;
 
 RunReport run_scenario(const RunRequest& request, const RunProgress& progress = {});
 
-// The matrix: every scenario file in scenario_dir x m in {1, 3, 6} x seeds 1..n_seeds (and
-// its control arms), run by `jobs` workers side by side (the OpenMP threads split among
+// The matrix: every scenario file in scenario_dir (or those named in `scenarios`) x m in
+// `magnifications` x seeds 1..n_seeds (and its control arms), run by `jobs` workers side by side (the OpenMP threads split among
 // them). `drag` and `cohesion` ("" = as in the files) replace the model of every scenario
 // (cohesion: of the scenarios that have one). A failed SPA run stops the matrix (every
 // other run checkpoints) and throws its SimulationError; a failed control run is reported
@@ -93,10 +96,13 @@ struct MatrixRequest {
   // Control arms (solver/spa/scaling.hpp's modes other than spa), each run beside SPA at
   // every m > 1 of the ladder, with the same seeds.
   std::vector<SpaMode> controls;
+  std::vector<std::string> scenarios;  // empty: every scenario of scenario_dir
+  std::vector<int> magnifications{kPaperMagnifications.begin(), kPaperMagnifications.end()};
 };
 
 // The runs of the matrix in the order they start: every scenario and seed at m = 1, then at
-// each larger m the SPA run followed by its control arms.
+// each larger m the SPA run followed by its control arms. ParameterError for a scenario
+// that scenario_dir does not hold.
 std::vector<RunRequest> matrix_runs(const MatrixRequest& request);
 
 // Called as each run ends, from the worker (slot 0..jobs-1) that ran it; serialized.

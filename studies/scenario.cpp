@@ -141,15 +141,17 @@ namespace {
 // The cell of a grid (section "gas" or "analysis"): <section>.cell_size when set, one
 // physical mesh for every m of a scenario, else <section>.cell_over_d d'. A physical cell
 // must hold the footprint of the ladder's largest representative particle (the coupling's
-// rule, coupling/weights.hpp), or m = 6 could not run on the mesh m = 1 ran on.
-double grid_cell(const Settings& s, const std::string& section, double d, int m) {
+// rule, coupling/weights.hpp), or m = 6 could not run on the mesh m = 1 ran on; the ladder
+// is the study's (a mesh study at m = 1 alone may go finer).
+double grid_cell(const Settings& s, const std::string& section, double d, int m, int largest_m) {
   const double size = s.real(section + ".cell_size");
   if (size == 0.0) return s.real(section + ".cell_over_d") * (m * d);  // as d' = m d elsewhere, to the bit
-  const double d_largest = std::max(m, kPaperMagnifications.back()) * d;
+  const int m_largest = std::max(m, largest_m);
+  const double d_largest = m_largest * d;
   if (size < footprint_side(d_largest)) {
     char why[256];
     std::snprintf(why, sizeof why, ": %s.cell_size = %g m is smaller than the footprint %g m of d' = %g m at m = %d",
-                  section.c_str(), size, footprint_side(d_largest), d_largest, std::max(m, kPaperMagnifications.back()));
+                  section.c_str(), size, footprint_side(d_largest), d_largest, m_largest);
     throw ParameterError(s.origin(section + ".cell_size") + why + " (the same mesh serves every m of the ladder)");
   }
   return size;
@@ -159,7 +161,7 @@ int cells_across(double length, double cell) { return std::max(1, static_cast<in
 
 }  // namespace
 
-RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t seed) {
+RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t seed, int largest_m) {
   s.validate();
   spa.validate();
   RunSetup r;
@@ -191,7 +193,7 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
 
   r.gas.width = r.dem.width;
   r.gas.height = r.dem.height;
-  const double cell = grid_cell(s, "gas", d, spa.m), analysis_cell = grid_cell(s, "analysis", d, spa.m);
+  const double cell = grid_cell(s, "gas", d, spa.m, largest_m), analysis_cell = grid_cell(s, "analysis", d, spa.m, largest_m);
   r.gas.nx = cells_across(r.gas.width, cell);
   r.gas.ny = cells_across(r.gas.height, cell);
   r.analysis_nx = cells_across(r.gas.width, analysis_cell);

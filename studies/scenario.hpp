@@ -27,9 +27,11 @@ struct RunSetup {
   int analysis_nx = 1, analysis_ny = 1;  // the voidage snapshots' grid (analysis.cell_size or cell_over_d)
 };
 
-// Throws ParameterError when the settings do not validate, a model name is unknown, or the
-// bed at this m does not fit the gas grid (cells smaller than a particle).
-RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t seed);
+// Throws ParameterError when the settings do not validate, a model name is unknown, or a
+// physical grid cannot hold the footprint of the largest d' that shares it (that of
+// max(m, largest_m), largest_m being the top of the study's magnifications).
+RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t seed,
+                        int largest_m = kPaperMagnifications.back());
 
 // "t:u0, t:u0, ..." (s:m/s) into an inlet table; errors name the key's origin.
 InletTable parse_inlet(const std::string& text, const std::string& origin);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -10,6 +11,7 @@
 namespace spa::studies {
 
 using analysis::IniValue, analysis::trim;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -77,6 +79,7 @@ void Settings::load(const std::vector<IniValue>& values) {
 
 void Settings::load_preset(const std::string& path, const std::string& scenario,
                            const std::vector<std::string>& scenarios) {
+  if (const std::string base = preset_base(path); !base.empty()) load_preset(base, scenario, scenarios);
   std::vector<std::pair<std::string, std::string>> general, own;  // (assignment, origin)
   for (const IniValue& v : analysis::read_ini_file(path)) {
     const std::string& origin = v.origin;
@@ -176,22 +179,76 @@ std::vector<SpaMode> parse_controls(const std::string& list, const std::string& 
   return controls;
 }
 
-StudyOptions read_study_options(const std::string& preset_path) {
-  StudyOptions o;
-  if (preset_path.empty()) return o;
+namespace {
+
+// A base chain longer than this is a loop (a preset that extends itself, maybe through others).
+constexpr int kMaxPresetDepth = 8;
+
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> items;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!trim(item).empty()) items.push_back(trim(item));
+  return items;
+}
+
+std::string base_of(const std::string& preset_path, int depth) {
   for (const IniValue& v : analysis::read_ini_file(preset_path)) {
-    if (v.key.rfind("study.", 0) != 0) continue;
-    if (v.key == "study.controls") {
-      o.controls = parse_controls(v.value, v.origin + ": study.controls");
-      continue;
+    if (v.key != "study.base") continue;
+    if (depth >= kMaxPresetDepth)
+      throw ParameterError(v.origin + ": study.base: presets extend each other in a loop (or more than " +
+                           std::to_string(kMaxPresetDepth) + " deep)");
+    const fs::path dir = fs::path(preset_path).parent_path();
+    const fs::path base = v.value.find(".ini") != std::string::npos ? dir / v.value : dir / (v.value + ".ini");
+    if (!fs::exists(base)) throw ParameterError(v.origin + ": study.base = " + v.value + ": " + base.string() + " does not exist");
+    return base.string();
+  }
+  return {};
+}
+
+StudyOptions study_options_of(const std::string& preset_path, int depth) {
+  const std::string base = base_of(preset_path, depth);
+  StudyOptions o = base.empty() ? StudyOptions{} : study_options_of(base, depth + 1);
+  for (const IniValue& v : analysis::read_ini_file(preset_path)) {
+    if (v.key.rfind("study.", 0) != 0 || v.key == "study.base") continue;
+    const std::string origin = v.origin + ": " + v.key;
+    if (v.key == "study.controls") o.controls = parse_controls(v.value, origin);
+    else if (v.key == "study.magnifications") o.magnifications = parse_magnifications(v.value, origin);
+    else if (v.key == "study.scenarios") o.scenarios = split_list(v.value);  // the matrix checks them against its folder
+    else if (v.key == "study.strict") {
+      if (v.value != "true" && v.value != "false")
+        throw ParameterError(origin + " = '" + v.value + "'; allowed: true, false");
+      o.strict = v.value == "true";
+    } else {
+      throw ParameterError(v.origin + ": unknown key '" + v.key +
+                           "'; known in [study]: base, strict, controls, scenarios, magnifications");
     }
-    if (v.key != "study.strict")
-      throw ParameterError(v.origin + ": unknown key '" + v.key + "'; known in [study]: strict, controls");
-    if (v.value != "true" && v.value != "false")
-      throw ParameterError(v.origin + ": study.strict = '" + v.value + "'; allowed: true, false");
-    o.strict = v.value == "true";
   }
   return o;
 }
+
+}  // namespace
+
+std::string preset_base(const std::string& preset_path) { return base_of(preset_path, 0); }
+
+StudyOptions read_study_options(const std::string& preset_path) {
+  return preset_path.empty() ? StudyOptions{} : study_options_of(preset_path, 0);
+}
+
+std::vector<int> parse_magnifications(const std::string& list, const std::string& origin) {
+  std::vector<int> out;
+  for (int m : kPaperMagnifications)
+    for (const std::string& item : split_list(list))
+      if (item == std::to_string(m) && std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
+  std::string ladder;
+  for (int m : kPaperMagnifications) ladder += (ladder.empty() ? "" : ", ") + std::to_string(m);
+  for (const std::string& item : split_list(list))
+    if (std::none_of(out.begin(), out.end(), [&](int m) { return item == std::to_string(m); }))
+      throw ParameterError(origin + ": '" + item + "' is not a magnification of the ladder " + ladder);
+  if (out.empty()) throw ParameterError(origin + ": no magnification given; the ladder is " + ladder);
+  return out;
+}
+
+std::vector<std::string> parse_scenario_list(const std::string& list) { return split_list(list); }
 
 }  // namespace spa::studies

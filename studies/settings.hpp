@@ -39,7 +39,8 @@ class Settings {
   void load_text(const std::string& text, const std::string& name);
   // A preset file: keys <scenario>.<section>.<key> apply to that scenario, all.<section>.<key>
   // to every one (a scenario's own keys win over all.*); study.<key> are the matrix's own
-  // options (read_study_options), not scenario keys. `scenarios` are the known names; a key
+  // options (read_study_options), not scenario keys. A preset with study.base = P extends
+  // preset P (its keys first, then this file's). `scenarios` are the known names; a key
   // for any other is an error. Throws ParameterError naming file and line.
   void load_preset(const std::string& path, const std::string& scenario, const std::vector<std::string>& scenarios);
   // "section.key=value", e.g. from --set. Throws ParameterError.
@@ -73,13 +74,26 @@ class Settings {
 
 // A preset's options for the matrix as a whole ([study] section), each overridden by the
 // `all` option of the same name: strict = true makes an INCONCLUSIVE verdict fail the run;
-// controls = naive adds the control arms at every m > 1 (both the nightly's settings).
-// Unknown keys are errors.
+// controls = naive adds the control arms at every m > 1 (both the nightly's settings);
+// scenarios and magnifications (comma-separated) narrow the matrix, as the studies of one
+// confounder do (a mesh study runs m = 1 only). base = P: start from preset P's options
+// (a name in the same folder, or a file relative to it). Unknown keys are errors.
 struct StudyOptions {
   bool strict = false;
   std::vector<SpaMode> controls;
+  std::vector<std::string> scenarios;  // empty: every scenario of the folder
+  std::vector<int> magnifications{kPaperMagnifications.begin(), kPaperMagnifications.end()};
 };
 StudyOptions read_study_options(const std::string& preset_path);
+
+// The preset a preset extends (its study.base, resolved), or "" when it extends none.
+std::string preset_base(const std::string& preset_path);
+
+// "1, 3, 6": magnifications of the ladder (solver/spa/scaling.hpp), in its order, each once;
+// ParameterError naming `origin` for any other.
+std::vector<int> parse_magnifications(const std::string& list, const std::string& origin);
+// "group_d_dry, group_a_bubbling": the names, trimmed (the matrix checks them).
+std::vector<std::string> parse_scenario_list(const std::string& list);
 
 // "naive" (a comma-separated list of the modes of solver/spa/scaling.hpp other than spa),
 // or "none" / "" for no control arm. Throws ParameterError naming `origin`.

@@ -59,6 +59,7 @@ spa_add_layer_tests(spa_reports_tests spa_reports
   reports/test_plots.cpp
   reports/test_verdicts.cpp
   reports/test_controls.cpp
+  reports/test_findings.cpp
 )
 
 # The app: the commands called in-process, the executable spawned as a user would, and the
@@ -85,3 +86,10 @@ spa_add_cli_test(cli.demo_rejects_bad_restitution 2
 spa_add_cli_test(cli.version_names_the_build_and_libraries 0 "spa-validate [0-9a-f]+.*Eigen 3\\.[0-9.]+, OpenCV 4\\.[0-9.]+, Boost 1\\.[0-9.]+" --version)
 spa_add_cli_test(cli.list_shows_scenarios_and_models 0
                  "group_a_bubbling.*group_d_wet.*nightly.*paper.*smoke.*ergun_wen_yu.*di_felice.*liquid_bridge_mikami" list)
+spa_add_cli_test(cli.all_refuses_a_scenario_the_folder_lacks 2
+                 "no scenario 'group_d_dryy' in .*; known: group_a_bubbling, group_a_homogeneous, group_d_dry, group_d_wet"
+                 all --preset smoke --scenarios group_d_dryy --out cli_unused)
+spa_add_cli_test(cli.all_refuses_a_magnification_off_the_ladder 2
+                 "--magnifications: '2' is not a magnification of the ladder 1, 3, 6" all --preset smoke --magnifications 2 --out cli_unused)
+spa_add_cli_test(cli.list_shows_the_study_presets 0 "mesh-fine +the mesh study.*paper-width.*spring-2 .*wide +the width study" list)
+spa_add_cli_test(cli.findings_needs_a_results_folder 2 "give one or more results folders" findings)

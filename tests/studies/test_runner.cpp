@@ -142,22 +142,6 @@ namespace {
 const std::string kScenarioDir = SPA_SOURCE_DIR "/studies/scenarios";
 const std::string kPresetDir = SPA_SOURCE_DIR "/studies/presets";
 
-TEST(Presets, EveryPresetValidatesForEveryScenario) {
-  const std::vector<std::string> presets = scenario_names(kPresetDir);  // the .ini stems
-  for (const char* shipped : {"paper", "nightly", "smoke"})
-    EXPECT_NE(std::find(presets.begin(), presets.end(), shipped), presets.end()) << shipped;
-  for (const std::string& preset : presets)
-    for (const std::string& name : scenario_names(kScenarioDir)) {
-      Settings s(scenario_schema());
-      s.load_file(kScenarioDir + "/" + name + ".ini");
-      EXPECT_NO_THROW({
-        s.load_preset(kPresetDir + "/" + preset + ".ini", name, scenario_names(kScenarioDir));
-        s.validate();
-        for (int m : {1, 3, 6}) make_run_setup(s, SpaScaling{.m = m}, 1);
-      }) << preset << " / " << name;
-    }
-}
-
 TEST(Presets, ScenarioKeysWinOverAllAndUnknownScenariosAreNamed) {
   Settings s(scenario_schema());
   s.load_file(kScenarioDir + "/group_d_dry.ini");
@@ -198,6 +182,38 @@ TEST(Matrix, ControlArmsRunBesideSpaAtEveryLargerM) {
   for (std::size_t k = 0; k < scenarios * 2; ++k) EXPECT_EQ(runs[k].spa.m, 1) << "the longest runs first";
   m.controls.clear();
   EXPECT_EQ(matrix_runs(m).size(), scenarios * 2 * 3);
+}
+
+// A study of one confounder narrows the matrix: named scenarios, some magnifications; every
+// run knows the largest m that shares its mesh, and a name the folder lacks is refused.
+TEST(Matrix, AStudyRunsItsScenariosAndMagnificationsOnly) {
+  MatrixRequest m;
+  m.scenario_dir = kScenarioDir;
+  m.n_seeds = 3;
+  m.scenarios = {"group_d_dry", "group_a_bubbling"};
+  m.magnifications = {1};
+  std::vector<std::string> labels;
+  for (const RunRequest& q : matrix_runs(m)) {
+    labels.push_back(run_label(q));
+    EXPECT_EQ(q.largest_m, 1) << run_label(q);
+  }
+  EXPECT_EQ(labels, (std::vector<std::string>{"group_d_dry m=1 seed 1", "group_d_dry m=1 seed 2", "group_d_dry m=1 seed 3",
+                                              "group_a_bubbling m=1 seed 1", "group_a_bubbling m=1 seed 2",
+                                              "group_a_bubbling m=1 seed 3"}));
+  m.magnifications = {3, 6};
+  m.n_seeds = 1;
+  EXPECT_EQ(matrix_runs(m).size(), 4u);
+  EXPECT_EQ(matrix_runs(m).front().largest_m, 6);
+  m.scenarios = {"group_d_dryy"};
+  try {
+    matrix_runs(m);
+    FAIL() << "an unknown scenario was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("no scenario 'group_d_dryy' in "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("known: group_a_bubbling, group_a_homogeneous, group_d_dry, group_d_wet"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // A control arm that the solver cannot integrate (the smoke's soft Group A spring under

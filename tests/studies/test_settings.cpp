@@ -234,6 +234,73 @@ TEST(StudyOptions, NightlyIsStrictAndBadKeysAreNamed) {
   fs::remove(bad);
 }
 
+// A study preset extends another: the base's keys and options first, then its own; a loop,
+// a missing base and a magnification off the ladder are errors naming file and line.
+TEST(StudyOptions, APresetExtendsItsBase) {
+  const fs::path dir = fs::temp_directory_path() / ("spa_preset_base_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "base.ini") << "[study]\nstrict = true\ncontrols = naive\n[all.bed]\nn_particles = 100\n"
+                                     "[group_d_dry.bed]\nwidth = 0.2\nheight = 0.6\n";
+  std::ofstream(dir / "study.ini") << "[study]\nbase = base\nmagnifications = 6, 1\nscenarios = group_d_dry\n"
+                                      "controls = none\n[group_d_dry.bed]\nwidth = 0.3\n";
+  const StudyOptions o = read_study_options((dir / "study.ini").string());
+  EXPECT_TRUE(o.strict) << "from the base";
+  EXPECT_TRUE(o.controls.empty()) << "its own";
+  EXPECT_EQ(o.magnifications, (std::vector<int>{1, 6})) << "in the ladder's order";
+  EXPECT_EQ(o.scenarios, std::vector<std::string>{"group_d_dry"});
+  EXPECT_EQ(preset_base((dir / "study.ini").string()), (dir / "base.ini").string());
+  Settings s(scenario_schema());
+  s.load_file((kScenarios / "group_d_dry.ini").string());
+  s.load_preset((dir / "study.ini").string(), "group_d_dry", {"group_d_dry", "group_d_wet"});
+  EXPECT_EQ(s.integer("bed.n_particles"), 100) << "the base's";
+  EXPECT_EQ(s.real("bed.height"), 0.6) << "the base's";
+  EXPECT_EQ(s.real("bed.width"), 0.3) << "its own over the base's";
+  EXPECT_EQ(s.origin("bed.width"), (dir / "study.ini").string() + ":7");
+
+  std::ofstream(dir / "a.ini") << "[study]\nbase = b\n";
+  std::ofstream(dir / "b.ini") << "[study]\nbase = a.ini\n";
+  EXPECT_NE(error_of([&] { read_study_options((dir / "a.ini").string()); }).find("study.base: presets extend each other in a loop"),
+            std::string::npos);
+  std::ofstream(dir / "c.ini") << "[study]\nbase = nightlly\n";
+  EXPECT_NE(error_of([&] { read_study_options((dir / "c.ini").string()); }).find("c.ini:2: study.base = nightlly: "),
+            std::string::npos);
+  std::ofstream(dir / "d.ini") << "[study]\nmagnifications = 1, 2\n";
+  EXPECT_NE(error_of([&] { read_study_options((dir / "d.ini").string()); })
+                .find("d.ini:2: study.magnifications: '2' is not a magnification of the ladder 1, 3, 6"),
+            std::string::npos);
+  fs::remove_all(dir);
+}
+
+// Every shipped preset sets up every run it names (its scenarios x its magnifications), on
+// grids the largest of its m can share; the mesh study's m = 1 beds get their finer cells.
+TEST(StudyOptions, EveryShippedPresetSetsUpEveryRunItNames) {
+  const fs::path presets = SPA_SOURCE_DIR "/studies/presets";
+  std::vector<std::string> all;
+  for (const auto& e : fs::directory_iterator(kScenarios))
+    if (e.path().extension() == ".ini") all.push_back(e.path().stem().string());
+  for (const char* shipped : {"paper", "nightly", "smoke"}) EXPECT_TRUE(fs::exists(presets / (std::string(shipped) + ".ini")));
+  int checked = 0;
+  for (const auto& e : fs::directory_iterator(presets)) {
+    const StudyOptions o = read_study_options(e.path().string());
+    const int largest = *std::max_element(o.magnifications.begin(), o.magnifications.end());
+    for (const std::string& name : o.scenarios.empty() ? all : o.scenarios)
+      for (int m : o.magnifications) {
+        Settings s(scenario_schema());
+        s.load_file((kScenarios / (name + ".ini")).string());
+        s.load_preset(e.path().string(), name, all);
+        const RunSetup r = make_run_setup(s, SpaScaling{.m = m}, 1, largest);
+        if (e.path().stem() == "mesh-fine" && name == "group_d_dry") {
+          EXPECT_EQ(r.gas.nx, 40) << "0.14 m in 3.5 mm cells";
+          EXPECT_EQ(r.analysis_nx, 20) << "the analysis grid stays the common one";
+        }
+        ++checked;
+      }
+  }
+  // paper, nightly, smoke: 4 scenarios x 3 m; mesh-fine 2 x 1; wide 2 x 3; paper-width 1 x 2;
+  // spring-2 and spring-20 1 x 3 each.
+  EXPECT_EQ(checked, 3 * 4 * 3 + 2 + 6 + 2 + 2 * 3);
+}
+
 // The control arms: the nightly runs the naive one, the smoke none; spa is what is tested,
 // never its own control; "none" switches a preset's controls off.
 TEST(StudyOptions, ControlArmsByName) {

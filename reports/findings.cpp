@@ -1,0 +1,117 @@
+#include "findings.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include "studies/scenario.hpp"
+#include "studies/settings.hpp"
+#include "verdicts.hpp"
+
+namespace spa::reports {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Gas cells across the width, as the run set it up from its recorded inputs.
+int gas_cells_of(const analysis::RunAnalysis& r) {
+  studies::Settings s(studies::scenario_schema());
+  s.load_text(r.inputs, r.dir + "/meta.json inputs");
+  return studies::make_run_setup(s, SpaScaling{.m = r.m}, static_cast<std::uint64_t>(r.seed), r.m).gas.nx;
+}
+
+// "0.77 ± 0.05": the mean in `format`, the half-width in `half_format` (none for one seed).
+std::string cell(const SeedMean& v, const char* format, const char* half_format) {
+  if (!std::isfinite(v.mean)) return "n/a";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, format, v.mean);
+  std::string out = buf;
+  if (std::isfinite(v.half95)) {
+    std::snprintf(buf, sizeof buf, half_format, v.half95);
+    out += std::string(" ± ") + buf;
+  }
+  return out;
+}
+
+std::string percent(const SeedMean& v) {
+  const SeedMean p{100.0 * v.mean, 100.0 * v.half95, 100.0 * v.sd, v.n};
+  return std::isfinite(p.mean) ? cell(p, "%+.1f", "%.1f") + "%" : "n/a";
+}
+
+}  // namespace
+
+SeedMean seed_mean(const std::vector<double>& values) {
+  std::vector<double> x;
+  for (double v : values)
+    if (std::isfinite(v)) x.push_back(v);
+  SeedMean s{kNaN, kNaN, kNaN, static_cast<int>(x.size())};
+  if (x.empty()) return s;
+  const double n = static_cast<double>(x.size());
+  s.mean = std::accumulate(x.begin(), x.end(), 0.0) / n;
+  if (x.size() < 2) return s;
+  double ss = 0.0;
+  for (double v : x) ss += (v - s.mean) * (v - s.mean);
+  s.sd = std::sqrt(ss / (n - 1.0));
+  s.half95 = t_quantile_975(static_cast<int>(x.size()) - 1) * s.sd / std::sqrt(n);
+  return s;
+}
+
+std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
+  std::vector<UmfFinding> rows;
+  for (const std::string& scenario : study.scenarios())
+    for (int m : kPaperMagnifications) {
+      UmfFinding f;
+      f.scenario = scenario;
+      f.m = m;
+      std::vector<double> fit, weight, err_fit, err_weight, eps_0, eps_mf;
+      const auto u = [](const std::optional<analysis::UmfFit>& x) { return x ? x->u_mf : kNaN; };
+      bool has_branch = false;
+      for (int seed : study.seeds_of(scenario, m)) {
+        const analysis::RunAnalysis* r = study.find(scenario, m, seed);
+        if (!r) continue;
+        has_branch = has_branch || !r->defluidization.empty();
+        ++f.seeds;
+        f.W_over_d = r->bed_width / (m * r->d);
+        f.gas_cells = gas_cells_of(*r);
+        fit.push_back(u(r->umf));
+        weight.push_back(u(r->umf_weight_line));
+        eps_0.push_back(r->packing.voidage > 0.0 ? r->packing.voidage : kNaN);
+        eps_mf.push_back(r->eps_mf);
+        const analysis::RunAnalysis* ref = m == 1 ? nullptr : study.find(scenario, 1, seed);
+        err_fit.push_back(ref ? (u(r->umf) - u(ref->umf)) / u(ref->umf) : kNaN);
+        err_weight.push_back(ref ? (u(r->umf_weight_line) - u(ref->umf_weight_line)) / u(ref->umf_weight_line) : kNaN);
+      }
+      if (f.seeds == 0 || !has_branch) continue;
+      f.umf_fit = seed_mean(fit);
+      f.umf_weight = seed_mean(weight);
+      f.error_fit = seed_mean(err_fit);
+      f.error_weight = seed_mean(err_weight);
+      f.eps_0 = seed_mean(eps_0);
+      f.eps_mf = seed_mean(eps_mf);
+      rows.push_back(f);
+    }
+  return rows;
+}
+
+std::string umf_findings_markdown(const analysis::Study& study, const std::vector<UmfFinding>& rows) {
+  std::ostringstream s;
+  s << "### " << study.dir << " (preset " << study.record.preset << ", revision " << study.record.revision << ")\n\n"
+    << "Means over the seeds ± the half-width of their 95% interval; errors against the same seed's m = 1.\n\n"
+    << "| scenario | m | seeds | W/d' | gas cells across | u_mf fit (m/s) | SPA error (fit) | u_mf weight line (m/s) "
+       "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | eps_0 | eps_mf |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const UmfFinding& f : rows) {
+    char sd[64];
+    std::snprintf(sd, sizeof sd, "%.3g / %.3g", f.umf_fit.sd, f.umf_weight.sd);
+    s << "| " << f.scenario << " | " << f.m << " | " << f.seeds << " | " << static_cast<int>(std::lround(f.W_over_d))
+      << " | " << f.gas_cells << " | " << cell(f.umf_fit, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_fit))
+      << " | " << cell(f.umf_weight, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_weight)) << " | "
+      << (f.seeds > 1 ? sd : "-") << " | " << cell(f.eps_0, "%.4f", "%.4f") << " | " << cell(f.eps_mf, "%.3f", "%.3f") << " |\n";
+  }
+  return s.str();
+}
+
+}  // namespace spa::reports

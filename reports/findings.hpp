@@ -1,0 +1,40 @@
+#pragma once
+// The u_mf findings of a results folder, the table studies/findings.md is made of: for each
+// scenario with a defluidization branch and each m of the ladder, over the seeds, u_mf by
+// both estimators (analysis/umf.hpp: the fitted plateau and the weight line), SPA's error
+// against the same seed's m = 1 with its 95% interval, the packing (eps_0 of the poured bed,
+// eps_mf at u_mf), and what sets the harness's resolution: W/d' and gas cells across.
+// `spa-validate findings DIR...` prints it; comparing the tables of results folders that
+// differ in one confounder (mesh, width, spring, bridge gap) shows what that one does.
+
+#include <string>
+#include <vector>
+
+#include "analysis/study.hpp"
+
+namespace spa::reports {
+
+// A mean over the seeds with the half-width of its 95% interval (Student t; NaN for one
+// seed) and the seeds' standard deviation; NaN mean: no seed measured it.
+struct SeedMean {
+  double mean, half95, sd;
+  int n;
+};
+SeedMean seed_mean(const std::vector<double>& values);
+
+struct UmfFinding {
+  std::string scenario;
+  int m = 1;
+  int seeds = 0;            // runs of this scenario and m
+  double W_over_d = 0.0;    // bed width over d'
+  int gas_cells = 0;        // across the width
+  SeedMean umf_fit, umf_weight;  // m/s
+  SeedMean error_fit, error_weight;  // (u_mf(m) − u_mf(1)) / u_mf(1), same seed; none at m = 1
+  SeedMean eps_0, eps_mf;
+};
+std::vector<UmfFinding> umf_findings(const analysis::Study& study);
+
+// A Markdown table of the findings under a heading naming the folder.
+std::string umf_findings_markdown(const analysis::Study& study, const std::vector<UmfFinding>& rows);
+
+}  // namespace spa::reports
