@@ -64,18 +64,20 @@ pre { background: #f6f6f6; padding: 0.5em; font-size: 0.8em; overflow-x: auto; }
 // The models the runs used, from their recorded inputs; for the wet runs also the gap their
 // bridges saw (solver/spa/scaling.hpp's BridgeGap), which the paper leaves open.
 std::string models_of(const analysis::Study& st) {
-  std::set<std::string> drag, cohesion, gap;
+  std::set<std::string> drag, cohesion, gap, walls;
   for (const analysis::RunAnalysis& r : st.runs) {
     std::istringstream in(r.inputs);
-    std::string section, model, run_gap;
+    std::string section, model, run_gap, run_walls;
     for (std::string line; std::getline(in, line);) {
       if (line.rfind('[', 0) == 0) section = line;
       if (line.rfind("drag = ", 0) == 0) drag.insert(line.substr(7));
       if (section == "[cohesion]" && line.rfind("model = ", 0) == 0) model = line.substr(8);
       if (section == "[cohesion]" && line.rfind("gap = ", 0) == 0) run_gap = line.substr(6);
+      if (section == "[cohesion]" && line.rfind("walls = ", 0) == 0) run_walls = line.substr(8);
     }
     if (!model.empty()) cohesion.insert(model);
     if (model != "none" && !run_gap.empty()) gap.insert(run_gap);
+    if (model != "none" && !run_walls.empty()) walls.insert(run_walls);
   }
   const auto list = [](const std::set<std::string>& names) {
     std::string out;
@@ -83,7 +85,7 @@ std::string models_of(const analysis::Study& st) {
     return out;
   };
   return "drag: " + list(drag) + "; cohesion: " + list(cohesion) +
-         (gap.empty() ? "" : "; liquid-bridge gap: " + list(gap));
+         (gap.empty() ? "" : "; liquid-bridge gap: " + list(gap)) + (walls.empty() ? "" : "; walls: " + list(walls));
 }
 
 std::string verdict_rows(const std::vector<Verdict>& verdicts, const std::set<std::string>& plot_ids) {

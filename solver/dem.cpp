@@ -69,6 +69,10 @@ DemSystem::DemSystem(const DemConfig& cfg)
       cohesion_(&cohesion::find_cohesion_model(cfg.cohesion.model)),
       cohesion_law_(cohesion_->make(cfg.cohesion.params)),
       contact_cohesion_(cfg.cohesion.force_factor * cfg.cohesion.radius_ratio * cohesion_law_->contact_force_per_radius()),
+      wall_law_(cfg.cohesion.walls ? cohesion_->make(cohesion_->wall_params(cfg.cohesion.params)) : nullptr),
+      wall_contact_cohesion_(wall_law_ ? cfg.cohesion.force_factor * 2.0 * cfg.cohesion.radius_ratio *
+                                             wall_law_->contact_force_per_radius()
+                                       : 0.0),
       list_(cfg.width, cfg.height) {}
 
 void DemSystem::add_particle(const ParticleSpec& s) {
@@ -126,6 +130,7 @@ void DemSystem::prepare() {
   f_.resize(p_.size());
   v_pred_ = {p_.vx, p_.vy, p_.omega};  // at t = 0 the prediction is the velocity itself
   wall_history_.assign(p_.size(), {0.0, 0.0, 0.0, 0.0});
+  wall_bridge_.assign(p_.size(), {0, 0, 0, 0});
   rebuild_neighbors();
   compute_forces(0.0, 0.0);
   check_overlap();
@@ -141,6 +146,7 @@ void DemSystem::rebuild_neighbors() {
     p_.permute(order);
     f_.permute(order);
     permute_array(wall_history_, order);
+    permute_array(wall_bridge_, order);
   }
 
   const std::vector<std::int32_t> old_start = list_.row_start();
@@ -273,6 +279,10 @@ void DemSystem::compute_forces(double dt_history, double kick) {
   const double* mass = p_.mass.data();
   const double width = cfg_.width, height = cfg_.height;
   const HookeContact law = law_;
+  const cohesion::CohesionLaw* wall_law = wall_law_.get();
+  const bool forms_on_contact = cohesion_->forms_on_contact;
+  const double wall_radius = 2.0 * cfg_.cohesion.radius_ratio, factor = cfg_.cohesion.force_factor,
+               gap_ratio = cfg_.cohesion.gap_ratio;
 
   // External forces first, into zeroed accumulators, so that pass 2 can finish each
   // particle (sum of all forces, then the half-kick) in one sweep.
@@ -303,16 +313,27 @@ void DemSystem::compute_forces(double dt_history, double kick) {
       ft += pair_force_[q].ft;
     }
     std::array<double, 4>& wall_xi = wall_history_[i];
+    std::array<std::uint8_t, 4>& bridge = wall_bridge_[i];
     for (int w = 0; w < 4; ++w) {
       double& xi = wall_xi[static_cast<std::size_t>(w)];
+      std::uint8_t& wet = bridge[static_cast<std::size_t>(w)];
       const double overlap = wall_overlap(w, x[i], y[i], rad[i], width, height);
       if (overlap <= 0.0) {
         xi = 0.0;
+        if (wall_law) {  // apart: the bridge pulls towards the wall until it ruptures
+          const bool acts = wet != 0 || !forms_on_contact;
+          const double f_coh = acts ? factor * wall_law->force(wall_radius * rad[i], -gap_ratio * overlap) : 0.0;
+          wet = f_coh > 0.0;
+          fx += f_coh * kWallNx[w];
+          fy += f_coh * kWallNy[w];
+        }
         continue;
       }
+      wet = 1;
       const ContactForce f = law.force(wall_kinematics(w, overlap, vx[i], vy[i], om[i], lever[i]), law.eta(mass[i]), xi, dt_history);
-      fx += -f.normal * kWallNx[w] - f.tangential * kWallNy[w];
-      fy += -f.normal * kWallNy[w] + f.tangential * kWallNx[w];
+      const double f_n = wall_law ? f.normal - wall_contact_cohesion_ * rad[i] : f.normal;
+      fx += -f_n * kWallNx[w] - f.tangential * kWallNy[w];
+      fy += -f_n * kWallNy[w] + f.tangential * kWallNx[w];
       ft += f.tangential;
       xi = f.history;
       max_ratio = std::max(max_ratio, overlap / rad[i]);

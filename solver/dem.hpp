@@ -49,7 +49,9 @@ inline constexpr double kMaxDtOverTc = 0.1;
 // pouring, and that bed must still run as the control case.
 inline constexpr double kMaxOverlapOverRadius = 0.5;
 
-// Cohesion between particles (cohesion/cohesion_model.hpp). Particle–wall pairs stay dry.
+// Cohesion between particles (cohesion/cohesion_model.hpp), and between particles and walls
+// when `walls` is set (the law at twice the radius: CohesionModel::wall_params); otherwise
+// walls stay dry.
 // The SPA layer sets radius_ratio = 1/m and force_factor = m³ (spa/scaling.hpp).
 struct CohesionConfig {
   std::string model = "none";
@@ -57,6 +59,7 @@ struct CohesionConfig {
   double radius_ratio = 1.0;  // radius the law sees / contact radius, -
   double force_factor = 1.0;  // factor on the law's force, -
   double gap_ratio = 1.0;     // gap the law sees / the pair's surface gap, - (spa/scaling.hpp's BridgeGap)
+  bool walls = false;         // particle–wall pairs feel the law too
 };
 
 struct DemConfig {
@@ -173,6 +176,8 @@ class DemSystem {
   const cohesion::CohesionModel* cohesion_;
   std::shared_ptr<const cohesion::CohesionLaw> cohesion_law_;  // shared: copies of a system share the law
   double contact_cohesion_;  // cohesive force at contact per contact radius (with SPA scaling), N/m
+  std::shared_ptr<const cohesion::CohesionLaw> wall_law_;  // null: dry walls
+  double wall_contact_cohesion_;  // as contact_cohesion_, for a particle touching a wall
   Particles p_;
   Forces f_;
   NeighborList list_;
@@ -186,6 +191,7 @@ class DemSystem {
   std::vector<PairForce> pair_force_;
   std::vector<double> pair_eta_;                     // η_n of the pair, N s/m
   std::vector<std::array<double, 4>> wall_history_;  // ξ per particle, per wall (Wall order), m
+  std::vector<std::array<std::uint8_t, 4>> wall_bridge_;  // 1 while a bridge joins particle and wall
   std::vector<ExternalForce*> external_;
   Velocities v_pred_;  // v(t) + dt a(t), seen by the velocity-dependent contact forces
   double t_ = 0.0;

@@ -43,6 +43,8 @@ constexpr KeyDecl kFlowKeys[] = {
     {"cohesion.model", ValueType::text, "", "none", kAny, "cohesion law (spa-validate list)"},
     {"cohesion.gap", ValueType::text, "", "representative", kAny,
      "gap the law sees for a representative pair h' apart: representative (h') or scaled (h'/m); see solver/spa/scaling.hpp"},
+    {"cohesion.walls", ValueType::text, "", "dry", kAny,
+     "dry: walls feel no cohesion; wet: particle-wall pairs feel the law too (at twice the radius, Derjaguin)"},
 };
 constexpr KeyDecl kRunKeys[] = {
     {"run.t_end", ValueType::real, "s", "", positive(), "simulated time"},
@@ -182,6 +184,10 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
   r.dem.material = spa.contact(original);
   r.dem.cohesion = spa.cohesion(s.text("cohesion.model"), coh,
                                 parse_bridge_gap(s.text("cohesion.gap"), s.origin("cohesion.gap") + ": cohesion.gap"));
+  const std::string& walls_wet = s.text("cohesion.walls");
+  if (walls_wet != "dry" && walls_wet != "wet")
+    throw ParameterError(s.origin("cohesion.walls") + ": cohesion.walls = '" + walls_wet + "'; allowed: dry, wet");
+  r.dem.cohesion.walls = walls_wet == "wet";
   // Every bed of a scenario steps with the original pair's contact time, so that neither the
   // DEM step nor the gas step (dem_substeps of it) varies with m or arm: an SPA pair's t_c
   // equals the original's (k' = m³ k, M' = m³ M), a naive pair's is m^1.5 longer, and its

@@ -18,18 +18,20 @@ class NoCohesion final : public CohesionLaw {
   double contact_force_per_radius() const override { return 0.0; }
 };
 
+CohesionParams same(const CohesionParams& p) { return p; }
+
 template <class Law>
 std::unique_ptr<CohesionLaw> make(const CohesionParams& p) {
   return std::make_unique<Law>(p);
 }
 
 const std::array<CohesionModel, 3> kModels{{
-    {"none", "dry particles: no cohesion", "-", false, {}, &make<NoCohesion>},
+    {"none", "dry particles: no cohesion", "-", false, {}, &make<NoCohesion>, &same},
     {"liquid_bridge_mikami", "pendular liquid bridge, forms at contact, ruptures at h_c",
      "Mikami, Kamiya & Horio 1998, Chem. Eng. Sci. 53:1927; rupture: Lian et al. 1993", true,
-     LiquidBridgeMikami::kParams, &make<LiquidBridgeMikami>},
+     LiquidBridgeMikami::kParams, &make<LiquidBridgeMikami>, &LiquidBridgeMikami::wall_params},
     {"van_der_waals", "Hamaker sphere-sphere attraction with a gap floor and cut-off",
-     "Hamaker 1937, Physica 4:1058", false, VanDerWaals::kParams, &make<VanDerWaals>},
+     "Hamaker 1937, Physica 4:1058", false, VanDerWaals::kParams, &make<VanDerWaals>, &VanDerWaals::wall_params},
 }};
 
 }  // namespace

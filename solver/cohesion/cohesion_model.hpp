@@ -51,6 +51,12 @@ struct CohesionModel {
   bool forms_on_contact;  // true: acts only on pairs that touched since they last parted
   std::span<const ParamDecl<CohesionParams>> params;  // the ones this law uses
   std::unique_ptr<CohesionLaw> (*make)(const CohesionParams&);
+  // Particle–wall pairs (optional, DemConfig's cohesion.walls): by Derjaguin's approximation
+  // a sphere of radius r against a plane feels what a pair of equal spheres of radius 2r
+  // feels (the same effective radius r), so the DEM evaluates the law at 2r with these
+  // parameters: the pair's own with whatever is defined per radius rescaled to 2r, so that
+  // the wall bridge holds the same liquid volume and reaches as far as the pair's.
+  CohesionParams (*wall_params)(const CohesionParams&);
 
   void validate(const CohesionParams& p) const { require_params(p, params); }
 };

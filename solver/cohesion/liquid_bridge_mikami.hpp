@@ -45,6 +45,16 @@ class LiquidBridgeMikami final : public CohesionLaw {
       {"theta", "rad", &CohesionParams::theta, closed(0.0, 0.873), "contact angle"},
   };
 
+  // A wall bridge holds the same liquid volume V = V̂ r³ as a pair's: at 2r that is V̂/8.
+  // It then ruptures at the same gap (ĥ_c ∝ V̂^(1/3)) and, at contact, pulls twice as
+  // hard (F̂(0) = 1.77 at V̂/8 = 0.00125 against 1.75 at 0.01, on twice the radius), the
+  // sphere–plane capillary force of twice the sphere–sphere one.
+  static CohesionParams wall_params(const CohesionParams& p) {
+    CohesionParams w = p;
+    w.V_hat = p.V_hat / 8.0;
+    return w;
+  }
+
   double force(double r, double gap) const override {
     const double h_hat = gap / r;
     return h_hat > h_c_hat_ ? 0.0 : pi_gamma_ * r * hat(h_hat);

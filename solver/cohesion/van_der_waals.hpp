@@ -24,6 +24,14 @@ class VanDerWaals final : public CohesionLaw {
       {"h_max_over_r", "", &CohesionParams::h_max_over_r, open_closed(0.0, 1.0), "van der Waals cut-off / r"},
   };
 
+  // At 2r the same cut-off gap is half the fraction of the radius (Hamaker's sphere–plane
+  // force A r / (6 h²) is then the law at 2r).
+  static CohesionParams wall_params(const CohesionParams& p) {
+    CohesionParams w = p;
+    w.h_max_over_r = 0.5 * p.h_max_over_r;
+    return w;
+  }
+
   double force(double r, double gap) const override {
     if (gap > h_max_over_r_ * r) return 0.0;
     const double h = std::max(gap, h_min_);

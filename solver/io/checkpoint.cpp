@@ -40,6 +40,8 @@ void DemSystem::write_blocks(io::BlockWriter& w) const {
   w.add_scalar("config.cohesion.params", cfg_.cohesion.params);
   w.add_scalar("config.cohesion.radius_ratio", cfg_.cohesion.radius_ratio);
   w.add_scalar("config.cohesion.force_factor", cfg_.cohesion.force_factor);
+  w.add_scalar("config.cohesion.gap_ratio", cfg_.cohesion.gap_ratio);
+  w.add_scalar("config.cohesion.walls", static_cast<std::int32_t>(cfg_.cohesion.walls));
   w.add_scalar("time", t_);
   w.add_scalar("steps", step_);
   w.add_scalar("prepared", static_cast<std::int32_t>(prepared_));
@@ -61,6 +63,7 @@ void DemSystem::write_blocks(io::BlockWriter& w) const {
   w.add("wall_history", wall_history_);
   w.add("pair_history", pair_history_);
   w.add("pair_bridge", pair_bridge_);
+  w.add("wall_bridge", wall_bridge_);
   w.add_scalar("list.skin", list_.skin());
   w.add_scalar("list.range", list_.range());
   w.add("list.x_ref", list_.x_ref());
@@ -87,6 +90,8 @@ DemSystem DemSystem::from_blocks(const io::BlockReader& r) {
   cfg.cohesion.params = r.get_scalar<cohesion::CohesionParams>("config.cohesion.params");
   cfg.cohesion.radius_ratio = r.get_scalar<double>("config.cohesion.radius_ratio");
   cfg.cohesion.force_factor = r.get_scalar<double>("config.cohesion.force_factor");
+  cfg.cohesion.gap_ratio = r.get_scalar<double>("config.cohesion.gap_ratio");
+  cfg.cohesion.walls = r.get_scalar<std::int32_t>("config.cohesion.walls") != 0;
 
   DemSystem s(cfg);
   s.t_ = r.get_scalar<double>("time");
@@ -115,11 +120,12 @@ DemSystem DemSystem::from_blocks(const io::BlockReader& r) {
   s.wall_history_ = r.get<std::array<double, 4>>("wall_history");
   s.pair_history_ = r.get<double>("pair_history");
   s.pair_bridge_ = r.get<std::uint8_t>("pair_bridge");
+  s.wall_bridge_ = r.get<std::array<std::uint8_t, 4>>("wall_bridge");
   s.list_.set_cutoff(r.get_scalar<double>("list.skin"), r.get_scalar<double>("list.range"));
   auto row_start = r.get<std::int32_t>("list.row_start");
   auto neighbors = r.get<std::int32_t>("list.neighbors");
   if (row_start.size() != n + 1 || neighbors.size() != s.pair_history_.size() ||
-      s.pair_bridge_.size() != s.pair_history_.size() ||
+      s.pair_bridge_.size() != s.pair_history_.size() || s.wall_bridge_.size() != n || s.wall_history_.size() != n ||
       static_cast<std::size_t>(row_start.back()) != neighbors.size())
     throw std::runtime_error("'" + path + "': neighbour list does not match the particles");
   s.list_.restore(r.get<double>("list.x_ref"), r.get<double>("list.y_ref"), std::move(row_start), std::move(neighbors));

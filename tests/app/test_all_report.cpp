@@ -52,7 +52,8 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
     EXPECT_NE(verdicts.find("\"band\": \"" + b.id + "\""), std::string::npos) << b.id;
   }
   EXPECT_NE(verdicts.find("\"preset\": \"smoke\""), std::string::npos);
-  EXPECT_NE(html.find("; liquid-bridge gap: representative"), std::string::npos) << "the page names the gap the wet beds used";
+  EXPECT_NE(html.find("; liquid-bridge gap: representative ; walls: dry"), std::string::npos)
+      << "the page names the gap the wet beds used, and their walls";
   // Every verdict of the smoke matrix as it stands: 50 ms of fluidization has no plateau
   // and no mixing to measure (INCONCLUSIVE), the paper-scale bands are NOT-RUN, and what
   // can be measured passes. A change of any row is a change of the harness to look at.

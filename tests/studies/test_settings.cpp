@@ -193,14 +193,22 @@ TEST(RunSetup, EveryBedOfAScenarioStepsWithTheOriginalTimeStep) {
     }
 }
 
-// cohesion.gap reaches the DEM as the ratio of the gap the law sees to the pair's gap.
-TEST(RunSetup, TheBridgeGapIsAScenarioKey) {
+// cohesion.gap reaches the DEM as the ratio of the gap the law sees to the pair's gap, and
+// cohesion.walls as wet or dry walls.
+TEST(RunSetup, TheBridgeGapAndWetWallsAreScenarioKeys) {
   Settings s(scenario_schema());
   s.load_file((kScenarios / "group_d_wet.ini").string());
   EXPECT_EQ(make_run_setup(s, SpaScaling{.m = 3}, 1).dem.cohesion.gap_ratio, 1.0) << "default: representative";
   s.set("cohesion.gap=scaled");
   EXPECT_DOUBLE_EQ(make_run_setup(s, SpaScaling{.m = 3}, 1).dem.cohesion.gap_ratio, 1.0 / 3.0);
   EXPECT_EQ(make_run_setup(s, SpaScaling{.m = 1}, 1).dem.cohesion.gap_ratio, 1.0);
+  EXPECT_FALSE(make_run_setup(s, SpaScaling{.m = 3}, 1).dem.cohesion.walls) << "default: dry walls";
+  s.set("cohesion.walls=wet");
+  EXPECT_TRUE(make_run_setup(s, SpaScaling{.m = 3}, 1).dem.cohesion.walls);
+  s.set("cohesion.walls=damp", "wet.ini:10");
+  EXPECT_NE(error_of([&] { make_run_setup(s, SpaScaling{.m = 3}, 1); }).find("wet.ini:10: cohesion.walls = 'damp'; allowed: dry, wet"),
+            std::string::npos);
+  s.set("cohesion.walls=dry");
   s.set("cohesion.gap=similar", "wet.ini:9");
   EXPECT_NE(error_of([&] { make_run_setup(s, SpaScaling{.m = 3}, 1); })
                 .find("wet.ini:9: cohesion.gap: 'similar' is no bridge gap; allowed: representative, scaled"),

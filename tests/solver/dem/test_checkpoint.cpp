@@ -16,8 +16,12 @@ namespace {
 
 // A box of 600 particles thrown about under gravity: collisions, sliding, wall contacts,
 // list rebuilds and spatial re-sorting all happen within a few thousand steps.
-DemSystem agitated_box(std::uint64_t seed) {
-  DemSystem s(config_for(0.9, 0.3, 0.05, 0.1, 0.1, -9.81));
+// Wet: liquid bridges with the scaled gap of m = 2 and wet walls, so that every cohesion
+// setting and bridge state must survive the checkpoint.
+DemSystem agitated_box(std::uint64_t seed, bool wet = false) {
+  DemConfig c = config_for(0.9, 0.3, 0.05, 0.1, 0.1, -9.81);
+  if (wet) c.cohesion = {.model = "liquid_bridge_mikami", .gap_ratio = 0.5, .walls = true};
+  DemSystem s(c);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> v(-0.5, 0.5), w(-100.0, 100.0);
   for (int i = 0; i < 30; ++i)
@@ -47,6 +51,24 @@ TEST(Checkpoint, RestartContinuesBitwiseIdentically) {
   EXPECT_EQ(resumed.steps(), straight.steps());
   EXPECT_EQ(resumed.time(), straight.time());
   EXPECT_TRUE(same_state_bitwise(resumed.particles(), straight.particles()));
+}
+
+TEST(Checkpoint, AWetBedWithWetWallsRestartsBitwiseToo) {
+  DemSystem straight = agitated_box(1, true);
+  straight.run(3000);
+  DemSystem first = agitated_box(1, true);
+  first.run(1500);
+  const std::string path = temp_path("restart_wet");
+  first.save_checkpoint(path);
+  DemSystem resumed = DemSystem::load_checkpoint(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(resumed.config().cohesion.gap_ratio, 0.5);
+  EXPECT_TRUE(resumed.config().cohesion.walls);
+  resumed.run(1500);
+  EXPECT_TRUE(same_state_bitwise(resumed.particles(), straight.particles()));
+  DemSystem dry = agitated_box(1);
+  dry.run(3000);
+  EXPECT_FALSE(same_state_bitwise(dry.particles(), straight.particles())) << "the bridges must have acted";
 }
 
 TEST(Checkpoint, SavedBeforeTheFirstStepAlsoResumes) {

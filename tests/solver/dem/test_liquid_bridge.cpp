@@ -150,6 +150,48 @@ TEST(LiquidBridge, TheBridgeGapSwitchSetsWhereARepresentativeBridgeRuptures) {
   }
 }
 
+// Wet walls (DemConfig cohesion.walls): a particle touching a wall is pulled into the
+// overlap where the spring balances the wall bridge, F_wall(0) = the law at 2r with the
+// wall's parameters (2.03 times the pair's at V̂ = 0.01: the sphere–plane capillary force of
+// about twice the sphere–sphere one); leaving, it feels the bridge until it ruptures at the
+// pair's rupture gap (the same liquid volume). Dry walls hold nothing.
+TEST(LiquidBridge, AWetWallPullsAParticleInAndHoldsItUntilTheBridgeRuptures) {
+  const double r = 0.5 * kD1;
+  const cohesion::CohesionModel& mikami = cohesion::find_cohesion_model("liquid_bridge_mikami");
+  const auto wall_law = mikami.make(mikami.wall_params(cohesion::CohesionParams{}));
+  const double f_wall = wall_law->force(2.0 * r, 0.0);
+  EXPECT_NEAR(f_wall / bridge_at_contact(), 2.03, 0.01);
+  EXPECT_NEAR(wall_law->range(2.0 * r), cohesion::LiquidBridgeMikami(cohesion::CohesionParams{}).range(r), 1e-15);
+  for (bool walls : {true, false}) {
+    DemConfig c = wet_config("liquid_bridge_mikami");
+    c.cohesion.walls = walls;
+    DemSystem s(c);
+    s.add_particle({.x = r - 1e-9, .y = 0.01, .d = kD1, .mass = sphere_mass(kRho1, kD1)});
+    s.run(20000);
+    const double overlap = r - s.particles().x[0];
+    if (!walls) {
+      EXPECT_LE(overlap, 2e-9) << "a dry wall does not pull";
+      continue;
+    }
+    EXPECT_NEAR(overlap, f_wall / c.material.k_n, 0.02 * f_wall / c.material.k_n);
+  }
+  DemConfig c = wet_config("liquid_bridge_mikami");
+  c.cohesion.walls = true;
+  DemSystem s(c);
+  s.add_particle({.x = r - 1e-9, .y = 0.01, .d = kD1, .mass = sphere_mass(kRho1, kD1), .vx = 0.3});
+  double gap_at_rupture = -1.0;
+  for (int k = 0; k < 40000 && gap_at_rupture < 0.0; ++k) {
+    const double v = s.particles().vx[0];
+    s.step();
+    const double gap = s.particles().x[0] - r;
+    if (gap > 0.0 && s.particles().vx[0] == v) gap_at_rupture = gap;
+  }
+  const double h_c = wall_law->range(2.0 * r);
+  ASSERT_GT(gap_at_rupture, 0.0) << "the wall bridge never ruptured";
+  EXPECT_NEAR(gap_at_rupture, h_c, 0.02 * h_c);
+  EXPECT_LT(s.particles().vx[0], 0.3) << "the bridge slowed the particle";
+}
+
 TEST(LiquidBridge, ABridgeGapIsNamedFromItsTable) {
   EXPECT_EQ(parse_bridge_gap("scaled", "x"), BridgeGap::scaled);
   EXPECT_EQ(parse_bridge_gap("representative", "x"), BridgeGap::representative);
