@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "../params.hpp"
+#include "../registry.hpp"
 
 namespace spa {
 
@@ -21,12 +22,11 @@ ContactMaterial SpaScaling::contact(const ContactMaterial& original) const {
 }
 
 BridgeGap parse_bridge_gap(std::string_view name, const std::string& origin) {
-  std::string allowed;
-  for (const BridgeGapRow& row : kBridgeGaps) {
-    if (row.name == name) return row.gap;
-    allowed += (allowed.empty() ? "" : ", ") + std::string(row.name);
+  try {
+    return find_by_name(kBridgeGaps, name, "bridge gap").gap;
+  } catch (const ParameterError& e) {
+    throw ParameterError(origin + ": " + e.what());
   }
-  throw ParameterError(origin + ": '" + std::string(name) + "' is no bridge gap; allowed: " + allowed);
 }
 
 CohesionConfig SpaScaling::cohesion(const std::string& model, const cohesion::CohesionParams& params,

@@ -78,7 +78,7 @@ inline constexpr std::array kBridgeGaps{
                  "the pair's own gap h': rupture at the original's absolute gap (capture velocity kept)"},
     BridgeGapRow{"scaled", BridgeGap::scaled, "h'/m: rupture at the original's strain (capture velocity sqrt(m) larger)"},
 };
-// The row named `name`; ParameterError naming `origin` and the allowed names otherwise.
+// The row named `name` (registry.hpp's lookup); ParameterError naming `origin` and the known names otherwise.
 BridgeGap parse_bridge_gap(std::string_view name, const std::string& origin);
 
 struct SpaScaling {

@@ -211,7 +211,7 @@ TEST(RunSetup, TheBridgeGapAndWetWallsAreScenarioKeys) {
   s.set("cohesion.walls=dry");
   s.set("cohesion.gap=similar", "wet.ini:9");
   EXPECT_NE(error_of([&] { make_run_setup(s, SpaScaling{.m = 3}, 1); })
-                .find("wet.ini:9: cohesion.gap: 'similar' is no bridge gap; allowed: representative, scaled"),
+                .find("wet.ini:9: cohesion.gap: unknown bridge gap 'similar'; known: representative, scaled"),
             std::string::npos);
 }
 

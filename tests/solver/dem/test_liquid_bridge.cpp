@@ -199,7 +199,7 @@ TEST(LiquidBridge, ABridgeGapIsNamedFromItsTable) {
     parse_bridge_gap("h/m", "test.ini:4: cohesion.gap");
     FAIL() << "an unknown gap was accepted";
   } catch (const ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find("test.ini:4: cohesion.gap: 'h/m' is no bridge gap; allowed: representative, scaled"),
+    EXPECT_NE(std::string(e.what()).find("test.ini:4: cohesion.gap: unknown bridge gap 'h/m'; known: representative, scaled"),
               std::string::npos)
         << e.what();
   }
