@@ -39,10 +39,10 @@ void BedSpec::validate() const {
   require_in("bed N (particle count)", n, "", Interval{0.0, 2e9, false, true});
   require_in("bed d (diameter)", d, "m", positive());
   require_in("bed rho_p (particle density)", rho_p, "kg/m^3", positive());
-  require_in("bed settle_tau", settle_tau, "s", positive());
+  require_in("bed settle_tau_over_tg", settle_tau_over_tg, "", positive());
   require_in("bed settle_speed", settle_speed, "", positive());
-  require_in("bed settle_max_time", settle_max_time, "s", positive());
-  require_in("bed relax_time", relax_time, "s", non_negative());
+  require_in("bed settle_max_over_tg", settle_max_over_tg, "", positive());
+  require_in("bed relax_over_tg", relax_over_tg, "", non_negative());
   require_in("bed lever_ratio", lever_ratio, "", open_closed(0.0, 1.0));
 }
 
@@ -101,26 +101,28 @@ DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgres
   }
 
   const double g = std::hypot(cfg.gx, cfg.gy);
-  const double v_tol = bed.settle_speed * std::sqrt(std::max(g, 1e-300) * bed.d);
-  SettlingDrag drag(bed.settle_tau);
+  if (!(g > 0.0)) throw ParameterError("pouring a bed needs gravity (gx, gy are both 0)");
+  const double t_g = std::sqrt(bed.d / g);
+  const double v_tol = bed.settle_speed * std::sqrt(g * bed.d);
+  SettlingDrag drag(bed.settle_tau_over_tg * t_g);
   s.add_external_force(drag);
-  const auto chunk = std::max<std::int64_t>(1, static_cast<std::int64_t>(0.01 / cfg.dt));
+  const auto chunk = std::max<std::int64_t>(1, static_cast<std::int64_t>(t_g / cfg.dt));
   // Let the pour reach the floor before testing for rest: a falling bed is not static.
-  const double fall_time = std::sqrt(2.0 * top / std::max(g, 1e-300));
+  const double fall_time = std::sqrt(2.0 * top / g);
   while (true) {
     run_unless_stopped(s, chunk, stop);
     const double v_max = s.max_speed();
     if (progress) progress(s.time(), v_max);
     if (s.time() > fall_time && v_max < v_tol) break;
-    if (s.time() > bed.settle_max_time) {
+    if (s.time() > bed.settle_max_over_tg * t_g) {
       std::ostringstream msg;
-      msg << "bed did not settle within settle_max_time = " << bed.settle_max_time << " s (largest speed " << v_max
-          << " m/s, threshold " << v_tol << " m/s)";
+      msg << "bed did not settle within settle_max_over_tg = " << bed.settle_max_over_tg << " t_g = "
+          << bed.settle_max_over_tg * t_g << " s (largest speed " << v_max << " m/s, threshold " << v_tol << " m/s)";
       throw SimulationError(msg.str());
     }
   }
   s.remove_external_force(drag);
-  run_unless_stopped(s, static_cast<std::int64_t>(std::ceil(bed.relax_time / cfg.dt)), stop);
+  run_unless_stopped(s, static_cast<std::int64_t>(std::ceil(bed.relax_over_tg * t_g / cfg.dt)), stop);
   return s;
 }
 

@@ -7,6 +7,14 @@
 // damps each contact's fast oscillation but hardly the slow acoustic modes of a tall bed,
 // which would otherwise ring for many seconds. The drag is removed for a final stretch of
 // plain DEM, so the bed returned is static under the model's own forces.
+//
+// The protocol has no length or time of its own: every time in it is a multiple of the
+// particles' free-fall time t_g = sqrt(d/|g|), every length and speed one of d and
+// sqrt(|g| d). So the pour is the same in units of d' at every m, and a bed differs from
+// the original only in what the model changes. With the former absolute τ_settle = 0.05 s
+// the Group A original bed (t_g = 3.2 ms at d = 0.1 mm) fell through a drag of 16 t_g and
+// its SPA beds through 9 and 6 t_g', so the pour itself packed them differently with m
+// (studies/findings.md, section 4).
 
 #include <cstdint>
 #include <functional>
@@ -20,16 +28,19 @@ struct BedSpec {
   double d = 0.0;           // diameter, m
   double rho_p = 0.0;       // density, kg/m^3
   std::uint64_t seed = 1;   // placement randomness
-  double settle_tau = 0.05;     // settling drag time scale τ_settle, s
-  double settle_speed = 1e-3;   // settled when every |v| < settle_speed · sqrt(|g| d), -
-  double settle_max_time = 10;  // give up (error) after this much simulated time, s
-  double relax_time = 0.02;     // plain DEM after the drag is removed, s
+  // The pour's times, in units of t_g = sqrt(d/|g|). 5 t_g is the drag the Group D
+  // original bed (d = 1 mm, t_g = 10 ms) was poured with before (0.05 s), whose packing the
+  // nightly's reference runs were checked on.
+  double settle_tau_over_tg = 5.0;     // settling drag time scale τ_settle / t_g, -
+  double settle_speed = 1e-3;          // settled when every |v| < settle_speed · sqrt(|g| d), -
+  double settle_max_over_tg = 1000.0;  // give up (error) after this long, in t_g, -
+  double relax_over_tg = 2.0;          // plain DEM after the drag is removed, in t_g, -
   double lever_ratio = 1.0;     // rotation radius / contact radius (SpaScaling::rotation_ratio), -
 
   void validate() const;
 };
 
-// Called now and then while settling (every 0.01 s simulated): simulated time (s) and the
+// Called now and then while settling (every t_g simulated): simulated time (s) and the
 // current largest speed (m/s).
 using SettleProgress = std::function<void(double t, double v_max)>;
 // Asked before every DEM step of the pour; true abandons it by throwing PourStopped (one

@@ -3,8 +3,9 @@
 // cohesion) fails a named test instead of drifting through the nightly unnoticed.
 //
 // Provenance: the `smoke` preset at m = 3, seed 1, run by `spa-validate all --preset smoke`
-// at the commit after 94e42a7 (2026-12-17: the scenarios' 7 d mesh, common to every m, in place
-// of 4 d' cells) on the development machine (x86-64, GCC 12, -march=native,
+// at the commit after 7f5acb1 (2026-12-17: the pour's times in units of t_g = sqrt(d'/g), in
+// place of an absolute 0.05 s settling drag; before that, 6d7675e: the 7 d mesh) on the
+// development machine (x86-64, GCC 12, -march=native,
 // Release), last row of each run's timeseries.csv (t = 0.05 s: u0 back at 0 after the
 // smoke protocol), and for the dry bed also its third row (t = 0.02 s, at the top of the
 // ramp to 1.2 m/s). The
@@ -56,15 +57,15 @@ void expect_regression(const std::string& scenario, const std::vector<Stored>& s
 }
 
 TEST(Regression, GroupDDrySmokeAtM3) {
-  expect_regression("group_d_dry", {{2, 0.02008704084, 1127.56719, 0.01377156245, 0.0540609264}, {5, 0.05007875158, -3.823392004, 0.01516050004, 0.05566693931}});
+  expect_regression("group_d_dry", {{2, 0.02008704084, 1332.92375, 0.01293901286, 0.0518386366}, {5, 0.05007875158, -20.84094755, 0.01538517643, 0.05448477678}});
 }
 
 TEST(Regression, GroupDWetSmokeAtM3) {
-  expect_regression("group_d_wet", {{5, 0.05007875158, -1.186211907, 0.01521124187, 0.05550263701}});
+  expect_regression("group_d_wet", {{5, 0.05007875158, -21.29136661, 0.01551505958, 0.05442970152}});
 }
 
 TEST(Regression, GroupABubblingSmokeAtM3) {
-  expect_regression("group_a_bubbling", {{5, 0.05006134603, 18.03711434, 0.001913813639, 0.00603929138}});
+  expect_regression("group_a_bubbling", {{5, 0.05006134603, 17.97704468, 0.001900542742, 0.006037003231}});
 }
 
 }  // namespace

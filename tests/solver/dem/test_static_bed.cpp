@@ -62,14 +62,14 @@ TEST(StaticBed, HalfSetsSplitTheBedAtItsMedianHeight) {
 }
 
 // A stop request is asked before every DEM step of the pour (so a 270,000 bed stops within
-// one step, not at the next 0.01 s of settling), and asking changes nothing in the bed.
+// one step, not at the next t_g of settling), and asking changes nothing in the bed.
 TEST(StaticBed, APourStopsBeforeItsNextStepAndAskingChangesNothing) {
   DemConfig cfg;
   cfg.width = 0.06;
   cfg.height = 0.1;
   cfg.dt = 0.05 * HookeContact(cfg.material).contact_time(0.5 * kMass());
   const BedSpec bed{.n = 301, .d = kD, .rho_p = kRho};
-  const auto steps_per_progress = static_cast<long>(0.01 / cfg.dt);
+  const auto steps_per_progress = static_cast<long>(std::sqrt(kD / kGravity) / cfg.dt);  // every t_g
   long asked = 0, asked_at_first_progress = -1;
   const DemSystem a = pour_bed(
       cfg, bed, [&](double, double) { if (asked_at_first_progress < 0) asked_at_first_progress = asked; },
@@ -87,6 +87,31 @@ TEST(StaticBed, APourStopsBeforeItsNextStepAndAskingChangesNothing) {
   EXPECT_THROW(pour_bed(cfg, bed, [&](double, double) { ++progress_calls; }, [&] { return ++calls == 7; }), PourStopped);
   EXPECT_EQ(calls, 7);
   EXPECT_EQ(progress_calls, 0);
+}
+
+// The pour adds no length or time of its own (solver/bed.hpp), so a bed m times larger in
+// every length, with springs m² stiffer (the same overlap relative to d under its weight)
+// and a step sqrt(m) longer, is the same pour in units of d and t_g. With m = 4 every
+// operation of the two pours differs by an exact power of two, so they agree to the bit:
+// any absolute time (a drag of fixed τ, a progress cadence in seconds) breaks this.
+TEST(StaticBed, ThePourHasNoScaleOfItsOwn) {
+  constexpr double m = 4.0;
+  auto pour = [&](double scale) {
+    DemConfig cfg;
+    cfg.width = 0.05 * scale;
+    cfg.height = 0.1 * scale;
+    cfg.material.k_n *= scale * scale;
+    cfg.dt = 0.05 * HookeContact(cfg.material).contact_time(0.5 * sphere_mass(kRho, scale * kD));
+    return pour_bed(cfg, {.n = 120, .d = scale * kD, .rho_p = kRho, .seed = 3});
+  };
+  const DemSystem a = pour(1.0), b = pour(m);
+  ASSERT_EQ(a.steps(), b.steps());
+  ASSERT_EQ(a.particles().size(), b.particles().size());
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    EXPECT_EQ(m * a.particles().x[i], b.particles().x[i]) << i;
+    EXPECT_EQ(m * a.particles().y[i], b.particles().y[i]) << i;
+  }
+  EXPECT_EQ(measure_bed(a).packing_fraction, measure_bed(b).packing_fraction);
 }
 
 TEST(StaticBed, TooManyParticlesForTheBoxIsAnError) {
