@@ -95,8 +95,9 @@ UmfFit fit_umf_curve(std::span<const UmfSample> points, const UmfOptions& opt = 
 // deviations of u_mf are alike (Group D dry 0.012 / 0.011, 0.012 / 0.011, 0.058 / 0.067
 // m/s at m = 1, 3, 6; Group A 1.1e-4 / 4.5e-5, 1.3e-4 / 1.4e-4, 1.2e-4 / 6.8e-5 m/s, fit /
 // weight line), so the weight line earns no switch there; it reads 3-5% higher, the
-// measured plateau lying a few percent below the weight (below). It should win on a slugging bed such as the
-// paper-width one; that is to be measured (`paper-width` preset) before it replaces the fit. Where
+// measured plateau lying a few percent below the weight (below). It should win on a
+// slugging bed such as the paper-width one; that is to be measured (`paper-width` preset)
+// before it replaces the fit. Where
 // the walls carry part of the bed, its plateau lies below the weight; the fixed-bed fit
 // then takes in the top points and this u_mf moves up (on the calm test curve of
 // tests/app/test_commands.cpp, u_mf = 0.65 m/s, a weight 10% above its plateau gave

@@ -159,6 +159,15 @@ double grid_cell(const Settings& s, const std::string& section, double d, int m,
   return size;
 }
 
+// A key with two allowed values: true for `first`, false for `second`, else an error naming both.
+bool is_first_of(const Settings& s, std::string_view key, std::string_view first, std::string_view second) {
+  const std::string& v = s.text(key);
+  if (v != first && v != second)
+    throw ParameterError(s.origin(key) + ": " + std::string(key) + " = '" + v + "'; allowed: " + std::string(first) + ", " +
+                         std::string(second));
+  return v == first;
+}
+
 int cells_across(double length, double cell) { return std::max(1, static_cast<int>(std::floor(length / cell))); }
 
 }  // namespace
@@ -184,10 +193,7 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
   r.dem.material = spa.contact(original);
   r.dem.cohesion = spa.cohesion(s.text("cohesion.model"), coh,
                                 parse_bridge_gap(s.text("cohesion.gap"), s.origin("cohesion.gap") + ": cohesion.gap"));
-  const std::string& walls_wet = s.text("cohesion.walls");
-  if (walls_wet != "dry" && walls_wet != "wet")
-    throw ParameterError(s.origin("cohesion.walls") + ": cohesion.walls = '" + walls_wet + "'; allowed: dry, wet");
-  r.dem.cohesion.walls = walls_wet == "wet";
+  r.dem.cohesion.walls = !is_first_of(s, "cohesion.walls", "dry", "wet");
   // Every bed of a scenario steps with the original pair's contact time, so that neither the
   // DEM step nor the gas step (dem_substeps of it) varies with m or arm: an SPA pair's t_c
   // equals the original's (k' = m³ k, M' = m³ M), a naive pair's is m^1.5 longer, and its
@@ -206,10 +212,7 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
   r.analysis_ny = cells_across(r.gas.height, analysis_cell);
   r.gas.depth = d_rep;
   for (const auto& d : kGasParams) r.gas.*d.field = s.real("gas." + std::string(d.name));
-  const std::string& walls = s.text("gas.walls");
-  if (walls != "no_slip" && walls != "free_slip")
-    throw ParameterError(s.origin("gas.walls") + ": gas.walls = '" + walls + "'; allowed: no_slip, free_slip");
-  r.gas.walls = walls == "no_slip" ? SideWall::no_slip : SideWall::free_slip;
+  r.gas.walls = is_first_of(s, "gas.walls", "no_slip", "free_slip") ? SideWall::no_slip : SideWall::free_slip;
   r.gas.inlet = parse_inlet(s.text("inlet.u0"), s.origin("inlet.u0"));
   r.gas.validate();
 
