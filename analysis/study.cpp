@@ -14,6 +14,7 @@
 #include "ini.hpp"
 #include "metrics.hpp"
 #include "run_record.hpp"
+#include "solver/bed.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/params.hpp"
 #include "vtk.hpp"
@@ -129,15 +130,26 @@ void check_fluidized(RunAnalysis& r) {
   r.never_fluidized = r.dP_weight > 0.0 && r.u0_max > 0.0 && r.dP_hold < kFluidizedWeightFraction * r.dP_weight;
 }
 
-// eps_mf from the bed height where u0 first falls to u_mf after its maximum.
-void voidage_at_umf(RunAnalysis& r) {
-  if (!r.umf || !(r.packing.height > 0.0)) return;
+// The first sample after the maximum of u0 where u0 has fallen to u_mf (nullopt: no u_mf).
+std::optional<std::size_t> umf_crossing(const RunAnalysis& r) {
+  if (!r.umf) return std::nullopt;
   const auto peak = static_cast<std::size_t>(std::max_element(r.u0.begin(), r.u0.end()) - r.u0.begin());
   for (std::size_t k = peak; k < r.u0.size(); ++k)
-    if (r.u0[k] <= r.umf->u_mf) {
-      r.eps_mf = 1.0 - (1.0 - r.packing.voidage) * r.packing.height / r.bed_height[k];
-      return;
-    }
+    if (r.u0[k] <= r.umf->u_mf) return k;
+  return std::nullopt;
+}
+
+// eps_mf from the bed height at the u_mf crossing; eps_end from the last particle snapshot.
+void voidage_at_umf(RunAnalysis& r) {
+  const std::optional<std::size_t> k = umf_crossing(r);
+  if (!k || !(r.packing.height > 0.0)) return;
+  r.eps_mf = 1.0 - (1.0 - r.packing.voidage) * r.packing.height / r.bed_height[*k];
+  if (r.particle_snapshots.empty() || r.particle_snapshots.back().t < r.t[*k]) return;
+  const ParticleSnapshot last = read_particles_vtk(r.particle_snapshots.back().file);
+  std::vector<double> radius(last.d.size());
+  for (std::size_t i = 0; i < radius.size(); ++i) radius[i] = 0.5 * last.d[i];
+  const BedShape shape = measure_bed_shape(last.x, last.y, radius, r.bed_width);
+  if (shape.packing_fraction > 0.0) r.eps_end = pseudo_2d_voidage(shape.packing_fraction);
 }
 
 // u_mf only where u0 falls after its maximum: a run that never defluidizes has no branch.
@@ -215,6 +227,8 @@ RunAnalysis analyse_run(const fs::path& dir, const RunId& id, const RunMeta& met
     r.H_L.push_back(row.H_L);
     r.bed_height.push_back(row.bed_height);
   }
+  for (const std::string& f : snapshot_files(dir.string(), "voidage")) r.voidage.push_back({f, 0.0});
+  for (const std::string& f : snapshot_files(dir.string(), "particles")) r.particle_snapshots.push_back({f, particles_vtk_time(f)});
   check_fluidized(r);
   fit_defluidization(r);
   voidage_at_umf(r);
@@ -224,8 +238,6 @@ RunAnalysis analyse_run(const fs::path& dir, const RunId& id, const RunMeta& met
   for (std::size_t k = 0; k < r.t.size(); ++k) mixing[k] = {r.t[k], r.H_L[k] / r.bed_height[k]};
   r.mixing = mixing_times_to_level(mixing, kBreakthroughMargin, 0.5);
 
-  for (const std::string& f : snapshot_files(dir.string(), "voidage")) r.voidage.push_back({f, 0.0});
-  for (const std::string& f : snapshot_files(dir.string(), "particles")) r.particle_snapshots.push_back({f, particles_vtk_time(f)});
   analyse_bubbles(r, dir, in);
   return r;
 }
@@ -293,7 +305,10 @@ std::vector<MetricRow> study_metrics(const Study& st) {
     if (!r.defluidization.empty()) {
       add("u_mf", "m/s", r.umf ? r.umf->u_mf : nan);
       if (r.dP_weight > 0.0) add("u_mf (weight line)", "m/s", r.umf_weight_line ? r.umf_weight_line->u_mf : nan);
-      if (r.packing.height > 0.0) add("eps_mf", "-", r.eps_mf);
+      if (r.packing.height > 0.0) {
+        add("eps_mf", "-", r.eps_mf);
+        add("eps_end", "-", r.eps_end);
+      }
       add("u_mf/Wen-Yu", "-", r.umf ? r.umf->u_mf / r.umf_wen_yu : nan);
       if (ref) add("u_mf error vs m=1", "-", r.umf && ref->umf ? relative_error(r.umf->u_mf, ref->umf->u_mf) : nan);
     }

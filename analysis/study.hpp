@@ -81,6 +81,11 @@ struct RunAnalysis {
   // H the run's bed_height (NaN without a u_mf or a recorded packing).
   BedPacking packing;
   double eps_mf = std::numeric_limits<double>::quiet_NaN();
+  // The defluidized bed's bulk voidage, measured on the last particle snapshot as the pour's
+  // bed was (solver/bed.hpp: 3 d' from walls, bottom and surface), when that snapshot comes
+  // after u0 fell below u_mf. Beside eps_mf it tells a looser bulk from a rougher or bulging
+  // surface, which the height reading cannot (NaN: no u_mf, or no snapshot after it).
+  double eps_end = std::numeric_limits<double>::quiet_NaN();
   double umf_wen_yu = 0.0;   // Wen & Yu (1966) for the original particle (correlations.hpp), m/s
   MixingTimes mixing;     // of H_L / H_bed (see kBreakthroughMargin)
   std::vector<BubbleLevel> bubbles;  // one per eps_bcl of the run's inputs
@@ -126,7 +131,7 @@ struct Study {
 Study control_arm(const Study& study, SpaMode mode);
 
 // Every comparison metric of the study (SPEC §5), per scenario, m and seed; the SPA
-// metrics are against the same seed's m = 1 run. Names: u_mf, u_mf (weight line), u_mf/Wen-Yu,
+// metrics are against the same seed's m = 1 run. Names: u_mf, u_mf (weight line), eps_mf, eps_end, u_mf/Wen-Yu,
 // u_mf error vs m=1, t_breakthrough, t_mixed, H_L error vs m=1, and per eps_bcl: bubbles, bubble count
 // ratio vs m=1, D_b W1 vs m=1, D_b KS vs m=1, mean u_b; wall time.
 struct MetricRow {

@@ -66,7 +66,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       UmfFinding f;
       f.scenario = scenario;
       f.m = m;
-      std::vector<double> fit, weight, err_fit, err_weight, eps_0, eps_mf;
+      std::vector<double> fit, weight, err_fit, err_weight, eps_0, eps_mf, eps_end;
       const auto u = [](const std::optional<analysis::UmfFit>& x) { return x ? x->u_mf : kNaN; };
       bool has_branch = false;
       for (int seed : study.seeds_of(scenario, m)) {
@@ -80,6 +80,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
         weight.push_back(u(r->umf_weight_line));
         eps_0.push_back(r->packing.voidage > 0.0 ? r->packing.voidage : kNaN);
         eps_mf.push_back(r->eps_mf);
+        eps_end.push_back(r->eps_end);
         const analysis::RunAnalysis* ref = m == 1 ? nullptr : study.find(scenario, 1, seed);
         err_fit.push_back(ref ? (u(r->umf) - u(ref->umf)) / u(ref->umf) : kNaN);
         err_weight.push_back(ref ? (u(r->umf_weight_line) - u(ref->umf_weight_line)) / u(ref->umf_weight_line) : kNaN);
@@ -91,6 +92,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       f.error_weight = seed_mean(err_weight);
       f.eps_0 = seed_mean(eps_0);
       f.eps_mf = seed_mean(eps_mf);
+      f.eps_end = seed_mean(eps_end);
       rows.push_back(f);
     }
   return rows;
@@ -101,15 +103,16 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
   s << "### " << study.dir << " (preset " << study.record.preset << ", revision " << study.record.revision << ")\n\n"
     << "Means over the seeds ± the half-width of their 95% interval; errors against the same seed's m = 1.\n\n"
     << "| scenario | m | seeds | W/d' | gas cells across | u_mf fit (m/s) | SPA error (fit) | u_mf weight line (m/s) "
-       "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | eps_0 | eps_mf |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | eps_0 | eps_mf | eps_end |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const UmfFinding& f : rows) {
     char sd[64];
     std::snprintf(sd, sizeof sd, "%.3g / %.3g", f.umf_fit.sd, f.umf_weight.sd);
     s << "| " << f.scenario << " | " << f.m << " | " << f.seeds << " | " << static_cast<int>(std::lround(f.W_over_d))
       << " | " << f.gas_cells << " | " << cell(f.umf_fit, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_fit))
       << " | " << cell(f.umf_weight, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_weight)) << " | "
-      << (f.seeds > 1 ? sd : "-") << " | " << cell(f.eps_0, "%.4f", "%.4f") << " | " << cell(f.eps_mf, "%.3f", "%.3f") << " |\n";
+      << (f.seeds > 1 ? sd : "-") << " | " << cell(f.eps_0, "%.4f", "%.4f") << " | " << cell(f.eps_mf, "%.3f", "%.3f") << " | "
+      << cell(f.eps_end, "%.4f", "%.4f") << " |\n";
   }
   return s.str();
 }

@@ -3,7 +3,7 @@
 // scenario with a defluidization branch and each m of the ladder, over the seeds, u_mf by
 // both estimators (analysis/umf.hpp: the fitted plateau and the weight line), SPA's error
 // against the same seed's m = 1 with its 95% interval, the packing (eps_0 of the poured bed,
-// eps_mf at u_mf), and what sets the harness's resolution: W/d' and gas cells across.
+// eps_mf at u_mf from the bed height, eps_end of the defluidized bed's bulk), and what sets the harness's resolution: W/d' and gas cells across.
 // `spa-validate findings DIR...` prints it; comparing the tables of results folders that
 // differ in one confounder (mesh, width, spring, bridge gap) shows what that one does.
 
@@ -30,7 +30,7 @@ struct UmfFinding {
   int gas_cells = 0;        // across the width
   SeedMean umf_fit, umf_weight;  // m/s
   SeedMean error_fit, error_weight;  // (u_mf(m) − u_mf(1)) / u_mf(1), same seed; none at m = 1
-  SeedMean eps_0, eps_mf;
+  SeedMean eps_0, eps_mf, eps_end;
 };
 std::vector<UmfFinding> umf_findings(const analysis::Study& study);
 

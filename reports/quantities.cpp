@@ -56,13 +56,15 @@ Measured umf_of(const RunAnalysis& r) {
   return unmeasurable("u_mf fit at " + label(r) + ": " + r.umf_error);
 }
 
-// "eps_0 = 0.452, eps_mf = 0.471 at m = 3": the packing beside a u_mf (issue 13: through
-// Ergun, 0.01 in eps moves a Group A u_mf by about 10%).
+// "eps_0 = 0.452, eps_mf = 0.471, eps_end = 0.455 at m = 3": the packing beside a u_mf
+// (issue 13: through Ergun, 0.01 in eps moves a Group A u_mf by about 10%).
 std::string packing_text(const RunAnalysis& r) {
   if (!(r.packing.height > 0.0)) return "";
-  char text[96];
-  if (std::isnan(r.eps_mf)) std::snprintf(text, sizeof text, "eps_0 = %.3f at %s", r.packing.voidage, label(r).c_str());
-  else std::snprintf(text, sizeof text, "eps_0 = %.3f, eps_mf = %.3f at %s", r.packing.voidage, r.eps_mf, label(r).c_str());
+  char text[128];
+  int n = std::snprintf(text, sizeof text, "eps_0 = %.3f", r.packing.voidage);
+  if (!std::isnan(r.eps_mf)) n += std::snprintf(text + n, sizeof text - n, ", eps_mf = %.3f", r.eps_mf);
+  if (!std::isnan(r.eps_end)) n += std::snprintf(text + n, sizeof text - n, ", eps_end = %.3f", r.eps_end);
+  std::snprintf(text + n, sizeof text - n, " at %s", label(r).c_str());
   return text;
 }
 

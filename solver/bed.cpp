@@ -140,31 +140,40 @@ void tag_half_sets(DemSystem& s) {
   s.set_tags(tag_by_id);
 }
 
+BedShape measure_bed_shape(std::span<const double> x, std::span<const double> y, std::span<const double> radius,
+                           double width) {
+  BedShape shape;
+  const std::size_t n = x.size();
+  if (n == 0) return shape;
+  const double d = 2.0 * *std::max_element(radius.begin(), radius.end());
+
+  const int n_cols = std::max(1, static_cast<int>(width / (2.0 * d)));
+  std::vector<double> col_top(static_cast<std::size_t>(n_cols), 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = std::clamp(static_cast<int>(x[i] / width * n_cols), 0, n_cols - 1);
+    col_top[static_cast<std::size_t>(c)] = std::max(col_top[static_cast<std::size_t>(c)], y[i] + radius[i]);
+  }
+  shape.height = std::accumulate(col_top.begin(), col_top.end(), 0.0) / n_cols;
+
+  const double x_lo = 3 * d, x_hi = width - 3 * d, y_lo = 3 * d, y_hi = shape.height - 3 * d;
+  if (x_hi > x_lo && y_hi > y_lo) {
+    double area = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (x[i] >= x_lo && x[i] < x_hi && y[i] >= y_lo && y[i] < y_hi) area += std::numbers::pi * radius[i] * radius[i];
+    shape.packing_fraction = area / ((x_hi - x_lo) * (y_hi - y_lo));
+  }
+  return shape;
+}
+
 BedStats measure_bed(const DemSystem& s) {
   const Particles& p = s.particles();
   const DemConfig& cfg = s.config();
   BedStats st;
-  const std::size_t n = p.size();
-  if (n == 0) return st;
-  const double d = 2.0 * *std::max_element(p.radius.begin(), p.radius.end());
-
-  const int n_cols = std::max(1, static_cast<int>(cfg.width / (2.0 * d)));
-  std::vector<double> col_top(static_cast<std::size_t>(n_cols), 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int c = std::clamp(static_cast<int>(p.x[i] / cfg.width * n_cols), 0, n_cols - 1);
-    col_top[static_cast<std::size_t>(c)] = std::max(col_top[static_cast<std::size_t>(c)], p.y[i] + p.radius[i]);
-  }
-  st.height = std::accumulate(col_top.begin(), col_top.end(), 0.0) / n_cols;
-
-  const double x_lo = 3 * d, x_hi = cfg.width - 3 * d, y_lo = 3 * d, y_hi = st.height - 3 * d;
-  if (x_hi > x_lo && y_hi > y_lo) {
-    double area = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (p.x[i] >= x_lo && p.x[i] < x_hi && p.y[i] >= y_lo && p.y[i] < y_hi) area += std::numbers::pi * p.radius[i] * p.radius[i];
-    st.packing_fraction = area / ((x_hi - x_lo) * (y_hi - y_lo));
-  }
-
-  st.coordination = 2.0 * static_cast<double>(s.contact_count()) / static_cast<double>(n);
+  if (p.size() == 0) return st;
+  const BedShape shape = measure_bed_shape(p.x, p.y, p.radius, cfg.width);
+  st.height = shape.height;
+  st.packing_fraction = shape.packing_fraction;
+  st.coordination = 2.0 * static_cast<double>(s.contact_count()) / static_cast<double>(p.size());
   const WallLoads loads = s.wall_loads();
   st.bottom_force = loads.normal[static_cast<int>(Wall::bottom)];
   st.wall_vertical = -loads.vertical_total();

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 
 #include "dem.hpp"
 
@@ -74,5 +75,19 @@ struct BedStats {
 // Packing fraction: discs whose centres lie in the window 3 d from the side walls and the
 // bottom and 3 d below the surface, area π r² each, over the window's area.
 BedStats measure_bed(const DemSystem& s);
+
+// The surface and the bulk packing fraction of measure_bed from centres and radii alone, so
+// a snapshot read back from disk (analysis/study.cpp) is measured as the pour's bed was.
+struct BedShape {
+  double height = 0.0;            // m
+  double packing_fraction = 0.0;  // 0 when the bed is too thin for the window
+};
+BedShape measure_bed_shape(std::span<const double> x, std::span<const double> y, std::span<const double> radius,
+                           double width);
+
+// The voidage the coupling sees in a bed of disc area fraction phi: pseudo-2D, a sphere's
+// volume π/6 d'³ over its disc's area times the depth d' is 2/3 of that area
+// (solver/coupling/cfd_dem.hpp).
+constexpr double pseudo_2d_voidage(double area_fraction) { return 1.0 - 2.0 / 3.0 * area_fraction; }
 
 }  // namespace spa

@@ -70,9 +70,7 @@ struct PouredBed {
 analysis::BedPacking packing_of(DemSystem& settled) {
   settled.prepare();  // the contacts of the settled state (this copy is not the run's bed)
   const BedStats st = measure_bed(settled);
-  // Pseudo-2D: a sphere's volume π/6 d'³ over the cell volume times the depth d' is 2/3 of
-  // its disc's area fraction (solver/coupling/cfd_dem.hpp).
-  return {.area_fraction = st.packing_fraction, .voidage = 1.0 - 2.0 / 3.0 * st.packing_fraction,
+  return {.area_fraction = st.packing_fraction, .voidage = pseudo_2d_voidage(st.packing_fraction),
           .coordination = st.coordination, .height = st.height};
 }
 

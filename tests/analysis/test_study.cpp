@@ -11,9 +11,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "analysis/run_record.hpp"
 #include "analysis/study.hpp"
+#include "analysis/vtk_particles.hpp"
 #include "solver/params.hpp"
 
 namespace spa::analysis {
@@ -127,6 +129,33 @@ TEST(Study, ABedThatNeverCarriedItsWeightHasNoFitOnlyABound) {
   EXPECT_TRUE(n6->umf);
   EXPECT_TRUE(std::isnan(n6->eps_mf)) << "no recorded packing";
   EXPECT_TRUE(control_arm(st, SpaMode::spa).find("group_d_dry", 3, 1) == nullptr) << "SPA holds no m = 3 here";
+  fs::remove_all(base);
+}
+
+// A snapshot of discs of d' = 10 mm on a square lattice filling the 0.5 m wide bed, 20 rows:
+// its bulk window (30 mm from walls, bottom and surface) holds whole lattice cells, so the
+// area fraction is π/4 and the pseudo-2D voidage 1 − (2/3)(π/4).
+void write_square_lattice(const fs::path& file, double time) {
+  constexpr double d = 0.01;
+  Particles p;
+  for (int row = 0; row < 20; ++row)
+    for (int col = 0; col < 50; ++col) p.push_back({.x = (col + 0.5) * d, .y = (row + 0.5) * d, .d = d, .mass = 1.0});
+  write_particles_vtk(file.string(), p, 1, time);
+}
+
+TEST(Study, TheDefluidizedBedsBulkIsMeasuredAsThePourWas) {
+  const fs::path base = fs::temp_directory_path() / ("spa_study_end_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const BedPacking poured{.area_fraction = 0.825, .voidage = 0.45, .height = 0.4};
+  // write_run's u0 falls to u_mf = 0.7 m/s at t = 3.83 s and to 0 at t = 5 s.
+  write_run(base / "group_d_dry/spa_m1_seed1", 1.0, 0.0, kPlateau, poured);
+  write_square_lattice(base / "group_d_dry/spa_m1_seed1/particles_0000.vtk", 2.0);
+  write_square_lattice(base / "group_d_dry/spa_m1_seed1/particles_0001.vtk", 5.0);
+  write_run(base / "group_d_dry/spa_m3_seed1", 1.0, 0.0, kPlateau, poured);
+  write_square_lattice(base / "group_d_dry/spa_m3_seed1/particles_0000.vtk", 3.0);  // still fluidized
+  const Study st = analyse_study(base.string(), "nightly");
+  EXPECT_NEAR(st.find("group_d_dry", 1, 1)->eps_end, 1.0 - 2.0 / 3.0 * std::numbers::pi / 4.0, 1e-9);
+  EXPECT_TRUE(std::isnan(st.find("group_d_dry", 3, 1)->eps_end)) << "no snapshot below u_mf";
   fs::remove_all(base);
 }
 
