@@ -15,13 +15,10 @@ namespace po = boost::program_options;
 
 namespace spa::app {
 
-int report_and_summarize(const std::string& results_dir, const std::string& preset, const std::string& junit_file,
-                         bool strict, const std::string& bands_file) {
-  std::printf("analysing %s and drawing the plots...\n", results_dir.c_str());
+int report_and_summarize(const reports::ReportRequest& request) {
+  std::printf("analysing %s and drawing the plots...\n", request.results_dir.c_str());
   std::fflush(stdout);
-  const reports::ReportResult r =
-      reports::build_report({.results_dir = results_dir, .preset = preset, .bands_file = bands_file, .junit_file = junit_file,
-                             .strict = strict});
+  const reports::ReportResult r = reports::build_report(request);
   if (!r.mixed_builds.empty()) std::printf("%s\n", r.mixed_builds.c_str());
   std::printf("\n%s\n", reports::verdict_table(r.verdicts).c_str());
   std::map<reports::Status, int> n;
@@ -30,7 +27,7 @@ int report_and_summarize(const std::string& results_dir, const std::string& pres
     if (!v.control()) ++n[v.status];
   for (const reports::SensitivityRow& row : reports::sensitivity(r.verdicts)) ++controls[row.kind];
   std::printf("report: %s\nverdicts: %s%s%s\n", r.html.c_str(), r.verdicts_json.c_str(),
-              junit_file.empty() ? "" : "\nJUnit: ", junit_file.c_str());
+              request.junit_file.empty() ? "" : "\nJUnit: ", request.junit_file.c_str());
   std::printf("summary: %d PASS, %d FAIL, %d INCONCLUSIVE, %d NOT-RUN%s -> exit status %d\n", n[reports::Status::pass],
               n[reports::Status::fail], n[reports::Status::inconclusive], n[reports::Status::not_run],
               r.strict ? " (strict: INCONCLUSIVE fails)" : "", r.exit_status);
@@ -44,21 +41,21 @@ int report_and_summarize(const std::string& results_dir, const std::string& pres
 }
 
 int run_report(const std::vector<std::string>& args) {
-  std::string dir, preset, junit, bands;
-  bool strict = false;
+  reports::ReportRequest q;
   po::options_description opts(
       "spa-validate report DIR: rebuild the report of a results folder from its outputs (no run is started):\n"
       "analysis, verdicts against reference/bands.ini, plots, DIR/report/index.html and verdicts.json.\n"
       "Exit status: 0 no FAIL, 1 any FAIL (or, strict, any INCONCLUSIVE), 2 error");
   opts.add_options()("help,h", "show this help")
-      ("preset", po::value(&preset), "preset the runs used, when DIR has no study.json")
-      ("junit", po::value(&junit), "also write the verdicts as a JUnit XML file")
-      ("bands", po::value(&bands), "band file (default: reference/bands.ini)")
-      ("strict", po::bool_switch(&strict), "INCONCLUSIVE fails too (the default when DIR was run with --strict)");
+      ("preset", po::value(&q.preset), "preset the runs used, when DIR has no study.json")
+      ("junit", po::value(&q.junit_file), "also write the verdicts as a JUnit XML file")
+      ("bands", po::value(&q.bands_file), "band file (default: reference/bands.ini)")
+      ("strict", po::bool_switch(&q.strict), "INCONCLUSIVE fails too (the default when DIR was run with --strict)")
+      ("mesh", po::value(&q.mesh_dir), kMeshHelp);
   po::variables_map vm;
-  if (!parse_command(args, opts, vm, "dir", 1, po::value(&dir))) return 0;
-  if (dir.empty()) throw ParameterError("give the results folder (see --help)");
-  return report_and_summarize(dir, preset, junit, strict, bands);
+  if (!parse_command(args, opts, vm, "dir", 1, po::value(&q.results_dir))) return 0;
+  if (q.results_dir.empty()) throw ParameterError("give the results folder (see --help)");
+  return report_and_summarize(q);
 }
 
 int run_compare(const std::vector<std::string>& args) {

@@ -255,7 +255,7 @@ int run_run(const std::vector<std::string>& args) {
 int run_all(const std::vector<std::string>& args) {
   studies::MatrixRequest q;
   q.scenario_dir = SPA_SCENARIO_DIR;
-  std::string preset = "paper", junit, controls, scenarios, magnifications;
+  std::string preset = "paper", junit, controls, scenarios, magnifications, mesh;
   double progress_every = 10.0;
   bool no_report = false;
   po::options_description opts(
@@ -283,12 +283,15 @@ int run_all(const std::vector<std::string>& args) {
        "only these scenarios, comma-separated (default: the preset's [study] scenarios, else every one)")
       ("magnifications", po::value(&magnifications),
        "only these m of 1, 3, 6, comma-separated (default: the preset's [study] magnifications, else all)")
+      ("mesh", po::value(&mesh), kMeshHelp)
       ("no-report", po::bool_switch(&no_report), "run the matrix only (build the report later with `report`)");
   po::variables_map vm;
   if (!parse_command(args, opts, vm)) return 0;
   require_in("--progress-every", progress_every, "s", non_negative());
   require_in("--jobs", q.jobs, "", Interval{1.0, 64.0, true, true});
   require_in("--seeds", q.n_seeds, "", Interval{1.0, 100.0, true, true});
+  if (!mesh.empty() && !std::filesystem::is_directory(mesh))
+    throw ParameterError("--mesh: results folder '" + mesh + "' does not exist (run the mesh study first, see --help)");
   if (!q.drag.empty()) drag::find_drag_model(q.drag);
   if (!q.cohesion.empty()) cohesion::find_cohesion_model(q.cohesion);
   q.preset_file = preset == "paper" ? std::string() : preset_path(preset);
@@ -345,7 +348,8 @@ int run_all(const std::vector<std::string>& args) {
   // end `report` (every output is written atomically, so nothing is left half-written).
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  return report_and_summarize(q.out_dir, preset, junit, q.strict);
+  return report_and_summarize({.results_dir = q.out_dir, .preset = preset, .junit_file = junit, .strict = q.strict,
+                               .mesh_dir = mesh});
 }
 
 }  // namespace spa::app

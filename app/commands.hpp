@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "reports/report.hpp"
+
 namespace spa::app {
 
 using Args = std::vector<std::string>;
@@ -30,7 +32,11 @@ int run_findings(const Args& args);
 // The report step of `all` and `report`: analyses the results folder, judges the bands,
 // draws the plots, writes the report; prints the verdict table, the report's path and the
 // summary. Returns the exit status (0 no FAIL, 1 any FAIL).
-int report_and_summarize(const std::string& results_dir, const std::string& preset, const std::string& junit_file,
-                         bool strict, const std::string& bands_file = "");
+int report_and_summarize(const reports::ReportRequest& request);
+
+// --mesh of `all` and `report`.
+inline constexpr const char* kMeshHelp =
+    "a mesh study of these runs (preset mesh-fine: the same scenarios and seeds at m = 1 on finer gas cells): the\n"
+    "report then shows the mesh effect at m = 1 beside SPA's error at m = 3 and 6 (reports/mesh_effect.hpp)";
 
 }  // namespace spa::app

@@ -16,13 +16,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Gas cells across the width, as the run set it up from its recorded inputs.
-int gas_cells_of(const analysis::RunAnalysis& r) {
-  studies::Settings s(studies::scenario_schema());
-  s.load_text(r.inputs, r.dir + "/meta.json inputs");
-  return studies::make_run_setup(s, SpaScaling{.m = r.m}, static_cast<std::uint64_t>(r.seed), r.m).gas.nx;
-}
-
 // "0.77 ± 0.05": the mean in `format`, the half-width in `half_format` (none for one seed).
 std::string cell(const SeedMean& v, const char* format, const char* half_format) {
   if (!std::isfinite(v.mean)) return "n/a";
@@ -36,12 +29,18 @@ std::string cell(const SeedMean& v, const char* format, const char* half_format)
   return out;
 }
 
+}  // namespace
+
+int gas_cells_across(const analysis::RunAnalysis& r) {
+  studies::Settings s(studies::scenario_schema());
+  s.load_text(r.inputs, r.dir + "/meta.json inputs");
+  return studies::make_run_setup(s, SpaScaling{.m = r.m}, static_cast<std::uint64_t>(r.seed), r.m).gas.nx;
+}
+
 std::string percent(const SeedMean& v) {
   const SeedMean p{100.0 * v.mean, 100.0 * v.half95, 100.0 * v.sd, v.n};
   return std::isfinite(p.mean) ? cell(p, "%+.1f", "%.1f") + "%" : "n/a";
 }
-
-}  // namespace
 
 SeedMean seed_mean(const std::vector<double>& values) {
   std::vector<double> x;
@@ -75,7 +74,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
         has_branch = has_branch || !r->defluidization.empty();
         ++f.seeds;
         f.W_over_d = r->bed_width / (m * r->d);
-        f.gas_cells = gas_cells_of(*r);
+        f.gas_cells = gas_cells_across(*r);
         fit.push_back(u(r->umf));
         weight.push_back(u(r->umf_weight_line));
         eps_0.push_back(r->packing.voidage > 0.0 ? r->packing.voidage : kNaN);

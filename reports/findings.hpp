@@ -21,6 +21,11 @@ struct SeedMean {
   int n;
 };
 SeedMean seed_mean(const std::vector<double>& values);
+// "+10.0 ± 5.0%" (no interval for one seed; "n/a" when no seed measured it).
+std::string percent(const SeedMean& v);
+
+// Gas cells across the width, as the run set it up from its recorded inputs.
+int gas_cells_across(const analysis::RunAnalysis& r);
 
 struct UmfFinding {
   std::string scenario;

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "reports/markup.hpp"
+#include "reports/mesh_effect.hpp"
 #include "reports/sensitivity.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "analysis/run_record.hpp"
@@ -201,7 +202,8 @@ std::string mixed_builds_warning(const analysis::Study& st) {
 }
 
 std::string report_html(const analysis::Study& st, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
-                        const std::vector<analysis::MetricRow>& metrics, const std::string& plot_dir) {
+                        const std::vector<analysis::MetricRow>& metrics, const std::string& plot_dir,
+                        const std::string& mesh_section) {
   std::map<Status, int> count;
   std::vector<Verdict> spa;
   for (const Verdict& v : verdicts)
@@ -242,7 +244,7 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
     h << "</p>\n";
   }
   h << "<h2>Verdicts</h2>\n<table>" << kVerdictHeader << verdict_rows(spa, ids) << "</table>\n"
-    << control_section(verdicts, ids);
+    << control_section(verdicts, ids) << mesh_section;
   h << "<h2>Plots</h2>\n" << figures(plots, plot_dir, "plots/");
   h << "<h2>Metrics</h2>\n<p>SPA metrics are against the same seed's m = 1 run; n/a: not measurable, +inf: not "
        "reached within the run.</p>\n<table><tr><th>scenario</th><th>m</th><th>seed</th><th>metric</th><th>value</th></tr>\n";
@@ -275,9 +277,14 @@ ReportResult build_report(const ReportRequest& q) {
   io::write_file_atomically(out.verdicts_json, verdicts_json(out.verdicts, st, out.strict));
   if (!q.junit_file.empty())
     io::write_file_atomically(q.junit_file, junit_xml(out.verdicts, "spa-validate " + st.record.preset, out.strict));
+  std::string mesh_section;
+  if (!q.mesh_dir.empty()) {
+    const analysis::Study mesh = analysis::analyse_study(q.mesh_dir, q.preset);
+    mesh_section = mesh_effect_html(mesh, mesh_effects(st, mesh));
+  }
   const std::vector<Plot> plots = draw_plots(st, plot_dir.string());
   out.html = (dir / "index.html").string();
-  io::write_file_atomically(out.html, report_html(st, out.verdicts, plots, analysis::study_metrics(st), plot_dir.string()));
+  io::write_file_atomically(out.html, report_html(st, out.verdicts, plots, analysis::study_metrics(st), plot_dir.string(), mesh_section));
   return out;
 }
 

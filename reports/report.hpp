@@ -19,6 +19,7 @@ struct ReportRequest {
   std::string bands_file;  // "" = reference/bands.ini
   std::string junit_file;  // "" = none
   bool strict = false;     // INCONCLUSIVE fails (also when the study was run with --strict)
+  std::string mesh_dir;    // "" = none; else a mesh study of these runs (reports/mesh_effect.hpp)
 };
 
 struct ReportResult {
@@ -50,7 +51,9 @@ CompareResult build_comparison(const CompareRequest& request);
 std::string mixed_builds_warning(const analysis::Study& study);
 
 // The page, from its parts (what build_report writes; tests call it on constructed data).
+// mesh_section: mesh_effect_html's, or "" without a mesh study.
 std::string report_html(const analysis::Study& study, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
-                        const std::vector<analysis::MetricRow>& metrics, const std::string& plot_dir);
+                        const std::vector<analysis::MetricRow>& metrics, const std::string& plot_dir,
+                        const std::string& mesh_section = "");
 
 }  // namespace spa::reports

@@ -58,6 +58,7 @@ spa_add_layer_tests(spa_regression_tests spa_studies regression/test_regression.
 spa_add_layer_tests(spa_reports_tests spa_reports
   reports/test_plots.cpp
   reports/test_verdicts.cpp
+  reports/test_mesh_effect.cpp
   reports/test_controls.cpp
   reports/test_findings.cpp
 )
@@ -93,3 +94,5 @@ spa_add_cli_test(cli.all_refuses_a_magnification_off_the_ladder 2
                  "--magnifications: '2' is not a magnification of the ladder 1, 3, 6" all --preset smoke --magnifications 2 --out cli_unused)
 spa_add_cli_test(cli.list_shows_the_study_presets 0 "mesh-fine +the mesh study.*paper-width.*spring-2 .*wide +the width study" list)
 spa_add_cli_test(cli.findings_needs_a_results_folder 2 "give one or more results folders" findings)
+spa_add_cli_test(cli.all_refuses_a_missing_mesh_study 2
+                 "--mesh: results folder 'cli_no_mesh' does not exist" all --preset smoke --mesh cli_no_mesh --out cli_unused)

@@ -124,6 +124,11 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string()}, (base / "report.log").string())), status)
       << read(base / "report.log");
   EXPECT_EQ(read(out / "report/verdicts.json"), verdicts);
+  // A "mesh study" on the folder's own mesh measures nothing: an error (status 2), after
+  // the verdicts are written.
+  EXPECT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string(), "--mesh", out.string()}, (base / "mesh.log").string())), 2);
+  EXPECT_NE(read(base / "mesh.log").find("it measures no mesh effect"), std::string::npos) << read(base / "mesh.log");
+  EXPECT_EQ(read(out / "report/verdicts.json"), verdicts);
 
   // One run of another build in the set: `report` says so in its first lines, the page first.
   const fs::path meta = out / "group_d_dry/spa_m3_seed1/meta.json";
