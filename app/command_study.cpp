@@ -22,6 +22,7 @@
 #include "solver/drag/drag_model.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/params.hpp"
+#include "studies/plan.hpp"
 #include "studies/runner.hpp"
 #include "studies/scenario.hpp"
 #include "studies/settings.hpp"
@@ -252,10 +253,73 @@ int run_run(const std::vector<std::string>& args) {
   return 0;
 }
 
+// The options that say which matrix, shared by `all` and `plan` so that both name the same runs.
+struct MatrixOptions {
+  std::string preset = "paper", controls, scenarios, magnifications;
+};
+
+void add_matrix_options(po::options_description& opts, studies::MatrixRequest& q, MatrixOptions& m) {
+  opts.add_options()
+      ("preset", po::value(&m.preset)->default_value(m.preset), "preset name or .ini file")
+      ("out", po::value(&q.out_dir)->default_value(q.out_dir), "results folder")
+      ("seeds", po::value(&q.n_seeds)->default_value(1), "random initial packings per scenario and m")
+      ("drag", po::value(&q.drag), "drag law for every run (spa-validate list)")
+      ("cohesion", po::value(&q.cohesion), "cohesion law for the runs that have one (spa-validate list)")
+      ("set", po::value(&q.sets)->composing(), "override a scenario key in every run: --set section.key=value")
+      ("controls", po::value(&m.controls),
+       "control arms run beside SPA at m = 3 and 6 and judged by the same bands, never changing the exit status:\n"
+       "naive (big particles with their own physics), or none (default: the preset's [study] controls; nightly: naive)")
+      ("scenarios", po::value(&m.scenarios),
+       "only these scenarios, comma-separated (default: the preset's [study] scenarios, else every one)")
+      ("magnifications", po::value(&m.magnifications),
+       "only these m of 1, 3, 6, comma-separated (default: the preset's [study] magnifications, else all)");
+}
+
+// The matrix options into q, after the preset's [study] defaults; checks that every scenario
+// exists before anything runs. Returns the preset's study options.
+studies::StudyOptions resolve_matrix_options(const po::variables_map& vm, const MatrixOptions& m, studies::MatrixRequest& q) {
+  require_in("--seeds", q.n_seeds, "", Interval{1.0, 100.0, true, true});
+  if (!q.drag.empty()) drag::find_drag_model(q.drag);
+  if (!q.cohesion.empty()) cohesion::find_cohesion_model(q.cohesion);
+  q.preset_file = m.preset == "paper" ? std::string() : preset_path(m.preset);
+  const studies::StudyOptions options = studies::read_study_options(q.preset_file);
+  q.controls = vm.count("controls") ? studies::parse_controls(m.controls, "--controls") : options.controls;
+  q.scenarios = vm.count("scenarios") ? studies::parse_scenario_list(m.scenarios) : options.scenarios;
+  q.magnifications =
+      vm.count("magnifications") ? studies::parse_magnifications(m.magnifications, "--magnifications") : options.magnifications;
+  studies::matrix_runs(q);
+  return options;
+}
+
+int run_plan(const std::vector<std::string>& args) {
+  studies::MatrixRequest q;
+  q.scenario_dir = SPA_SCENARIO_DIR;
+  int threads = omp_get_max_threads();
+  bool json = false;
+  po::options_description opts(
+      "spa-validate plan: the runs `all` would start with the same options, in its order, one line each: run\n"
+      "folder, particles, particle-steps, estimated wall time on --threads threads, and its state in --out\n"
+      "(complete, partial with its simulated time, failed, stale: of other inputs or another build, not started).\n"
+      "Nothing runs. The rate is measured on the complete one-thread runs in --out, else a default (studies/plan.hpp)");
+  opts.add_options()("help,h", "show this help");
+  MatrixOptions matrix;
+  add_matrix_options(opts, q, matrix);
+  opts.add_options()
+      ("threads", po::value(&threads)->default_value(threads), "threads per run for the estimate")
+      ("json", po::bool_switch(&json), "the plan as JSON");
+  po::variables_map vm;
+  if (!parse_command(args, opts, vm)) return 0;
+  require_in("--threads", threads, "", Interval{1.0, 1024.0, true, true});
+  resolve_matrix_options(vm, matrix, q);
+  const studies::MatrixPlan plan = studies::plan_matrix(q, threads);
+  std::fputs((json ? studies::plan_json(plan) : studies::plan_table(plan)).c_str(), stdout);
+  return 0;
+}
+
 int run_all(const std::vector<std::string>& args) {
   studies::MatrixRequest q;
   q.scenario_dir = SPA_SCENARIO_DIR;
-  std::string preset = "paper", junit, controls, scenarios, magnifications, mesh;
+  std::string junit, mesh;
   double progress_every = 10.0;
   bool no_report = false;
   po::options_description opts(
@@ -265,49 +329,38 @@ int run_all(const std::vector<std::string>& args) {
       "reduction, under an hour on 2 cores with --jobs 2), smoke (the pipeline in well under a minute, for CI).\n"
       "Exit status: 0 no FAIL, 1 any FAIL (or, with --strict, any INCONCLUSIVE), 2 error, 130 interrupted\n"
       "(checkpoints written; rerun to resume)");
-  opts.add_options()("help,h", "show this help")
-      ("preset", po::value(&preset)->default_value(preset), "preset name or .ini file")
-      ("out", po::value(&q.out_dir)->default_value(q.out_dir), "results folder")
+  opts.add_options()("help,h", "show this help");
+  MatrixOptions matrix;
+  add_matrix_options(opts, q, matrix);
+  opts.add_options()
       ("jobs", po::value(&q.jobs)->default_value(1), "runs side by side (the threads are split among them)")
-      ("seeds", po::value(&q.n_seeds)->default_value(1), "random initial packings per scenario and m")
-      ("drag", po::value(&q.drag), "drag law for every run (spa-validate list)")
-      ("cohesion", po::value(&q.cohesion), "cohesion law for the runs that have one (spa-validate list)")
-      ("set", po::value(&q.sets)->composing(), "override a scenario key in every run: --set section.key=value")
       ("progress-every", po::value(&progress_every)->default_value(progress_every, "10"), kProgressHelp)
       ("junit", po::value(&junit), "also write the verdicts as a JUnit XML file")
       ("strict", po::bool_switch(&q.strict), "a band that applies and is INCONCLUSIVE fails (on in the nightly preset)")
-      ("controls", po::value(&controls),
-       "control arms run beside SPA at m = 3 and 6 and judged by the same bands, never changing the exit status:\n"
-       "naive (big particles with their own physics), or none (default: the preset's [study] controls; nightly: naive)")
-      ("scenarios", po::value(&scenarios),
-       "only these scenarios, comma-separated (default: the preset's [study] scenarios, else every one)")
-      ("magnifications", po::value(&magnifications),
-       "only these m of 1, 3, 6, comma-separated (default: the preset's [study] magnifications, else all)")
       ("mesh", po::value(&mesh), kMeshHelp)
       ("no-report", po::bool_switch(&no_report), "run the matrix only (build the report later with `report`)");
   po::variables_map vm;
   if (!parse_command(args, opts, vm)) return 0;
   require_in("--progress-every", progress_every, "s", non_negative());
   require_in("--jobs", q.jobs, "", Interval{1.0, 64.0, true, true});
-  require_in("--seeds", q.n_seeds, "", Interval{1.0, 100.0, true, true});
   if (!mesh.empty() && !std::filesystem::is_directory(mesh))
     throw ParameterError("--mesh: results folder '" + mesh + "' does not exist (run the mesh study first, see --help)");
-  if (!q.drag.empty()) drag::find_drag_model(q.drag);
-  if (!q.cohesion.empty()) cohesion::find_cohesion_model(q.cohesion);
-  q.preset_file = preset == "paper" ? std::string() : preset_path(preset);
-  const studies::StudyOptions options = studies::read_study_options(q.preset_file);
+  const studies::StudyOptions options = resolve_matrix_options(vm, matrix, q);
+  const std::string& preset = matrix.preset;
   q.strict = q.strict || options.strict;
-  q.controls = vm.count("controls") ? studies::parse_controls(controls, "--controls") : options.controls;
-  q.scenarios = vm.count("scenarios") ? studies::parse_scenario_list(scenarios) : options.scenarios;
-  q.magnifications =
-      vm.count("magnifications") ? studies::parse_magnifications(magnifications, "--magnifications") : options.magnifications;
-  studies::matrix_runs(q);  // a scenario the folder does not hold is an error before anything runs
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   int complete = 0, skipped = 0, interrupted = 0, locked = 0, failed = 0;
   const auto t0 = std::chrono::steady_clock::now();
   const std::string started = analysis::now_iso();
   write_study_json(q, preset, started, "");
+  // What is ahead, from the same list the matrix runs (`spa-validate plan` shows it run by run).
+  const studies::MatrixPlan plan = studies::plan_matrix(q, std::max(1, omp_get_max_threads() / q.jobs));
+  const auto complete_before = std::count_if(plan.runs.begin(), plan.runs.end(), [](const studies::PlannedRun& p) {
+    return p.outline.state == studies::FolderState::complete;
+  });
+  std::printf("plan: %zu runs, %ld complete; about %s of work left for %d job(s) (estimate: spa-validate plan)\n",
+              plan.runs.size(), static_cast<long>(complete_before), studies::format_duration(plan.wall_left_s).c_str(), q.jobs);
   studies::ProgressBoard board(stdout, q.jobs, live_progress(), progress_every);
   studies::run_matrix(
       q,
@@ -348,7 +401,7 @@ int run_all(const std::vector<std::string>& args) {
   // end `report` (every output is written atomically, so nothing is left half-written).
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  return report_and_summarize({.results_dir = q.out_dir, .preset = preset, .junit_file = junit, .strict = q.strict,
+  return report_and_summarize({.results_dir = q.out_dir, .preset = preset, .bands_file = "", .junit_file = junit, .strict = q.strict,
                                .mesh_dir = mesh});
 }
 

@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <fstream>
 #include <unistd.h>
@@ -369,6 +370,59 @@ RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
                                                                         .error = e.what(), .failed = analysis::now_iso()}));
     return {.status = RunStatus::failed, .dir = p.dir.string(), .error = e.what()};
   }
+}
+
+namespace {
+
+// The folder's state for plan p: its meta.json, failed.json or state.ckpt of p's inputs.
+void read_folder_state(const RunPlan& p, RunOutline& o) {
+  const fs::path meta = p.dir / "meta.json", failed = p.dir / "failed.json", ckpt = p.dir / "state.ckpt";
+  if (analysis::meta_has_input_hash(meta.string(), o.input_hash)) {
+    o.state = FolderState::complete;
+  } else if (fs::exists(failed) && analysis::read_failure(failed.string()).input_hash == o.input_hash) {
+    o.state = FolderState::failed;
+    o.error = analysis::read_failure(failed.string()).error;
+  } else if (fs::exists(ckpt)) {
+    try {
+      const io::BlockReader r(ckpt.string(), kMagic);
+      const bool ours = r.get_scalar<std::uint64_t>("runner.input_hash") == p.hash;
+      o.state = ours ? FolderState::partial : FolderState::stale;
+      if (ours) o.t_done = r.get_scalar<double>("time");
+    } catch (const std::exception&) {
+      o.state = FolderState::stale;  // unreadable: the run removes it and starts afresh
+    }
+  } else if (fs::exists(meta) || fs::exists(failed)) {
+    o.state = FolderState::stale;
+  }
+}
+
+}  // namespace
+
+RunOutline outline_run(const RunRequest& q) {
+  const RunPlan p = plan_run(q);
+  RunOutline o{.id = p.id,
+               .dir = p.dir.string(),
+               .input_hash = hex(p.hash),
+               .particles = p.setup.bed.n,
+               .t_end = p.setup.t_end,
+               .dt = p.setup.dem.dt,
+               .dem_steps = static_cast<std::int64_t>(std::ceil(p.setup.t_end / p.setup.dem.dt)),
+               .state = FolderState::not_started,
+               .t_done = 0.0,
+               .error = {}};
+  read_folder_state(p, o);
+  return o;
+}
+
+const char* folder_state_name(FolderState state) {
+  switch (state) {
+    case FolderState::complete: return "complete";
+    case FolderState::partial: return "partial";
+    case FolderState::failed: return "failed";
+    case FolderState::stale: return "stale";
+    case FolderState::not_started: return "not started";
+  }
+  return "?";
 }
 
 std::vector<std::string> scenario_names(const std::string& scenario_dir) {

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/run_record.hpp"
 #include "solver/spa/scaling.hpp"
 #include "studies/progress.hpp"
 
@@ -113,6 +114,23 @@ using MatrixProgress = std::function<void(int slot, const RunRequest&, const Run
 std::vector<RunReport> run_matrix(const MatrixRequest& request, const RunDone& done = {},
                                   const MatrixProgress& progress = {});
 
+
+// A run as the matrix would find it, before anything runs (`plan`, `status`): its folder,
+// its size, and how far its folder is. stale: the folder holds a record or a checkpoint of
+// other inputs or another build, which the run would replace.
+enum class FolderState { complete, partial, failed, stale, not_started };
+struct RunOutline {
+  analysis::RunId id;
+  std::string dir, input_hash;
+  long particles = 0;            // representative particles
+  double t_end = 0.0, dt = 0.0;  // simulated time and DEM step, s
+  std::int64_t dem_steps = 0;    // of the fluidization (the pour comes on top)
+  FolderState state = FolderState::not_started;
+  double t_done = 0.0;           // partial: simulated time its checkpoint reached, s
+  std::string error;             // failed: the solver's diagnosis (failed.json)
+};
+RunOutline outline_run(const RunRequest& request);
+const char* folder_state_name(FolderState state);  // "complete", "partial", ...
 
 // "group_d_dry m=3 seed 1" (with "naive" or the rotation when they are not the default).
 std::string run_label(const RunRequest& request);

@@ -49,6 +49,7 @@ spa_add_layer_tests(spa_studies_tests spa_studies
   studies/test_settings.cpp
   studies/test_runner.cpp
   studies/test_progress.cpp
+  studies/test_plan.cpp
 )
 
 # The regression tier (as ../shared/STYLE.md's three tiers): tiny fixed runs against stored
@@ -94,5 +95,8 @@ spa_add_cli_test(cli.all_refuses_a_magnification_off_the_ladder 2
                  "--magnifications: '2' is not a magnification of the ladder 1, 3, 6" all --preset smoke --magnifications 2 --out cli_unused)
 spa_add_cli_test(cli.list_shows_the_study_presets 0 "mesh-fine +the mesh study.*paper-width.*spring-2 .*wide +the width study" list)
 spa_add_cli_test(cli.findings_needs_a_results_folder 2 "give one or more results folders" findings)
+spa_add_cli_test(cli.plan_lists_the_smoke_matrix 0
+                 "group_d_wet/naive_m6_seed1 +75 .*not started.*20 runs, 0 complete; .* left on 1 thread\\(s\\) per run"
+                 plan --preset smoke --controls naive --threads 1 --out cli_plan_unused)
 spa_add_cli_test(cli.all_refuses_a_missing_mesh_study 2
                  "--mesh: results folder 'cli_no_mesh' does not exist" all --preset smoke --mesh cli_no_mesh --out cli_unused)

@@ -1,0 +1,102 @@
+#include "plan.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "analysis/json.hpp"
+#include "analysis/run_record.hpp"
+#include "progress.hpp"
+
+namespace spa::studies {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The share of a run still to do: all of it unless its checkpoint got somewhere.
+double left_fraction(const RunOutline& o) {
+  switch (o.state) {
+    case FolderState::complete: return 0.0;
+    case FolderState::partial: return 1.0 - o.t_done / o.t_end;
+    default: return 1.0;
+  }
+}
+
+}  // namespace
+
+double amdahl_speedup(int threads) { return 1.0 / (kSerialShare + (1.0 - kSerialShare) / threads); }
+
+MatrixPlan plan_matrix(const MatrixRequest& q, int threads) {
+  MatrixPlan plan;
+  plan.threads = threads;
+  double measured_steps = 0.0, measured_wall = 0.0;
+  for (const RunRequest& r : matrix_runs(q)) {
+    PlannedRun p{.outline = outline_run(r)};
+    p.particle_steps = static_cast<double>(p.outline.particles) * static_cast<double>(p.outline.dem_steps);
+    plan.runs.push_back(p);
+    if (p.outline.state != FolderState::complete) continue;
+    const analysis::RunMeta meta = analysis::read_meta((fs::path(p.outline.dir) / "meta.json").string());
+    if (meta.threads != 1 || meta.wall_s <= 0.0) continue;
+    measured_steps += static_cast<double>(meta.particles) * static_cast<double>(meta.dem_steps);
+    measured_wall += meta.wall_s;
+    ++plan.rate_runs;
+  }
+  if (plan.rate_runs > 0) plan.rate = measured_steps / measured_wall;
+  for (PlannedRun& p : plan.runs) {
+    p.wall_s = p.particle_steps / (plan.rate * amdahl_speedup(threads));
+    plan.wall_left_s += p.wall_s * left_fraction(p.outline);
+  }
+  return plan;
+}
+
+std::string plan_table(const MatrixPlan& plan) {
+  std::ostringstream s;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-48s %9s %14s %12s  %s\n", "run", "particles", "particle-steps", "wall (est.)", "state");
+  s << line;
+  int complete = 0;
+  for (const PlannedRun& p : plan.runs) {
+    const RunOutline& o = p.outline;
+    std::string state = folder_state_name(o.state);
+    if (o.state == FolderState::partial) {
+      char done[64];
+      std::snprintf(done, sizeof done, " (%.3g / %.3g s)", o.t_done, o.t_end);
+      state += done;
+    }
+    if (o.state == FolderState::failed) state += ": " + o.error;
+    complete += o.state == FolderState::complete;
+    std::snprintf(line, sizeof line, "%-48s %9ld %14.3g %12s  %s\n", o.id.path().c_str(), o.particles, p.particle_steps,
+                  format_duration(p.wall_s).c_str(), state.c_str());
+    s << line;
+  }
+  std::snprintf(line, sizeof line,
+                "%zu runs, %d complete; %s left on %d thread(s) per run, one run after another (rate %.3g "
+                "particle-steps/s per thread, %s)\n",
+                plan.runs.size(), complete, format_duration(plan.wall_left_s).c_str(), plan.threads, plan.rate,
+                plan.rate_runs ? ("measured on " + std::to_string(plan.rate_runs) + " complete run(s)").c_str()
+                               : "the default: no complete one-thread run to measure it on");
+  s << line;
+  return s.str();
+}
+
+std::string plan_json(const MatrixPlan& plan) {
+  using analysis::json_escape, analysis::json_number;
+  std::ostringstream s;
+  s << "{\"threads\": " << plan.threads << ", \"rate\": " << json_number(plan.rate) << ", \"rate_runs\": " << plan.rate_runs
+    << ", \"wall_left_s\": " << json_number(plan.wall_left_s) << ", \"runs\": [\n";
+  for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+    const PlannedRun& p = plan.runs[k];
+    const RunOutline& o = p.outline;
+    s << "  {\"run\": \"" << json_escape(o.id.path()) << "\", \"dir\": \"" << json_escape(o.dir) << "\", \"input_hash\": \""
+      << o.input_hash << "\", \"particles\": " << o.particles << ", \"dem_steps\": " << o.dem_steps
+      << ", \"particle_steps\": " << json_number(p.particle_steps) << ", \"t_end\": " << json_number(o.t_end)
+      << ", \"wall_s\": " << json_number(p.wall_s) << ", \"state\": \"" << folder_state_name(o.state)
+      << "\", \"t_done\": " << json_number(o.t_done) << ", \"error\": \"" << json_escape(o.error) << "\"}"
+      << (k + 1 < plan.runs.size() ? ",\n" : "\n");
+  }
+  s << "]}\n";
+  return s.str();
+}
+
+}  // namespace spa::studies

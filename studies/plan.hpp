@@ -1,0 +1,46 @@
+#pragma once
+// The matrix before it runs (`spa-validate plan`): every run `all` would start, in the
+// order it would start them (matrix_runs is the one list of `all`, `plan` and `status`),
+// with its size, its cost, an estimate of its wall time, and how far its folder in --out is.
+//
+// Wall time of a run on T threads: particle-steps / (R · S(T)), with R the coupled rate of
+// one thread and S(T) = 1 / (f + (1 − f) / T) Amdahl's speed-up for the serial share f of a
+// coupled step. R is measured on the complete one-thread runs already in --out when there
+// are any (their wall time includes the pour, so R does too), else kDefaultRate.
+
+#include <string>
+#include <vector>
+
+#include "runner.hpp"
+
+namespace spa::studies {
+
+// particle-steps/s on one thread: the 16 runs of the nightly at 103231e measured
+// 0.88e7–1.27e7 (pours included), 21,600 to 600 particles.
+inline constexpr double kDefaultRate = 1.0e7;
+// The gas phase's share of a coupled step on one thread (issue 14: 16% at 30,000 particles).
+inline constexpr double kSerialShare = 0.16;
+
+double amdahl_speedup(int threads);
+
+struct PlannedRun {
+  RunOutline outline;
+  double particle_steps = 0.0;  // particles × DEM steps of the fluidization
+  double wall_s = 0.0;          // estimated, on the plan's threads, from scratch
+};
+
+struct MatrixPlan {
+  std::vector<PlannedRun> runs;
+  int threads = 1;             // per run
+  double rate = kDefaultRate;  // R, particle-steps/s on one thread
+  int rate_runs = 0;           // complete one-thread runs R was measured on (0: kDefaultRate)
+  double wall_left_s = 0.0;    // the estimates of every run not complete, one after another
+};
+
+MatrixPlan plan_matrix(const MatrixRequest& request, int threads);
+
+// One line per run and a total, for a person; and the same as JSON.
+std::string plan_table(const MatrixPlan& plan);
+std::string plan_json(const MatrixPlan& plan);
+
+}  // namespace spa::studies

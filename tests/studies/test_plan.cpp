@@ -1,0 +1,93 @@
+// The plan of a matrix (studies/plan.hpp): the runs of matrix_runs in its order, each with
+// particles × DEM steps and a wall-time estimate, and its folder's state as the runner would
+// find it: not started, partial with its checkpoint's time, complete, failed with the
+// diagnosis, stale when the folder holds another input's record. Nothing runs in the plan.
+
+#include <gtest/gtest.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "analysis/run_record.hpp"
+#include "studies/plan.hpp"
+
+namespace spa::studies {
+namespace {
+
+namespace fs = std::filesystem;
+
+// group_d_dry at m = 6 shrunk to 75 representative particles and 20 ms, two seeds.
+MatrixRequest tiny_matrix(const fs::path& out) {
+  MatrixRequest m;
+  m.scenario_dir = SPA_SOURCE_DIR "/studies/scenarios";
+  m.scenarios = {"group_d_dry"};
+  m.magnifications = {6};
+  m.n_seeds = 2;
+  m.sets = {"bed.n_particles=2700", "run.t_end=0.02", "analysis.snapshot_start=0.005", "analysis.snapshot_span=0.01",
+            "analysis.snapshot_count=3"};
+  m.out_dir = out.string();
+  m.output_interval = 0.002;
+  return m;
+}
+
+TEST(Plan, TheMatrixWithItsCostAndHowFarEachFolderIs) {
+  const fs::path base = fs::temp_directory_path() / ("spa_plan_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const MatrixRequest m = tiny_matrix(base);
+  const std::vector<RunRequest> runs = matrix_runs(m);
+
+  const MatrixPlan before = plan_matrix(m, 4);
+  ASSERT_EQ(before.runs.size(), 2u);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const RunOutline& o = before.runs[k].outline;
+    EXPECT_EQ(o.id.seed, runs[k].seed) << "matrix_runs' order";
+    EXPECT_EQ(o.state, FolderState::not_started);
+    EXPECT_EQ(o.particles, 75);
+    EXPECT_NEAR(static_cast<double>(o.dem_steps), 0.02 / o.dt, 1.0);
+    EXPECT_DOUBLE_EQ(before.runs[k].particle_steps, 75.0 * static_cast<double>(o.dem_steps));
+    EXPECT_DOUBLE_EQ(before.runs[k].wall_s, before.runs[k].particle_steps / (kDefaultRate * amdahl_speedup(4)));
+  }
+  EXPECT_EQ(before.rate_runs, 0) << "nothing measured yet: the default rate";
+  EXPECT_NEAR(amdahl_speedup(16), 4.7, 0.05) << "issue 14: a 16% serial share caps 16 threads at 4.7x";
+  EXPECT_FALSE(fs::exists(base / "group_d_dry")) << "the plan runs nothing";
+
+  // Seed 1 complete on one thread, seed 2 stopped after 5 gas steps.
+  omp_set_num_threads(1);
+  ASSERT_EQ(run_scenario(runs[0]).status, RunStatus::completed);
+  RunRequest stopped = runs[1];
+  stopped.stop_after_gas_steps = 5;
+  ASSERT_EQ(run_scenario(stopped).status, RunStatus::interrupted);
+  const MatrixPlan during = plan_matrix(m, 1);
+  EXPECT_EQ(during.runs[0].outline.state, FolderState::complete);
+  const RunOutline& partial = during.runs[1].outline;
+  EXPECT_EQ(partial.state, FolderState::partial);
+  EXPECT_GT(partial.t_done, 0.0);
+  EXPECT_LT(partial.t_done, partial.t_end);
+  const analysis::RunMeta meta = analysis::read_meta(during.runs[0].outline.dir + "/meta.json");
+  EXPECT_EQ(during.rate_runs, 1);
+  EXPECT_DOUBLE_EQ(during.rate, static_cast<double>(meta.particles) * static_cast<double>(meta.dem_steps) / meta.wall_s);
+  EXPECT_NEAR(during.wall_left_s, during.runs[1].wall_s * (1.0 - partial.t_done / partial.t_end), 1e-12);
+  const std::string table = plan_table(during);
+  EXPECT_NE(table.find("group_d_dry/spa_m6_seed2"), std::string::npos) << table;
+  EXPECT_NE(table.find("partial ("), std::string::npos) << table;
+  EXPECT_NE(table.find("2 runs, 1 complete"), std::string::npos) << table;
+  EXPECT_NE(plan_json(during).find("\"state\": \"complete\""), std::string::npos);
+
+  // A failure of these inputs is named with its diagnosis; one of other inputs is stale.
+  fs::remove(partial.dir + "/state.ckpt");
+  const std::string failed = partial.dir + "/failed.json";
+  std::ofstream(failed) << analysis::failure_json({.build = "b", .input_hash = partial.input_hash, .error = "DEM blow-up", .failed = "now"});
+  EXPECT_EQ(plan_matrix(m, 1).runs[1].outline.state, FolderState::failed);
+  EXPECT_EQ(plan_matrix(m, 1).runs[1].outline.error, "DEM blow-up");
+  std::ofstream(failed) << analysis::failure_json({.build = "b", .input_hash = "other", .error = "DEM blow-up", .failed = "now"});
+  EXPECT_EQ(plan_matrix(m, 1).runs[1].outline.state, FolderState::stale);
+  MatrixRequest changed = m;
+  changed.sets.push_back("run.t_end=0.03");
+  EXPECT_EQ(plan_matrix(changed, 1).runs[0].outline.state, FolderState::stale) << "complete for other inputs only";
+  fs::remove_all(base);
+}
+
+}  // namespace
+}  // namespace spa::studies
