@@ -204,6 +204,8 @@ std::string study_json(const StudyRecord& q) {
                   {"finished", q.finished}, {"strict", q.strict}};
   j["controls"] = json::array();
   for (SpaMode c : q.controls) j["controls"].push_back(std::string(mode_name(c)));
+  j["scenarios"] = q.scenarios;
+  j["magnifications"] = q.magnifications;
   return j.dump(2) + "\n";
 }
 
@@ -228,6 +230,8 @@ std::optional<StudyRecord> read_study_record(const std::string& dir) {
   q.strict = optional_field(j, "strict", false);
   for (const std::string& c : optional_field(j, "controls", std::vector<std::string>{}))
     q.controls.push_back(find_by_name(kSpaModes, c, path + ": control").mode);
+  q.scenarios = optional_field(j, "scenarios", std::vector<std::string>{});
+  q.magnifications = optional_field(j, "magnifications", std::vector<int>{});
   return q;
 }
 

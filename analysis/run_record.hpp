@@ -95,6 +95,10 @@ struct StudyRecord {
   int jobs = 0, seeds = 0, threads = 0;
   bool strict = false;
   std::vector<SpaMode> controls;  // the control arms asked for (json: their mode names)
+  // The matrix's scenarios and magnifications as `all` resolved them; empty in a record
+  // written before they were (then: the preset's [study] lists).
+  std::vector<std::string> scenarios;
+  std::vector<int> magnifications;
 };
 std::string study_json(const StudyRecord& study);
 // nullopt: no DIR/study.json. Throws ParameterError for one that cannot be read.

@@ -33,14 +33,6 @@ namespace spa::app {
 
 namespace {
 
-std::string preset_path(const std::string& preset) {
-  if (preset.empty()) return {};
-  const std::string path = preset.find(".ini") != std::string::npos ? preset : std::string(SPA_PRESET_DIR) + "/" + preset + ".ini";
-  if (!std::filesystem::exists(path))
-    throw ParameterError("no preset '" + preset + "' (" + path + " does not exist; spa-validate list shows the shipped ones)");
-  return path;
-}
-
 void request_stop(int) { studies::g_stop_requested = true; }
 
 // Progress lines redrawn in place on a terminal; plain periodic lines in a log or a pipe.
@@ -64,7 +56,9 @@ void write_study_json(const studies::MatrixRequest& q, const std::string& preset
                                      .seeds = q.n_seeds,
                                      .threads = omp_get_max_threads(),
                                      .strict = q.strict,
-                                     .controls = q.controls};
+                                     .controls = q.controls,
+                                     .scenarios = q.scenarios.empty() ? studies::scenario_names(q.scenario_dir) : q.scenarios,
+                                     .magnifications = q.magnifications};
   std::filesystem::create_directories(q.out_dir);
   io::write_file_atomically((std::filesystem::path(q.out_dir) / "study.json").string(), analysis::study_json(record));
 }
@@ -219,7 +213,7 @@ int run_run(const std::vector<std::string>& args) {
   q.spa = {.m = m, .mode = naive ? SpaMode::naive : SpaMode::spa,
            .rotation = rotation == "original" ? RotationFrom::original : RotationFrom::representative};
   q.out_dir = out;
-  q.preset_file = q.preset_file == "paper" ? std::string() : preset_path(q.preset_file);
+  q.preset_file = studies::preset_file(q.preset_file);
   const std::vector<int> ladder = studies::read_study_options(q.preset_file).magnifications;
   q.largest_m = *std::max_element(ladder.begin(), ladder.end());
   std::signal(SIGINT, request_stop);
@@ -281,7 +275,7 @@ studies::StudyOptions resolve_matrix_options(const po::variables_map& vm, const 
   require_in("--seeds", q.n_seeds, "", Interval{1.0, 100.0, true, true});
   if (!q.drag.empty()) drag::find_drag_model(q.drag);
   if (!q.cohesion.empty()) cohesion::find_cohesion_model(q.cohesion);
-  q.preset_file = m.preset == "paper" ? std::string() : preset_path(m.preset);
+  q.preset_file = studies::preset_file(m.preset);
   const studies::StudyOptions options = studies::read_study_options(q.preset_file);
   q.controls = vm.count("controls") ? studies::parse_controls(m.controls, "--controls") : options.controls;
   q.scenarios = vm.count("scenarios") ? studies::parse_scenario_list(m.scenarios) : options.scenarios;
@@ -314,6 +308,29 @@ int run_plan(const std::vector<std::string>& args) {
   const studies::MatrixPlan plan = studies::plan_matrix(q, threads);
   std::fputs((json ? studies::plan_json(plan) : studies::plan_table(plan)).c_str(), stdout);
   return 0;
+}
+
+int run_status(const std::vector<std::string>& args) {
+  std::string dir;
+  bool json = false;
+  po::options_description opts(
+      "spa-validate status DIR: every run of the matrix in DIR, as `all` recorded it (DIR/study.json), and how far it\n"
+      "is: complete, partial (simulated time of its checkpoint), failed (the solver's diagnosis), stale (another\n"
+      "build's or other inputs': `all` runs it again), not started; and the time left at the measured rate.\n"
+      "Exit status: 0 when every run is finished (complete, or a control arm that failed: that is its result),\n"
+      "1 otherwise, 2 error");
+  opts.add_options()("help,h", "show this help")("json", po::bool_switch(&json), "the runs as JSON");
+  po::variables_map vm;
+  if (!parse_command(args, opts, vm, "dir", 1, po::value(&dir))) return 0;
+  if (dir.empty()) throw ParameterError("give the results folder (see --help)");
+  const std::optional<analysis::StudyRecord> record = analysis::read_study_record(dir);
+  if (!record)
+    throw ParameterError(dir + " has no study.json: not a results folder of `spa-validate all` (`spa-validate plan --out " +
+                         dir + "` lists the runs of any matrix there)");
+  const studies::MatrixPlan plan =
+      studies::plan_matrix(studies::matrix_of_study(dir, *record), std::max(1, record->threads / std::max(1, record->jobs)));
+  std::fputs((json ? studies::plan_json(plan) : studies::plan_table(plan)).c_str(), stdout);
+  return studies::all_finished(plan) ? 0 : 1;
 }
 
 int run_all(const std::vector<std::string>& args) {

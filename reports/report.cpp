@@ -13,6 +13,8 @@
 #include "reports/markup.hpp"
 #include "reports/mesh_effect.hpp"
 #include "reports/sensitivity.hpp"
+#include "solver/params.hpp"
+#include "studies/plan.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "analysis/run_record.hpp"
 
@@ -201,9 +203,36 @@ std::string mixed_builds_warning(const analysis::Study& st) {
          "stale ones with this build.";
 }
 
+std::string matrix_status_html(const analysis::Study& st) {
+  studies::MatrixPlan plan;
+  try {
+    plan = studies::plan_matrix(studies::matrix_of_study(st.dir, st.record), 1);
+  } catch (const ParameterError& e) {
+    return "<p class=\"INCONCLUSIVE\" id=\"status\">The matrix of this folder is unknown (" + escape_markup(e.what()) + ").</p>\n";
+  }
+  std::ostringstream missing;
+  int complete = 0;
+  for (const studies::PlannedRun& p : plan.runs) {
+    if (p.outline.state == studies::FolderState::complete) {
+      ++complete;
+      continue;
+    }
+    std::string state = studies::folder_state_name(p.outline.state);
+    if (p.outline.state == studies::FolderState::failed && p.outline.id.mode != SpaMode::spa) state += " (a control: its result)";
+    if (p.outline.state == studies::FolderState::partial)
+      state += " (" + format_value(p.outline.t_done, "s") + " of " + format_value(p.outline.t_end, "s") + ")";
+    missing << "<br>" << escape_markup(p.outline.id.path() + ": " + state);
+  }
+  std::ostringstream h;
+  h << "<p id=\"status\"" << (studies::all_finished(plan) ? "" : " class=\"INCONCLUSIVE\"") << ">Matrix (<code>spa-validate status "
+    << escape_markup(st.dir) << "</code>): " << complete << " of " << plan.runs.size() << " runs complete for this build"
+    << missing.str() << "</p>\n";
+  return h.str();
+}
+
 std::string report_html(const analysis::Study& st, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
                         const std::vector<analysis::MetricRow>& metrics, const std::string& plot_dir,
-                        const std::string& mesh_section) {
+                        const PageSections& sections) {
   std::map<Status, int> count;
   std::vector<Verdict> spa;
   for (const Verdict& v : verdicts)
@@ -233,18 +262,14 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
     << count[Status::inconclusive] << " INCONCLUSIVE, " << count[Status::not_run] << " NOT-RUN</b> of "
     << spa.size() << " verdicts (bands: reference/bands.ini; a verdict per band and m)"
     << (spa.size() < verdicts.size() ? "; the <a href=\"#controls\">negative control</a> is judged below" : "") << ".</p>\n";
-  if (!st.unfinished.empty()) {
-    h << "<p>Unfinished runs (not analysed): ";
-    for (const std::string& u : st.unfinished) h << escape_markup(u) << " ";
-    h << "</p>\n";
-  }
+  h << sections.status;
   if (!st.failed.empty()) {
     h << "<p class=\"INCONCLUSIVE\">Runs the solver could not go on with (failed.json): ";
     for (const analysis::FailedRun& f : st.failed) h << escape_markup(f.dir + ": " + f.error) << "<br>";
     h << "</p>\n";
   }
   h << "<h2>Verdicts</h2>\n<table>" << kVerdictHeader << verdict_rows(spa, ids) << "</table>\n"
-    << control_section(verdicts, ids) << mesh_section;
+    << control_section(verdicts, ids) << sections.mesh;
   h << "<h2>Plots</h2>\n" << figures(plots, plot_dir, "plots/");
   h << "<h2>Metrics</h2>\n<p>SPA metrics are against the same seed's m = 1 run; n/a: not measurable, +inf: not "
        "reached within the run.</p>\n<table><tr><th>scenario</th><th>m</th><th>seed</th><th>metric</th><th>value</th></tr>\n";
@@ -277,14 +302,14 @@ ReportResult build_report(const ReportRequest& q) {
   io::write_file_atomically(out.verdicts_json, verdicts_json(out.verdicts, st, out.strict));
   if (!q.junit_file.empty())
     io::write_file_atomically(q.junit_file, junit_xml(out.verdicts, "spa-validate " + st.record.preset, out.strict));
-  std::string mesh_section;
+  PageSections sections{.status = matrix_status_html(st), .mesh = ""};
   if (!q.mesh_dir.empty()) {
     const analysis::Study mesh = analysis::analyse_study(q.mesh_dir, q.preset);
-    mesh_section = mesh_effect_html(mesh, mesh_effects(st, mesh));
+    sections.mesh = mesh_effect_html(mesh, mesh_effects(st, mesh));
   }
   const std::vector<Plot> plots = draw_plots(st, plot_dir.string());
   out.html = (dir / "index.html").string();
-  io::write_file_atomically(out.html, report_html(st, out.verdicts, plots, analysis::study_metrics(st), plot_dir.string(), mesh_section));
+  io::write_file_atomically(out.html, report_html(st, out.verdicts, plots, analysis::study_metrics(st), plot_dir.string(), sections));
   return out;
 }
 

@@ -51,9 +51,17 @@ CompareResult build_comparison(const CompareRequest& request);
 std::string mixed_builds_warning(const analysis::Study& study);
 
 // The page, from its parts (what build_report writes; tests call it on constructed data).
-// mesh_section: mesh_effect_html's, or "" without a mesh study.
+// Parts of the page that build_report computes from more than the study: how far the
+// matrix is (matrix_status_html) and the mesh effect (mesh_effect_html; "" without --mesh).
+struct PageSections {
+  std::string status, mesh;
+};
 std::string report_html(const analysis::Study& study, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
                         const std::vector<analysis::MetricRow>& metrics, const std::string& plot_dir,
-                        const std::string& mesh_section = "");
+                        const PageSections& sections = {});
+
+// The matrix of the study as `status` sees it (studies/plan.hpp): every run complete, or
+// the ones that are not with their state.
+std::string matrix_status_html(const analysis::Study& study);
 
 }  // namespace spa::reports

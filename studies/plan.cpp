@@ -1,5 +1,6 @@
 #include "plan.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -7,6 +8,7 @@
 #include "analysis/json.hpp"
 #include "analysis/run_record.hpp"
 #include "progress.hpp"
+#include "settings.hpp"
 
 namespace spa::studies {
 
@@ -50,6 +52,31 @@ MatrixPlan plan_matrix(const MatrixRequest& q, int threads) {
   return plan;
 }
 
+MatrixRequest matrix_of_study(const std::string& dir, const analysis::StudyRecord& record) {
+  MatrixRequest q;
+  q.scenario_dir = SPA_SCENARIO_DIR;
+  q.preset_file = preset_file(record.preset);
+  const StudyOptions preset = read_study_options(q.preset_file);
+  q.sets = record.sets;
+  q.out_dir = dir;
+  q.n_seeds = std::max(1, record.seeds);
+  q.jobs = std::max(1, record.jobs);
+  q.drag = record.drag;
+  q.cohesion = record.cohesion;
+  q.strict = record.strict;
+  q.controls = record.controls;
+  q.scenarios = record.scenarios.empty() ? preset.scenarios : record.scenarios;
+  q.magnifications = record.magnifications.empty() ? preset.magnifications : record.magnifications;
+  return q;
+}
+
+bool all_finished(const MatrixPlan& plan) {
+  return std::all_of(plan.runs.begin(), plan.runs.end(), [](const PlannedRun& p) {
+    return p.outline.state == FolderState::complete ||
+           (p.outline.state == FolderState::failed && p.outline.id.mode != SpaMode::spa);
+  });
+}
+
 std::string plan_table(const MatrixPlan& plan) {
   std::ostringstream s;
   char line[256];
@@ -66,17 +93,17 @@ std::string plan_table(const MatrixPlan& plan) {
     }
     if (o.state == FolderState::failed) state += ": " + o.error;
     complete += o.state == FolderState::complete;
-    std::snprintf(line, sizeof line, "%-48s %9ld %14.3g %12s  %s\n", o.id.path().c_str(), o.particles, p.particle_steps,
-                  format_duration(p.wall_s).c_str(), state.c_str());
-    s << line;
+    std::snprintf(line, sizeof line, "%-48s %9ld %14.3g %12s  ", o.id.path().c_str(), o.particles, p.particle_steps,
+                  format_duration(p.wall_s).c_str());
+    s << line << state << '\n';
   }
   std::snprintf(line, sizeof line,
                 "%zu runs, %d complete; %s left on %d thread(s) per run, one run after another (rate %.3g "
-                "particle-steps/s per thread, %s)\n",
-                plan.runs.size(), complete, format_duration(plan.wall_left_s).c_str(), plan.threads, plan.rate,
-                plan.rate_runs ? ("measured on " + std::to_string(plan.rate_runs) + " complete run(s)").c_str()
-                               : "the default: no complete one-thread run to measure it on");
-  s << line;
+                "particle-steps/s per thread, ",
+                plan.runs.size(), complete, format_duration(plan.wall_left_s).c_str(), plan.threads, plan.rate);
+  s << line
+    << (plan.rate_runs ? "measured on " + std::to_string(plan.rate_runs) + " complete one-thread run(s))\n"
+                       : std::string("the default: no complete one-thread run to measure it on)\n"));
   return s.str();
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/run_record.hpp"
 #include "runner.hpp"
 
 namespace spa::studies {
@@ -38,6 +39,16 @@ struct MatrixPlan {
 };
 
 MatrixPlan plan_matrix(const MatrixRequest& request, int threads);
+
+// The matrix a results folder holds, as `all` recorded it in study.json (preset, seeds,
+// sets, models, controls, scenarios, magnifications), with its out_dir the folder: the runs
+// `status` and the report look for. A record without scenarios or magnifications (written
+// before they were recorded) takes the preset's [study] lists.
+MatrixRequest matrix_of_study(const std::string& dir, const analysis::StudyRecord& record);
+
+// Every run finished: complete, or a control arm that failed (the matrix records a control
+// the solver cannot integrate as that control's result and goes on; SPA's failure is not).
+bool all_finished(const MatrixPlan& plan);
 
 // One line per run and a total, for a person; and the same as JSON.
 std::string plan_table(const MatrixPlan& plan);

@@ -231,6 +231,14 @@ StudyOptions study_options_of(const std::string& preset_path, int depth) {
 
 std::string preset_base(const std::string& preset_path) { return base_of(preset_path, 0); }
 
+std::string preset_file(const std::string& preset) {
+  if (preset.empty() || preset == "paper") return {};
+  const std::string path = preset.find(".ini") != std::string::npos ? preset : std::string(SPA_PRESET_DIR) + "/" + preset + ".ini";
+  if (!fs::exists(path))
+    throw ParameterError("no preset '" + preset + "' (" + path + " does not exist; spa-validate list shows the shipped ones)");
+  return path;
+}
+
 StudyOptions read_study_options(const std::string& preset_path) {
   return preset_path.empty() ? StudyOptions{} : study_options_of(preset_path, 0);
 }

@@ -86,6 +86,11 @@ struct StudyOptions {
 };
 StudyOptions read_study_options(const std::string& preset_path);
 
+// The file of a preset given by name (a shipped one, studies/presets/NAME.ini) or as a path
+// to an .ini file; "" for "" and "paper" (the scenario files' own values). Throws
+// ParameterError for a preset that does not exist.
+std::string preset_file(const std::string& preset);
+
 // The preset a preset extends (its study.base, resolved), or "" when it extends none.
 std::string preset_base(const std::string& preset_path);
 

@@ -98,5 +98,7 @@ spa_add_cli_test(cli.findings_needs_a_results_folder 2 "give one or more results
 spa_add_cli_test(cli.plan_lists_the_smoke_matrix 0
                  "group_d_wet/naive_m6_seed1 +75 .*not started.*20 runs, 0 complete; .* left on 1 thread\\(s\\) per run"
                  plan --preset smoke --controls naive --threads 1 --out cli_plan_unused)
+spa_add_cli_test(cli.status_needs_a_results_folder_of_all 2 "cli_no_results has no study.json: not a results folder"
+                 status cli_no_results)
 spa_add_cli_test(cli.all_refuses_a_missing_mesh_study 2
                  "--mesh: results folder 'cli_no_mesh' does not exist" all --preset smoke --mesh cli_no_mesh --out cli_unused)

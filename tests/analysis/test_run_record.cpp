@@ -114,7 +114,8 @@ TEST(StudyRecord, ReadsBackWhatWasWritten) {
   EXPECT_FALSE(read_study_record(dir.path().string())) << "no study.json";
   const StudyRecord q{.preset = "nightly", .drag = "di_felice", .cohesion = "", .host = "h", .revision = "r",
                       .build = "b", .started = "s", .finished = "f", .sets = {"a.b=1", "c.d=\"2\""},
-                      .jobs = 2, .seeds = 3, .threads = 16, .strict = true, .controls = {SpaMode::naive}};
+                      .jobs = 2, .seeds = 3, .threads = 16, .strict = true, .controls = {SpaMode::naive},
+                      .scenarios = {"group_d_dry", "group_a_bubbling"}, .magnifications = {1, 6}};
   std::ofstream(dir.path() / "study.json") << study_json(q);
   const std::optional<StudyRecord> r = read_study_record(dir.path().string());
   ASSERT_TRUE(r);
@@ -127,6 +128,8 @@ TEST(StudyRecord, ReadsBackWhatWasWritten) {
   EXPECT_EQ(r->threads, 16);
   EXPECT_TRUE(r->strict);
   EXPECT_EQ(r->controls, std::vector<SpaMode>{SpaMode::naive});
+  EXPECT_EQ(r->scenarios, q.scenarios);
+  EXPECT_EQ(r->magnifications, q.magnifications);
   std::ofstream(dir.path() / "study.json") << "{\"schema\": 2, \"controls\": [\"lazy\"]}";
   EXPECT_THROW(read_study_record(dir.path().string()), ParameterError) << "an unknown control";
 }

@@ -120,6 +120,14 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
     EXPECT_NE(html.find("id=\"" + std::string(plot) + "\""), std::string::npos) << plot;
   }
 
+  // Every run finished (the two failed naive controls are their result): status 0, and the
+  // page says how far the matrix is from the same list.
+  ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "status", out.string()}, (base / "status.log").string())), 0)
+      << read(base / "status.log");
+  EXPECT_NE(read(base / "status.log").find("20 runs, 18 complete"), std::string::npos) << read(base / "status.log");
+  EXPECT_NE(html.find("18 of 20 runs complete for this build<br>group_a_bubbling/naive_m6_seed1: failed (a control: its result)"),
+            std::string::npos);
+
   // The report again, from the outputs alone: the same verdicts.
   ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string()}, (base / "report.log").string())), status)
       << read(base / "report.log");
@@ -144,6 +152,14 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   EXPECT_NE(mixed.find("+older (1 run)"), std::string::npos) << mixed;
   const std::string mixed_html = read(out / "report/index.html");
   EXPECT_LT(mixed_html.find("id=\"mixed-builds\""), mixed_html.find("<h2>Verdicts</h2>"));
+  // A record of other inputs (its hash, which carries the build, is not this build's): the
+  // run is stale, `all` would run it again, and status is no longer 0.
+  older.input_hash = "0";
+  std::ofstream(meta) << spa::analysis::meta_json(older);
+  EXPECT_EQ(wait_for(spawn({SPA_CLI_PATH, "status", out.string()}, (base / "status2.log").string())), 1);
+  EXPECT_NE(read(base / "status2.log").find("group_d_dry/spa_m3_seed1                               300       3.24e+06"),
+            std::string::npos) << read(base / "status2.log");
+  EXPECT_NE(read(base / "status2.log").find("stale"), std::string::npos) << read(base / "status2.log");
   std::ofstream(meta) << meta_text;
 
   ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "compare", out.string(), out.string(), "--out", (base / "cmp").string()},

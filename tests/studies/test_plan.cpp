@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "analysis/run_record.hpp"
+#include "solver/params.hpp"
 #include "studies/plan.hpp"
 
 namespace spa::studies {
@@ -87,6 +88,32 @@ TEST(Plan, TheMatrixWithItsCostAndHowFarEachFolderIs) {
   changed.sets.push_back("run.t_end=0.03");
   EXPECT_EQ(plan_matrix(changed, 1).runs[0].outline.state, FolderState::stale) << "complete for other inputs only";
   fs::remove_all(base);
+}
+
+// status and the report find the matrix of a folder in its study.json: what `all` was
+// asked, with the preset's [study] lists for a record written before they were recorded.
+TEST(Plan, AFoldersMatrixIsTheOneItsStudyRecordNames) {
+  analysis::StudyRecord record;
+  record.preset = "smoke";
+  record.seeds = 2;
+  record.controls = {SpaMode::naive};
+  record.scenarios = {"group_d_dry"};
+  record.magnifications = {1, 3};
+  std::vector<std::string> labels;
+  for (const RunRequest& q : matrix_runs(matrix_of_study("somewhere", record))) {
+    labels.push_back(run_label(q));
+    EXPECT_EQ(q.out_dir, "somewhere");
+  }
+  EXPECT_EQ(labels, (std::vector<std::string>{"group_d_dry m=1 seed 1", "group_d_dry m=1 seed 2", "group_d_dry m=3 seed 1",
+                                              "group_d_dry m=3 naive seed 1", "group_d_dry m=3 seed 2",
+                                              "group_d_dry m=3 naive seed 2"}));
+  analysis::StudyRecord older;  // written before scenarios and magnifications were recorded
+  older.preset = "mesh-fine";
+  const MatrixRequest mesh = matrix_of_study("x", older);
+  EXPECT_EQ(mesh.magnifications, std::vector<int>{1}) << "mesh-fine's [study] magnifications";
+  EXPECT_EQ(mesh.scenarios, (std::vector<std::string>{"group_d_dry", "group_a_bubbling"}));
+  older.preset = "no_such_preset";
+  EXPECT_THROW(matrix_of_study("x", older), ParameterError);
 }
 
 }  // namespace
