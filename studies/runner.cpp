@@ -181,6 +181,14 @@ struct RunProgressState {
   bool resumed = false;
   int checkpoints = 0;  // written by this process
   analysis::BedPacking packing;  // of the settled bed the run started from
+  // Wall time of the segments before this one (a run resumed after a Slurm time limit runs
+  // in several), and when this one started: meta.json records their sum.
+  double wall_before = 0.0;  // s
+  std::chrono::steady_clock::time_point segment_start = std::chrono::steady_clock::now();
+
+  double wall_s() const {
+    return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - segment_start).count();
+  }
 };
 
 void write_checkpoint(const RunPlan& p, const RunRequest& q, RunProgressState& st) {
@@ -193,9 +201,10 @@ void write_checkpoint(const RunPlan& p, const RunRequest& q, RunProgressState& s
   w.add_scalar("runner.next_particles", st.next_particles);
   w.add("runner.packing", std::vector<double>{st.packing.area_fraction, st.packing.voidage, st.packing.coordination,
                                               st.packing.height});
+  w.add_scalar("runner.wall_s", st.wall_s());
   if (st.checkpoints == q.kill_after_checkpoints) {
     const std::string bytes = w.bytes();
-    std::ofstream((p.dir / ("state.ckpt.tmp." + std::to_string(::getpid()))).string(), std::ios::binary)
+    std::ofstream(io::temporary_path((p.dir / "state.ckpt").string()), std::ios::binary)
         .write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
     std::raise(SIGKILL);
   }
@@ -203,7 +212,7 @@ void write_checkpoint(const RunPlan& p, const RunRequest& q, RunProgressState& s
   ++st.checkpoints;
 }
 
-// Temporary files (NAME.tmp.PID) a killed process left in the run folder: never read, so
+// Temporary files (NAME.tmp.HOST.PID) a killed process left in the run folder: never read, so
 // removed, and named so the user knows a write was interrupted.
 std::vector<std::string> remove_leftovers(const fs::path& dir) {
   std::vector<std::string> removed;
@@ -236,6 +245,8 @@ RunProgressState resume_or_start(const RunPlan& p, const RunRequest& q, const Ru
         const std::vector<double> packing = r.get<double>("runner.packing");
         if (packing.size() != 4) throw std::runtime_error("runner.packing holds " + std::to_string(packing.size()) + " values, not 4");
         st.packing = {packing[0], packing[1], packing[2], packing[3]};
+        // Checkpoints written before the wall time was kept in them count from here.
+        if (r.has("runner.wall_s")) st.wall_before = r.get_scalar<double>("runner.wall_s");
         st.resumed = true;
         return st;
       }
@@ -323,7 +334,6 @@ void record_finished(const RunPlan& p, const RunRequest& q, const RunProgressSta
 
 // The run itself, once its folder is locked and it is not complete.
 RunReport run_locked(const RunPlan& p, const RunRequest& q, const RunProgress& progress) {
-  const auto wall0 = std::chrono::steady_clock::now();
   const std::string started = analysis::now_iso();
   std::vector<std::string> notices = remove_leftovers(p.dir);
   RunProgressState st = resume_or_start(p, q, progress, notices);
@@ -345,7 +355,7 @@ RunReport run_locked(const RunPlan& p, const RunRequest& q, const RunProgress& p
       last_checkpoint = std::chrono::steady_clock::now();
     }
   }
-  record_finished(p, q, st, started, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+  record_finished(p, q, st, started, st.wall_s());
   return {.status = RunStatus::completed, .dir = p.dir.string(), .resumed = st.resumed, .notices = notices};
 }
 

@@ -9,8 +9,14 @@
 
 namespace spa::io {
 
+std::string temporary_path(const std::string& path) {
+  char host[256] = "unknown";
+  ::gethostname(host, sizeof host - 1);
+  return path + ".tmp." + host + "." + std::to_string(::getpid());
+}
+
 void write_file_atomically(const std::string& path, std::string_view content) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const std::string tmp = temporary_path(path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("cannot open '" + tmp + "' for writing: " + std::strerror(errno));

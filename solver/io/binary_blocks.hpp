@@ -60,6 +60,7 @@ class BlockReader {
     if (v.size() != 1) fail(name, "expected one value, found " + std::to_string(v.size()));
     return v[0];
   }
+  bool has(const std::string& name) const { return blocks_.count(name) > 0; }
   const std::string& path() const { return path_; }
 
  private:

@@ -10,6 +10,7 @@
 #include <thread>
 #include <chrono>
 #include <unistd.h>
+#include <utility>
 
 #include "analysis/run_record.hpp"
 #include "solver/io/file_lock.hpp"
@@ -84,7 +85,12 @@ TEST(Runner, RunsResumesBitwiseAndSkipsFinishedRuns) {
 
   RunRequest interrupted = tiny(base / "resumed");
   interrupted.stop_after_gas_steps = 90;
-  const RunReport first = run_scenario(interrupted);
+  // The first segment takes at least 2 s of wall time (a pause in its progress callback):
+  // meta.json, written at the end of the second, counts both segments.
+  bool paused = false;
+  const RunReport first = run_scenario(interrupted, [&](const RunState&) {
+    if (!std::exchange(paused, true)) std::this_thread::sleep_for(std::chrono::seconds(2));
+  });
   ASSERT_EQ(first.status, RunStatus::interrupted);
   EXPECT_TRUE(fs::exists(fs::path(first.dir) / "state.ckpt"));
   EXPECT_FALSE(fs::exists(fs::path(first.dir) / "timeseries.csv"));
@@ -95,6 +101,7 @@ TEST(Runner, RunsResumesBitwiseAndSkipsFinishedRuns) {
   const analysis::BedPacking resumed = analysis::read_meta((fs::path(second.dir) / "meta.json").string()).packing;
   EXPECT_EQ(resumed.area_fraction, record.packing.area_fraction) << "the packing travels in the checkpoint";
   EXPECT_EQ(resumed.coordination, record.packing.coordination);
+  EXPECT_GE(analysis::read_meta((fs::path(second.dir) / "meta.json").string()).wall_s, 2.0) << "both segments' wall time";
   for (int k = 0; k < 3; ++k)
     EXPECT_TRUE(read(fs::path(second.dir) / ("voidage_000" + std::to_string(k) + ".vtk")) == snapshots[static_cast<std::size_t>(k)])
         << "snapshot " << k << " (written before and after the stop) equals the uninterrupted run's";

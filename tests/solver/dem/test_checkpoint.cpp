@@ -9,7 +9,10 @@
 #include <fstream>
 #include <random>
 
+#include <unistd.h>
+
 #include "fixtures.hpp"
+#include "solver/io/atomic_file.hpp"
 
 namespace spa::test {
 namespace {
@@ -102,6 +105,18 @@ TEST(Checkpoint, BadFilesAreNamedInTheError) {
   s.save_checkpoint(path);
   std::filesystem::resize_file(path, std::filesystem::file_size(path) / 2);
   expect_error_naming_file("a truncated file");
+  std::filesystem::remove(path);
+}
+
+// Slurm tasks on several hosts share one file system: a temporary name carries the host
+// as well as the pid, and the write leaves nothing but the file.
+TEST(Checkpoint, TemporaryNamesCarryHostAndPid) {
+  char host[256] = "";
+  ::gethostname(host, sizeof host - 1);
+  const std::string path = temp_path("atomic");
+  EXPECT_EQ(io::temporary_path(path), path + ".tmp." + host + "." + std::to_string(::getpid()));
+  io::write_file_atomically(path, "x");
+  EXPECT_FALSE(std::filesystem::exists(io::temporary_path(path)));
   std::filesystem::remove(path);
 }
 
