@@ -17,6 +17,7 @@
 #include "analysis/run_record.hpp"
 #include "app/cli.hpp"
 #include "app/commands.hpp"
+#include "app/slurm.hpp"
 #include "solver/bed.hpp"
 #include "solver/cohesion/cohesion_model.hpp"
 #include "solver/drag/drag_model.hpp"
@@ -176,7 +177,7 @@ int run_list(const std::vector<std::string>& args) {
 int run_run(const std::vector<std::string>& args) {
   std::string scenario, rotation = "original", out = "results";
   studies::RunRequest q;
-  int m = 1;
+  int m = 1, grid_m = 0;
   bool naive = false;
   double progress_every = 10.0;
   po::options_description opts(
@@ -197,6 +198,9 @@ int run_run(const std::vector<std::string>& args) {
       ("checkpoint-every", po::value(&q.checkpoint_wall)->default_value(q.checkpoint_wall, "60"),
        "wall time between checkpoints, s (0: after every gas step)")
       ("progress-every", po::value(&progress_every)->default_value(progress_every, "10"), kProgressHelp)
+      ("grid-m", po::value(&grid_m),
+       "the largest m that shares this run's grids (default: the top of the preset's [study] magnifications; "
+       "`submit` passes the matrix's, as `all` has it)")
       ("kill-after-checkpoints", po::value(&q.kill_after_checkpoints),
        "for tests of the resume: after N checkpoints, die by SIGKILL halfway through writing the next");
   po::variables_map vm;
@@ -216,6 +220,10 @@ int run_run(const std::vector<std::string>& args) {
   q.preset_file = studies::preset_file(q.preset_file);
   const std::vector<int> ladder = studies::read_study_options(q.preset_file).magnifications;
   q.largest_m = *std::max_element(ladder.begin(), ladder.end());
+  if (vm.count("grid-m")) {
+    require_in("--grid-m", grid_m, "", Interval{1.0, 1000.0, true, true});
+    q.largest_m = grid_m;
+  }
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
 
@@ -331,6 +339,103 @@ int run_status(const std::vector<std::string>& args) {
       studies::plan_matrix(studies::matrix_of_study(dir, *record), std::max(1, record->threads / std::max(1, record->jobs)));
   std::fputs((json ? studies::plan_json(plan) : studies::plan_table(plan)).c_str(), stdout);
   return studies::all_finished(plan) ? 0 : 1;
+}
+
+namespace {
+
+// Runs a command line and returns its standard output; throws naming it when it fails.
+std::string command_output(const std::string& command) {
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) throw std::runtime_error("cannot run `" + command + "`");
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+  const int status = ::pclose(pipe);
+  if (status != 0) throw std::runtime_error("`" + command + "` failed: " + out);
+  return out;
+}
+
+// sbatch --parsable prints "JOBID" or "JOBID;CLUSTER".
+std::string sbatch(const std::string& args) {
+  const std::string out = command_output("sbatch --parsable " + args);
+  return out.substr(0, out.find_first_of(";\n"));
+}
+
+}  // namespace
+
+int run_submit(const std::vector<std::string>& args) {
+  studies::MatrixRequest q;
+  q.scenario_dir = SPA_SCENARIO_DIR;
+  SlurmOptions o;
+  std::string engine;
+  bool dry_run = false;
+  po::options_description opts(
+      "spa-validate submit --engine slurm: the runs of the matrix that are not complete in --out, as Slurm job\n"
+      "arrays (one per m: the tasks of an array share -c and --time), each task one `spa-validate run`, and a\n"
+      "report job after them all (afterany). Scripts and task lists go to OUT/slurm/. A task stopped at its time\n"
+      "limit checkpoints and requeues itself; submitting again submits only what is still not complete.\n"
+      "Then: spa-validate status OUT (app/slurm.hpp says how the scripts work)");
+  opts.add_options()("help,h", "show this help")("engine", po::value(&engine), "the scheduler: slurm");
+  MatrixOptions matrix;
+  add_matrix_options(opts, q, matrix);
+  opts.add_options()
+      ("partition", po::value(&o.partition), "Slurm partition (default: the cluster's)")
+      ("account", po::value(&o.account), "Slurm account (default: yours)")
+      ("cpus-per-task", po::value(&o.cpus_per_task)->default_value(o.cpus_per_task),
+       "threads of an m = 1 run; m > 1 runs get this / m^2 (at least 1)")
+      ("time-factor", po::value(&o.time_factor)->default_value(o.time_factor, "1.5"),
+       "--time of an array: its longest estimate (spa-validate plan) times this, plus 10 min")
+      ("signal-margin", po::value(&o.signal_margin_s)->default_value(o.signal_margin_s),
+       "s before the time limit at which a run is told to checkpoint and stop")
+      ("dry-run", po::bool_switch(&dry_run), "print the scripts and the sbatch commands; submit and write nothing");
+  po::variables_map vm;
+  if (!parse_command(args, opts, vm)) return 0;
+  if (engine != "slurm") throw ParameterError("--engine: give slurm (the one scheduler supported), not '" + engine + "'");
+  require_in("--cpus-per-task", o.cpus_per_task, "", Interval{1.0, 4096.0, true, true});
+  require_in("--time-factor", o.time_factor, "", Interval{1.0, 100.0, true, true});
+  require_in("--signal-margin", o.signal_margin_s, "s", Interval{10.0, 86400.0, true, true});
+  resolve_matrix_options(vm, matrix, q);
+  o.executable = std::filesystem::read_symlink("/proc/self/exe").string();
+  o.preset = matrix.preset;
+  const SlurmSubmission sub = slurm_submission(q, o);
+  if (sub.arrays.empty()) {
+    std::printf("every run of the matrix is complete in %s: nothing to submit (spa-validate report %s)\n", q.out_dir.c_str(),
+                q.out_dir.c_str());
+    return 0;
+  }
+  std::string dependency;
+  for (const SlurmArray& a : sub.arrays) dependency += ":<" + a.name + ">";
+  if (dry_run) {
+    for (const SlurmArray& a : sub.arrays)
+      std::printf("==> %s (%d tasks)\n%s==> %s\n%s", a.script_file.c_str(), a.tasks, a.script.c_str(), a.runs_file.c_str(),
+                  a.runs.c_str());
+    std::printf("==> %s\n%s", sub.report_file.c_str(), sub.report_script.c_str());
+    for (const SlurmArray& a : sub.arrays) std::printf("sbatch --parsable %s   # -> <%s>\n", a.script_file.c_str(), a.name.c_str());
+    std::printf("sbatch --parsable --dependency=afterany%s %s\n", dependency.c_str(), sub.report_file.c_str());
+    std::printf("dry run: %d runs to submit, %d complete; nothing submitted\n",
+                static_cast<int>(studies::matrix_runs(q).size()) - sub.complete, sub.complete);
+    return 0;
+  }
+  std::filesystem::create_directories(std::filesystem::path(q.out_dir) / "slurm");
+  write_study_json(q, matrix.preset, analysis::now_iso(), "");
+  std::string jobs;
+  dependency.clear();
+  for (const SlurmArray& a : sub.arrays) {
+    io::write_file_atomically(a.runs_file, a.runs);
+    io::write_file_atomically(a.script_file, a.script);
+    const std::string id = sbatch(shell_quote(a.script_file));
+    std::printf("submitted %s: job array %s, %d tasks, -c %d, --time %s\n", a.name.c_str(), id.c_str(), a.tasks, a.cpus,
+                slurm_time(a.time_limit_s).c_str());
+    dependency += ":" + id;
+    jobs += a.name + " " + id + "\n";
+  }
+  io::write_file_atomically(sub.report_file, sub.report_script);
+  const std::string report = sbatch("--dependency=afterany" + dependency + " " + shell_quote(sub.report_file));
+  jobs += "report " + report + "\n";
+  io::write_file_atomically((std::filesystem::path(q.out_dir) / "slurm/jobs").string(), jobs);
+  std::printf("submitted the report: job %s, after all of them\nfollow it with: spa-validate status %s\n", report.c_str(),
+              q.out_dir.c_str());
+  return 0;
 }
 
 int run_all(const std::vector<std::string>& args) {

@@ -19,6 +19,7 @@ int run_run(const Args& args);
 int run_all(const Args& args);
 int run_plan(const Args& args);
 int run_status(const Args& args);
+int run_submit(const Args& args);
 
 // command_analysis.cpp: the analysis library on any solver's files
 int run_umf(const Args& args);

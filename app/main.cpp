@@ -36,6 +36,7 @@ constexpr Command kCommands[] = {
     {"all", "the matrix: every scenario x m = 1, 3, 6 x seeds, then the report\n(--preset paper|nightly|smoke)",
      &spa::app::run_all},
     {"plan", "the runs `all` would start, their cost and how far each is in --out (nothing runs)", &spa::app::run_plan},
+    {"submit", "the matrix as Slurm job arrays and a report job after them (--engine slurm)", &spa::app::run_submit},
     {"status", "how far every run of a results folder's matrix is; exit 0 when all are finished", &spa::app::run_status},
     {"report", "rebuild the report (verdicts, plots, HTML) of a results folder", &spa::app::run_report},
     {"compare", "two results folders side by side (verdicts, metrics, plots overlaid)", &spa::app::run_compare},

@@ -71,6 +71,7 @@ spa_add_layer_tests(spa_app_tests spa_app
   app/test_kill.cpp
   app/test_all_report.cpp
   app/test_layers.cpp
+  app/test_slurm.cpp
 )
 add_dependencies(spa_app_tests spa-validate)
 target_compile_definitions(spa_app_tests PRIVATE SPA_CLI_PATH="$<TARGET_FILE:spa-validate>")
@@ -100,5 +101,9 @@ spa_add_cli_test(cli.plan_lists_the_smoke_matrix 0
                  plan --preset smoke --controls naive --threads 1 --out cli_plan_unused)
 spa_add_cli_test(cli.status_needs_a_results_folder_of_all 2 "cli_no_results has no study.json: not a results folder"
                  status cli_no_results)
+spa_add_cli_test(cli.submit_dry_run_prints_the_arrays_and_the_report_after_them 0
+                 "m1.sbatch \\(4 tasks\\).*#SBATCH --cpus-per-task=16.*--grid-m 6.*m6.sbatch.*sbatch --parsable --dependency=afterany:<m1>:<m3>:<m6> .*report.sbatch.*dry run: 12 runs to submit, 0 complete; nothing submitted"
+                 submit --engine slurm --preset smoke --out cli_submit_unused --dry-run)
+spa_add_cli_test(cli.submit_needs_an_engine 2 "--engine: give slurm" submit --preset smoke --out cli_submit_unused)
 spa_add_cli_test(cli.all_refuses_a_missing_mesh_study 2
                  "--mesh: results folder 'cli_no_mesh' does not exist" all --preset smoke --mesh cli_no_mesh --out cli_unused)

@@ -1,10 +1,14 @@
 #pragma once
-// Running the spa-validate executable from a test, as a user would (no shell).
+// Running the spa-validate executable from a test, as a user would (no shell), and reading
+// what it wrote.
 
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -29,11 +33,21 @@ inline pid_t spawn(const std::vector<std::string>& args, const std::string& log 
   return pid;
 }
 
-// Exit status, or minus the signal that ended it.
+// Exit status, or minus the signal that ended it; -1000 when nothing was started (a log
+// folder that does not exist, say), never a status a child could have given.
 inline int wait_for(pid_t pid) {
+  if (pid <= 0) return -1000;
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+// The whole of a file ("" when it cannot be read): logs and outputs to compare.
+inline std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace spa::testing

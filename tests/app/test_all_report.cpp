@@ -24,13 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using spa::testing::spawn;
 using spa::testing::wait_for;
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using spa::testing::read;
 
 TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   const fs::path base = fs::temp_directory_path() / ("spa_all_report_" + std::to_string(::getpid()));

@@ -24,13 +24,7 @@ namespace fs = std::filesystem;
 
 using spa::testing::spawn;
 using spa::testing::wait_for;
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using spa::testing::read;
 
 // A small run that checkpoints after every gas step (about 1,100 of them to t_end = 0.1 s),
 // or every `checkpoint_every` s of wall time (the outputs are the same either way).

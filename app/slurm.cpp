@@ -1,0 +1,122 @@
+#include "slurm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+namespace spa::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Start-up and pour on top of the estimate, s.
+constexpr double kTimeAllowance = 600.0;
+// A requeued segment checkpoints this often, s: little work is lost at a limit.
+constexpr int kCheckpointEvery = 300;
+
+// `spa-validate run …` for one run of the matrix, every input spelled out so that the run
+// has the inputs (and so the input hash and folder) `all` would give it.
+std::string run_command(const studies::RunRequest& q, const std::string& executable) {
+  std::vector<std::string> words = {executable, "run", fs::absolute(q.scenario_file).string(), "--m", std::to_string(q.spa.m),
+                                    "--seed", std::to_string(q.seed), "--out", fs::absolute(q.out_dir).string()};
+  if (q.spa.mode == SpaMode::naive) words.push_back("--naive");
+  if (q.spa.rotation == RotationFrom::representative) words.insert(words.end(), {"--rotation", "representative"});
+  if (!q.preset_file.empty()) words.insert(words.end(), {"--preset", fs::absolute(q.preset_file).string()});
+  for (const std::string& s : q.sets) words.insert(words.end(), {"--set", s});
+  char interval[32];
+  std::snprintf(interval, sizeof interval, "%.17g", q.output_interval);
+  words.insert(words.end(), {"--output-interval", interval, "--grid-m", std::to_string(q.largest_m), "--checkpoint-every",
+                             std::to_string(kCheckpointEvery), "--progress-every", "60"});
+  std::string line;
+  for (const std::string& w : words) {
+    if (!line.empty()) line += ' ';
+    line += shell_quote(w);
+  }
+  return line;
+}
+
+std::string header(const std::string& name, const SlurmOptions& o, const fs::path& log) {
+  std::ostringstream s;
+  s << "#!/bin/bash\n# Written by `spa-validate submit`; submit again rather than edit (app/slurm.hpp).\n"
+    << "#SBATCH --job-name=spa-" << name << "\n#SBATCH --output=" << log.string() << "\n#SBATCH --open-mode=append\n";
+  if (!o.partition.empty()) s << "#SBATCH --partition=" << o.partition << "\n";
+  if (!o.account.empty()) s << "#SBATCH --account=" << o.account << "\n";
+  return s.str();
+}
+
+// The task: its line of the .runs file, run in the background so that the shell can pass
+// on Slurm's SIGTERM; a run stopped that way (exit 130, checkpoint written) is requeued.
+std::string array_script(const SlurmArray& a, const SlurmOptions& o, const fs::path& slurm_dir) {
+  std::ostringstream s;
+  s << header(a.name, o, slurm_dir / (a.name + "_%a.log")) << "#SBATCH --array=0-" << a.tasks - 1
+    << "\n#SBATCH --cpus-per-task=" << a.cpus << "\n#SBATCH --time=" << slurm_time(a.time_limit_s)
+    << "\n#SBATCH --signal=B:TERM@" << o.signal_margin_s << "\n#SBATCH --requeue\n"
+    << "set -u\nexport OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n"
+    << "line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " << shell_quote(a.runs_file) << ")\n"
+    << "eval \"set -- $line\"\n"
+    << "\"$@\" &\nrun=$!\ntrap 'kill -TERM \"$run\" 2>/dev/null' TERM\n"
+    << "# wait returns early when the trap fires: wait until the run itself has ended.\n"
+    << "while :; do wait \"$run\"; rc=$?; kill -0 \"$run\" 2>/dev/null || break; done\n"
+    << "if [ \"$rc\" -eq 130 ]; then\n"
+    << "  echo \"time limit: checkpoint written, requeueing ${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n"
+    << "  scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\nfi\nexit \"$rc\"\n";
+  return s.str();
+}
+
+}  // namespace
+
+std::string shell_quote(const std::string& w) {
+  const bool plain = !w.empty() && std::all_of(w.begin(), w.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("_-./=:,+@%").find(c) != std::string_view::npos;
+  });
+  if (plain) return w;
+  std::string q = "'";
+  for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string slurm_time(double seconds) {
+  const long minutes = std::max(1L, static_cast<long>(std::ceil(seconds / 60.0)));
+  char text[32];
+  std::snprintf(text, sizeof text, "%02ld:%02ld:00", minutes / 60, minutes % 60);
+  return text;
+}
+
+SlurmSubmission slurm_submission(const studies::MatrixRequest& q, const SlurmOptions& o) {
+  const studies::MatrixPlan plan = studies::plan_matrix(q, 1);
+  const fs::path slurm_dir = fs::absolute(q.out_dir) / "slurm";
+  SlurmSubmission out;
+  const std::vector<studies::RunRequest> runs = studies::matrix_runs(q);  // the plan's order
+  std::map<int, SlurmArray> by_m;
+  for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+    const studies::PlannedRun& p = plan.runs[k];
+    if (p.outline.state == studies::FolderState::complete) {
+      ++out.complete;
+      continue;
+    }
+    const int m = p.outline.id.m;
+    SlurmArray& a = by_m[m];
+    a.name = std::string("m").append(std::to_string(m));
+    a.cpus = std::max(1, o.cpus_per_task / (m * m));
+    const double wall = p.particle_steps / (plan.rate * studies::amdahl_speedup(a.cpus));
+    a.time_limit_s = std::max(a.time_limit_s, o.time_factor * wall + kTimeAllowance);
+    a.runs += run_command(runs[k], o.executable) + "\n";
+    ++a.tasks;
+  }
+  for (auto& [m, a] : by_m) {
+    a.script_file = (slurm_dir / (a.name + ".sbatch")).string();
+    a.runs_file = (slurm_dir / (a.name + ".runs")).string();
+    a.script = array_script(a, o, slurm_dir);
+    out.arrays.push_back(a);
+  }
+  out.report_file = (slurm_dir / "report.sbatch").string();
+  out.report_script = header("report", o, slurm_dir / "report.log") + "#SBATCH --cpus-per-task=1\n#SBATCH --time=01:00:00\n" +
+                      shell_quote(o.executable) + " report " + shell_quote(fs::absolute(q.out_dir).string()) + "\n";
+  return out;
+}
+
+}  // namespace spa::app

@@ -1,0 +1,59 @@
+#pragma once
+// The matrix on a Slurm cluster (`spa-validate submit --engine slurm`): no scheduler of our
+// own, only Slurm's job arrays over the runs of the plan (studies/plan.hpp) that are not
+// complete, and one report job after them.
+//
+// - One array per cost class, the runs of one m: the tasks of an array share -c and
+//   --time, and an m = 1 run costs m² = 9 and 36 times an m = 3 and m = 6 run. The m = 1
+//   class gets cpus_per_task threads, m > 1 cpus_per_task / m² (at least 1).
+// - Task k of an array runs line k + 1 of its .runs file: one `spa-validate run` command,
+//   the run exactly as `all` would start it (same inputs, same input hash, same folder).
+// - --time: the class's longest estimate on its threads × time_factor + 10 min (the pour
+//   and the start-up are in the rate, but a node may be slower than the one measured).
+//   Near the limit (--signal=B:TERM@signal_margin_s) the batch shell forwards SIGTERM to
+//   the run, which checkpoints and exits 130; the script then requeues its own task, and
+//   the next segment resumes bitwise. Submitting again submits only the runs still not
+//   complete: the input hash does the rest.
+// - The report job waits with afterany on every array: afterok never fires once a task
+//   has failed, even after the task is requeued and succeeds; a run still missing then
+//   shows as NOT-RUN in the report, and `spa-validate status` says why.
+
+#include <string>
+#include <vector>
+
+#include "studies/plan.hpp"
+
+namespace spa::app {
+
+struct SlurmOptions {
+  std::string partition, account;  // "" = the cluster's default
+  int cpus_per_task = 16;          // threads of an m = 1 run
+  double time_factor = 1.5;        // --time over the longest estimate of the class
+  int signal_margin_s = 300;       // SIGTERM this long before the time limit
+  std::string executable;          // spa-validate, as an absolute path the nodes can run
+  std::string preset;              // the preset name or file the matrix was asked with
+};
+
+struct SlurmArray {
+  std::string name;                 // "m1", "m3", "m6"
+  int cpus = 1, tasks = 0;
+  double time_limit_s = 0.0;
+  std::string script, runs;         // the batch script and its task list
+  std::string script_file, runs_file;  // where they go: OUT/slurm/<name>.sbatch, .runs
+};
+
+struct SlurmSubmission {
+  std::vector<SlurmArray> arrays;  // only classes with a run to do
+  std::string report_script, report_file;
+  int complete = 0;                // runs of the plan already complete (not submitted)
+};
+
+SlurmSubmission slurm_submission(const studies::MatrixRequest& request, const SlurmOptions& options);
+
+// "02:30:00" (Slurm's --time), rounded up to the minute.
+std::string slurm_time(double seconds);
+
+// A word for a POSIX shell: as is when it is plain, else in single quotes.
+std::string shell_quote(const std::string& word);
+
+}  // namespace spa::app

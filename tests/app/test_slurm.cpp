@@ -1,0 +1,132 @@
+// The Slurm submission (app/slurm.hpp) without a cluster: one array per m with its -c and
+// --time; a task's line runs the run exactly as `all` would (the plan then finds it
+// complete, by its input hash) and complete runs are not submitted again; the batch script
+// passes Slurm's SIGTERM to the run, which checkpoints, and requeues its own task (a fake
+// scontrol on the PATH records the call). The real cluster is the `slurm` test's.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "app/slurm.hpp"
+#include "spawn.hpp"
+
+namespace spa::app {
+namespace {
+
+namespace fs = std::filesystem;
+using spa::testing::spawn;
+using spa::testing::wait_for;
+using spa::testing::read;
+
+// Group D dry of the smoke preset at m = 1, 3 and 6, two seeds.
+studies::MatrixRequest smoke_matrix(const fs::path& out) {
+  studies::MatrixRequest q;
+  q.scenario_dir = SPA_SOURCE_DIR "/studies/scenarios";
+  q.preset_file = SPA_SOURCE_DIR "/studies/presets/smoke.ini";
+  q.scenarios = {"group_d_dry"};
+  q.n_seeds = 2;
+  q.sets = {"run.t_end=0.03", "gas.mu_f=1.8e-5"};  // a --set with a value to quote-proof
+  q.out_dir = out.string();
+  return q;
+}
+
+// Runs line `k` (0-based) of a .runs file as the batch script does.
+int run_line(const std::string& runs, int k, const fs::path& log) {
+  std::istringstream lines(runs);
+  std::string line;
+  for (int i = 0; i <= k; ++i) std::getline(lines, line);
+  return wait_for(spawn({"/bin/bash", "-c", "eval \"set -- $0\"; \"$@\"", line}, log.string()));
+}
+
+TEST(Slurm, OneArrayPerMagnificationEachTaskTheRunAllWouldStart) {
+  const fs::path base = fs::temp_directory_path() / ("spa_slurm_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const studies::MatrixRequest q = smoke_matrix(base);
+  SlurmOptions o;
+  o.cpus_per_task = 36;
+  o.executable = SPA_CLI_PATH;
+  const SlurmSubmission sub = slurm_submission(q, o);
+  ASSERT_EQ(sub.arrays.size(), 3u);
+  const int cpus[] = {36, 4, 1};  // 36 / m²
+  for (std::size_t k = 0; k < 3; ++k) {
+    const SlurmArray& a = sub.arrays[k];
+    EXPECT_EQ(a.tasks, 2) << a.name;
+    EXPECT_EQ(a.cpus, cpus[k]) << a.name;
+    EXPECT_GE(a.time_limit_s, 600.0);
+    EXPECT_NE(a.script.find("#SBATCH --array=0-1\n"), std::string::npos) << a.script;
+    EXPECT_NE(a.script.find("#SBATCH --cpus-per-task=" + std::to_string(cpus[k]) + "\n"), std::string::npos);
+    EXPECT_NE(a.script.find("#SBATCH --time=" + slurm_time(a.time_limit_s) + "\n"), std::string::npos);
+    EXPECT_NE(a.script.find("#SBATCH --signal=B:TERM@300\n"), std::string::npos);
+    EXPECT_EQ(a.script_file, (base / "slurm" / (a.name + ".sbatch")).string());
+  }
+  EXPECT_EQ(sub.arrays[0].name, "m1");
+  EXPECT_EQ(slurm_time(61.0), "00:02:00");
+  EXPECT_EQ(slurm_time(3 * 3600.0), "03:00:00");
+  EXPECT_EQ(shell_quote("a b"), "'a b'");
+  EXPECT_EQ(shell_quote("it's"), "'it'\\''s'");
+  EXPECT_EQ(shell_quote("run.t_end=0.03"), "run.t_end=0.03");
+  EXPECT_NE(sub.report_script.find(" report " + base.string()), std::string::npos) << sub.report_script;
+
+  // The second task of m = 6, run from its line: complete by the plan's own input hash.
+  ASSERT_EQ(run_line(sub.arrays[2].runs, 1, base / "task.log"), 0) << read(base / "task.log");
+  const studies::MatrixPlan plan = studies::plan_matrix(q, 1);
+  int complete = 0;
+  for (const studies::PlannedRun& p : plan.runs) complete += p.outline.state == studies::FolderState::complete;
+  EXPECT_EQ(complete, 1);
+  EXPECT_EQ(plan.runs.back().outline.state, studies::FolderState::complete) << "group_d_dry m = 6 seed 2, the last run";
+  const SlurmSubmission again = slurm_submission(q, o);
+  EXPECT_EQ(again.complete, 1);
+  EXPECT_EQ(again.arrays[2].tasks, 1) << "a complete run is not submitted again";
+  fs::remove_all(base);
+}
+
+TEST(Slurm, TheBatchScriptStopsTheRunAtTheLimitAndRequeuesItsTask) {
+  const fs::path base = fs::temp_directory_path() / ("spa_slurm_term_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  studies::MatrixRequest q = smoke_matrix(base);
+  q.n_seeds = 1;
+  q.sets = {"run.t_end=0.3"};  // long enough to be stopped in flight
+  SlurmOptions o;
+  o.cpus_per_task = 1;
+  o.executable = SPA_CLI_PATH;
+  const SlurmSubmission sub = slurm_submission(q, o);
+  const SlurmArray& m1 = sub.arrays[0];
+  fs::create_directories(base / "slurm");
+  fs::create_directories(base / "bin");
+  std::ofstream(m1.runs_file) << m1.runs;
+  std::ofstream(m1.script_file) << m1.script;
+  std::ofstream(base / "bin/scontrol") << "#!/bin/sh\necho \"$@\" >> " << (base / "scontrol.log").string() << "\n";
+  fs::permissions(base / "bin/scontrol", fs::perms::owner_all);
+  const pid_t task = spawn({"/bin/bash", "-c",
+                            "export SLURM_ARRAY_JOB_ID=77 SLURM_ARRAY_TASK_ID=0 SLURM_CPUS_PER_TASK=1 PATH=" +
+                                (base / "bin").string() + ":$PATH; exec bash " + m1.script_file},
+                           (base / "task.log").string());
+  // Past the pour (its bed is cached once settled; a pour stopped early is not kept).
+  auto poured = [&] {
+    if (!fs::exists(base / "beds")) return false;
+    for (const auto& e : fs::directory_iterator(base / "beds"))
+      if (e.path().extension() == ".ckpt") return true;
+    return false;
+  };
+  for (int k = 0; k < 1200 && !poured(); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(poured()) << read(base / "task.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ::kill(task, SIGTERM);  // as Slurm's --signal=B:TERM, to the batch shell only
+  EXPECT_EQ(wait_for(task), 130) << read(base / "task.log");
+  EXPECT_EQ(read(base / "scontrol.log"), "requeue 77_0\n") << read(base / "task.log");
+  EXPECT_NE(read(base / "task.log").find("interrupted; checkpoint written"), std::string::npos) << read(base / "task.log");
+  EXPECT_EQ(studies::plan_matrix(q, 1).runs[0].outline.state, studies::FolderState::partial)
+      << "the checkpoint the requeued task resumes from";
+  fs::remove_all(base);
+}
+
+}  // namespace
+}  // namespace spa::app
