@@ -368,6 +368,7 @@ int run_submit(const std::vector<std::string>& args) {
   q.scenario_dir = SPA_SCENARIO_DIR;
   SlurmOptions o;
   std::string engine;
+  double max_time_h = 24.0;
   bool dry_run = false;
   po::options_description opts(
       "spa-validate submit --engine slurm: the runs of the matrix that are not complete in --out, as Slurm job\n"
@@ -385,6 +386,8 @@ int run_submit(const std::vector<std::string>& args) {
        "threads of an m = 1 run; m > 1 runs get this / m^2 (at least 1)")
       ("time-factor", po::value(&o.time_factor)->default_value(o.time_factor, "1.5"),
        "--time of an array: its longest estimate (spa-validate plan) times this, plus 10 min")
+      ("max-time", po::value(&max_time_h)->default_value(24.0, "24"),
+       "--time of any array at most this many hours (the partition's limit, say): longer runs continue in segments")
       ("signal-margin", po::value(&o.signal_margin_s)->default_value(o.signal_margin_s),
        "s before the time limit at which a run is told to checkpoint and stop")
       ("dry-run", po::bool_switch(&dry_run), "print the scripts and the sbatch commands; submit and write nothing");
@@ -394,6 +397,10 @@ int run_submit(const std::vector<std::string>& args) {
   require_in("--cpus-per-task", o.cpus_per_task, "", Interval{1.0, 4096.0, true, true});
   require_in("--time-factor", o.time_factor, "", Interval{1.0, 100.0, true, true});
   require_in("--signal-margin", o.signal_margin_s, "s", Interval{10.0, 86400.0, true, true});
+  require_in("--max-time", max_time_h, "h", Interval{0.25, 10000.0, true, true});
+  o.max_time_s = 3600.0 * max_time_h;
+  if (o.signal_margin_s * 2.0 > o.max_time_s)
+    throw ParameterError("--signal-margin: at most half of --max-time, or a segment has no time to run");
   resolve_matrix_options(vm, matrix, q);
   o.executable = std::filesystem::read_symlink("/proc/self/exe").string();
   o.preset = matrix.preset;

@@ -101,9 +101,9 @@ SlurmSubmission slurm_submission(const studies::MatrixRequest& q, const SlurmOpt
     const int m = p.outline.id.m;
     SlurmArray& a = by_m[m];
     a.name = std::string("m").append(std::to_string(m));
-    a.cpus = std::max(1, o.cpus_per_task / (m * m));
+    a.cpus = std::max(1, (o.cpus_per_task + m * m / 2) / (m * m));
     const double wall = p.particle_steps / (plan.rate * studies::amdahl_speedup(a.cpus));
-    a.time_limit_s = std::max(a.time_limit_s, o.time_factor * wall + kTimeAllowance);
+    a.time_limit_s = std::min(o.max_time_s, std::max(a.time_limit_s, o.time_factor * wall + kTimeAllowance));
     a.runs += run_command(runs[k], o.executable) + "\n";
     ++a.tasks;
   }

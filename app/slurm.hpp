@@ -5,11 +5,12 @@
 //
 // - One array per cost class, the runs of one m: the tasks of an array share -c and
 //   --time, and an m = 1 run costs m² = 9 and 36 times an m = 3 and m = 6 run. The m = 1
-//   class gets cpus_per_task threads, m > 1 cpus_per_task / m² (at least 1).
+//   class gets cpus_per_task threads, m > 1 cpus_per_task / m² (rounded, at least 1).
 // - Task k of an array runs line k + 1 of its .runs file: one `spa-validate run` command,
 //   the run exactly as `all` would start it (same inputs, same input hash, same folder).
 // - --time: the class's longest estimate on its threads × time_factor + 10 min (the pour
-//   and the start-up are in the rate, but a node may be slower than the one measured).
+//   and the start-up are in the rate, but a node may be slower than the one measured), at
+//   most max_time_s: a run that needs longer continues in requeued segments.
 //   Near the limit (--signal=B:TERM@signal_margin_s) the batch shell forwards SIGTERM to
 //   the run, which checkpoints and exits 130; the script then requeues its own task, and
 //   the next segment resumes bitwise. Submitting again submits only the runs still not
@@ -29,6 +30,7 @@ struct SlurmOptions {
   std::string partition, account;  // "" = the cluster's default
   int cpus_per_task = 16;          // threads of an m = 1 run
   double time_factor = 1.5;        // --time over the longest estimate of the class
+  double max_time_s = 24 * 3600.0; // --time at most this: a longer run goes in segments
   int signal_margin_s = 300;       // SIGTERM this long before the time limit
   std::string executable;          // spa-validate, as an absolute path the nodes can run
   std::string preset;              // the preset name or file the matrix was asked with

@@ -13,6 +13,7 @@ packages=(
   libbenchmark-dev           # micro-benchmarks in `bench`
   gnuplot-nox                # plots in the report
   nlohmann-json3-dev         # the run record (meta.json, study.json)
+  slurm-wlm slurmctld slurmd slurm-client munge  # the Slurm test's private cluster (scripts/slurm-local.sh)
 )
 
 missing=()

@@ -76,6 +76,13 @@ spa_add_layer_tests(spa_app_tests spa_app
 add_dependencies(spa_app_tests spa-validate)
 target_compile_definitions(spa_app_tests PRIVATE SPA_CLI_PATH="$<TARGET_FILE:spa-validate>")
 
+# The matrix on a real Slurm: a private one-node cluster that the test starts and stops
+# under a temporary folder (scripts/slurm-local.sh; needs root and install-deps.sh's
+# slurm-wlm and munge), about 2 minutes.
+add_test(NAME slurm.matrix_on_a_private_cluster
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_cluster.sh $<TARGET_FILE:spa-validate> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm.matrix_on_a_private_cluster PROPERTIES LABELS slurm TIMEOUT 900)
+
 # The command line end to end: a small pour reports its bed; bad input is named. Each also
 # checks the exit status (a crash after printing the expected line must fail).
 function(spa_add_cli_test name status regex)

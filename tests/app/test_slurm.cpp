@@ -70,6 +70,11 @@ TEST(Slurm, OneArrayPerMagnificationEachTaskTheRunAllWouldStart) {
   EXPECT_EQ(sub.arrays[0].name, "m1");
   EXPECT_EQ(slurm_time(61.0), "00:02:00");
   EXPECT_EQ(slurm_time(3 * 3600.0), "03:00:00");
+  o.cpus_per_task = 16;
+  o.max_time_s = 600.0;
+  const SlurmSubmission capped = slurm_submission(q, o);
+  EXPECT_EQ(capped.arrays[1].cpus, 2) << "16 / 9, rounded";
+  for (const SlurmArray& a : capped.arrays) EXPECT_EQ(a.time_limit_s, 600.0) << "--max-time caps --time";
   EXPECT_EQ(shell_quote("a b"), "'a b'");
   EXPECT_EQ(shell_quote("it's"), "'it'\\''s'");
   EXPECT_EQ(shell_quote("run.t_end=0.03"), "run.t_end=0.03");

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# The matrix on a real Slurm: a private one-node cluster (scripts/slurm-local.sh) under a
+# temporary folder, stopped even when the test fails.
+#  1. The smoke matrix, submitted, ends with every run complete (`status` exits 0), the
+#     verdicts of a local `all` byte for byte (but for the results folder's path) and every
+#     time series bitwise; submitting again submits nothing.
+#  2. A task told to stop as at its time limit (SIGTERM to its batch shell, as
+#     --signal=B:TERM does) checkpoints, requeues itself, resumes, and ends with the time
+#     series of an uninterrupted run.
+# Every run on one thread, as a fixed thread count is what makes runs bitwise reproducible.
+# Usage: test_slurm_cluster.sh SPA_VALIDATE SOURCE_DIR
+set -euo pipefail
+cli=$1
+src=$2
+tmp=$(mktemp -d /tmp/spa_slurm_test.XXXXXX)
+chmod 755 "$tmp"  # the cluster's munge user must reach its folder inside
+cleanup() {
+  "$src/scripts/slurm-local.sh" stop "$tmp/cluster" || true
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+# Polls `$1` (a shell condition) once a second for up to $2 s.
+wait_until() {
+  for _ in $(seq "$2"); do eval "$1" && return 0; sleep 1; done
+  squeue || true
+  fail "not within $2 s: $1"
+}
+
+"$src/scripts/slurm-local.sh" start "$tmp/cluster" >/dev/null
+export SLURM_CONF=$tmp/cluster/slurm.conf
+cd "$tmp"
+
+# 1. The smoke matrix through Slurm against the same matrix run here.
+OMP_NUM_THREADS=1 "$cli" all --preset smoke --out local >local.log 2>&1 || fail "local all: $(tail -5 local.log)"
+"$cli" submit --engine slurm --preset smoke --out cluster --cpus-per-task 1 >submit.log || fail "submit: $(cat submit.log)"
+grep -q "submitted the report" submit.log || fail "no report job: $(cat submit.log)"
+wait_until '[ -z "$(squeue -h)" ]' 300
+"$cli" status cluster >status.log || fail "status after the queue drained: $(cat status.log)"
+diff <(sed '/"results":/d' local/report/verdicts.json) <(sed '/"results":/d' cluster/report/verdicts.json) ||
+  fail "the verdicts of the cluster differ from the local ones"
+for f in $(cd local && ls ./*/*/timeseries.csv); do cmp "local/$f" "cluster/$f" || fail "$f differs"; done
+"$cli" submit --engine slurm --preset smoke --out cluster --cpus-per-task 1 >again.log
+grep -q "nothing to submit" again.log || fail "a complete matrix was submitted again: $(cat again.log)"
+
+# 2. A task stopped at its "time limit" requeues and resumes to the uninterrupted outputs.
+"$cli" submit --engine slurm --preset smoke --scenarios group_d_dry --magnifications 1 --set run.t_end=0.4 \
+  --out stopped --cpus-per-task 1 >submit2.log || fail "submit: $(cat submit2.log)"
+array=$(awk '$1 == "m1" {print $2}' stopped/slurm/jobs)
+wait_until 'ls stopped/beds/*.ckpt >/dev/null 2>&1' 120  # past the pour, which is not checkpointed
+sleep 1
+scancel --batch --signal=TERM "${array}_0"
+wait_until 'grep -q requeueing stopped/slurm/m1_0.log' 60
+# A requeued task waits about two minutes before it is eligible again; not in a test.
+wait_until 'scontrol update jobid="${array}_0" StartTime=now 2>/dev/null' 30
+wait_until '[ -z "$(squeue -h)" ]' 300
+"$cli" status stopped >status2.log || fail "status of the stopped matrix: $(cat status2.log)"
+grep -q "complete (resumed)" stopped/slurm/m1_0.log || fail "the task did not resume: $(cat stopped/slurm/m1_0.log)"
+grep -q '"resumed": true' stopped/group_d_dry/spa_m1_seed1/meta.json || fail "meta.json does not say resumed"
+OMP_NUM_THREADS=1 "$cli" run group_d_dry --m 1 --preset smoke --set run.t_end=0.4 --grid-m 1 --out straight >straight.log
+cmp stopped/group_d_dry/spa_m1_seed1/timeseries.csv straight/group_d_dry/spa_m1_seed1/timeseries.csv ||
+  fail "the resumed run differs from an uninterrupted one"
+echo "PASS: the smoke matrix on Slurm equals the local one; a stopped task requeued, resumed and matched"
