@@ -318,29 +318,6 @@ int run_plan(const std::vector<std::string>& args) {
   return 0;
 }
 
-int run_status(const std::vector<std::string>& args) {
-  std::string dir;
-  bool json = false;
-  po::options_description opts(
-      "spa-validate status DIR: every run of the matrix in DIR, as `all` recorded it (DIR/study.json), and how far it\n"
-      "is: complete, partial (simulated time of its checkpoint), failed (the solver's diagnosis), stale (another\n"
-      "build's or other inputs': `all` runs it again), not started; and the time left at the measured rate.\n"
-      "Exit status: 0 when every run is finished (complete, or a control arm that failed: that is its result),\n"
-      "1 otherwise, 2 error");
-  opts.add_options()("help,h", "show this help")("json", po::bool_switch(&json), "the runs as JSON");
-  po::variables_map vm;
-  if (!parse_command(args, opts, vm, "dir", 1, po::value(&dir))) return 0;
-  if (dir.empty()) throw ParameterError("give the results folder (see --help)");
-  const std::optional<analysis::StudyRecord> record = analysis::read_study_record(dir);
-  if (!record)
-    throw ParameterError(dir + " has no study.json: not a results folder of `spa-validate all` (`spa-validate plan --out " +
-                         dir + "` lists the runs of any matrix there)");
-  const studies::MatrixPlan plan =
-      studies::plan_matrix(studies::matrix_of_study(dir, *record), std::max(1, record->threads / std::max(1, record->jobs)));
-  std::fputs((json ? studies::plan_json(plan) : studies::plan_table(plan)).c_str(), stdout);
-  return studies::all_finished(plan) ? 0 : 1;
-}
-
 namespace {
 
 // Runs a command line and returns its standard output; throws naming it when it fails.
@@ -362,6 +339,39 @@ std::string sbatch(const std::string& args) {
 }
 
 }  // namespace
+
+int run_status(const std::vector<std::string>& args) {
+  std::string dir;
+  bool json = false;
+  po::options_description opts(
+      "spa-validate status DIR: every run of the matrix in DIR, as `all` recorded it (DIR/study.json), and how far it\n"
+      "is: complete, partial (simulated time of its checkpoint), failed (the solver's diagnosis), stale (another\n"
+      "build's or other inputs': `all` runs it again), not started; and the time left at the measured rate.\n"
+      "Exit status: 0 when every run is finished (complete, or a control arm that failed: that is its result),\n"
+      "1 otherwise, 2 error");
+  opts.add_options()("help,h", "show this help")("json", po::bool_switch(&json), "the runs as JSON");
+  po::variables_map vm;
+  if (!parse_command(args, opts, vm, "dir", 1, po::value(&dir))) return 0;
+  if (dir.empty()) throw ParameterError("give the results folder (see --help)");
+  const std::optional<analysis::StudyRecord> record = analysis::read_study_record(dir);
+  if (!record)
+    throw ParameterError(dir + " has no study.json: not a results folder of `spa-validate all` (`spa-validate plan --out " +
+                         dir + "` lists the runs of any matrix there)");
+  const studies::MatrixPlan plan =
+      studies::plan_matrix(studies::matrix_of_study(dir, *record), std::max(1, record->threads / std::max(1, record->jobs)));
+  // Submitted to Slurm: what the queue says of each task, when squeue is at hand.
+  std::map<std::string, std::string> slurm;
+  if (std::filesystem::exists(std::filesystem::path(dir) / "slurm/jobs") && std::system("command -v squeue >/dev/null 2>&1") == 0)
+    slurm = slurm_states(dir, command_output("squeue -h -r -o '%i %T'"));
+  if (json) {
+    std::fputs(studies::plan_json(plan).c_str(), stdout);
+  } else {
+    std::fputs(studies::plan_table(plan, slurm).c_str(), stdout);
+    if (slurm.count("report")) std::printf("report job: %s\n", slurm["report"].c_str());
+  }
+  return studies::all_finished(plan) ? 0 : 1;
+}
+
 
 int run_submit(const std::vector<std::string>& args) {
   studies::MatrixRequest q;

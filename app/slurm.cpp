@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -69,6 +70,32 @@ std::string array_script(const SlurmArray& a, const SlurmOptions& o, const fs::p
 
 }  // namespace
 
+std::map<std::string, std::string> slurm_states(const std::string& out_dir, const std::string& squeue_output) {
+  const fs::path slurm_dir = fs::path(out_dir) / "slurm";
+  std::map<std::string, std::string> job_state;  // "15_0" or "16" -> "RUNNING"
+  std::istringstream queue(squeue_output);
+  for (std::string id, state; queue >> id >> state;) job_state[id] = state;
+  std::map<std::string, std::string> states;
+  std::ifstream jobs(slurm_dir / "jobs");
+  for (std::string name, id; jobs >> name >> id;) {
+    auto state_of = [&](const std::string& job) {
+      const auto it = job_state.find(job);
+      return job + " " + (it == job_state.end() ? std::string("not in the queue") : it->second);
+    };
+    if (name == "report") {
+      states["report"] = state_of(id);
+      continue;
+    }
+    std::ifstream runs(slurm_dir / (name + ".runs"));
+    int task = 0;
+    for (std::string line; std::getline(runs, line); ++task) {
+      const std::size_t at = line.rfind("  # ");
+      if (at != std::string::npos) states[line.substr(at + 4)] = state_of(id + "_" + std::to_string(task));
+    }
+  }
+  return states;
+}
+
 std::string shell_quote(const std::string& w) {
   const bool plain = !w.empty() && std::all_of(w.begin(), w.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("_-./=:,+@%").find(c) != std::string_view::npos;
@@ -104,7 +131,8 @@ SlurmSubmission slurm_submission(const studies::MatrixRequest& q, const SlurmOpt
     a.cpus = std::max(1, (o.cpus_per_task + m * m / 2) / (m * m));
     const double wall = p.particle_steps / (plan.rate * studies::amdahl_speedup(a.cpus));
     a.time_limit_s = std::min(o.max_time_s, std::max(a.time_limit_s, o.time_factor * wall + kTimeAllowance));
-    a.runs += run_command(runs[k], o.executable) + "\n";
+    // The trailing comment names the run for `status` (bash's eval drops it).
+    a.runs += run_command(runs[k], o.executable) + "  # " + p.outline.id.path() + "\n";
     ++a.tasks;
   }
   for (auto& [m, a] : by_m) {

@@ -19,6 +19,7 @@
 //   has failed, even after the task is requeued and succeeds; a run still missing then
 //   shows as NOT-RUN in the report, and `spa-validate status` says why.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,12 @@ struct SlurmSubmission {
 };
 
 SlurmSubmission slurm_submission(const studies::MatrixRequest& request, const SlurmOptions& options);
+
+// What Slurm says of the jobs `submit` recorded in OUT/slurm/jobs: run path (RunId::path)
+// -> "JOB_TASK STATE", and "report" -> the report job's; squeue_output is
+// `squeue -h -r -o '%i %T'` (one line per array task), a job missing there is "not in the
+// queue" (ended, or never submitted).
+std::map<std::string, std::string> slurm_states(const std::string& out_dir, const std::string& squeue_output);
 
 // "02:30:00" (Slurm's --time), rounded up to the minute.
 std::string slurm_time(double seconds);

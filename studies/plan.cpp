@@ -77,7 +77,7 @@ bool all_finished(const MatrixPlan& plan) {
   });
 }
 
-std::string plan_table(const MatrixPlan& plan) {
+std::string plan_table(const MatrixPlan& plan, const std::map<std::string, std::string>& notes) {
   std::ostringstream s;
   char line[256];
   std::snprintf(line, sizeof line, "%-48s %9s %14s %12s  %s\n", "run", "particles", "particle-steps", "wall (est.)", "state");
@@ -92,6 +92,7 @@ std::string plan_table(const MatrixPlan& plan) {
       state += done;
     }
     if (o.state == FolderState::failed) state += ": " + o.error;
+    if (const auto note = notes.find(o.id.path()); note != notes.end()) state += " [" + note->second + "]";
     complete += o.state == FolderState::complete;
     std::snprintf(line, sizeof line, "%-48s %9ld %14.3g %12s  ", o.id.path().c_str(), o.particles, p.particle_steps,
                   format_duration(p.wall_s).c_str());

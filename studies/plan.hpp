@@ -8,6 +8,7 @@
 // coupled step. R is measured on the complete one-thread runs already in --out when there
 // are any (their wall time includes the pour, so R does too), else kDefaultRate.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -51,7 +52,8 @@ MatrixRequest matrix_of_study(const std::string& dir, const analysis::StudyRecor
 bool all_finished(const MatrixPlan& plan);
 
 // One line per run and a total, for a person; and the same as JSON.
-std::string plan_table(const MatrixPlan& plan);
+// notes: per run path (RunId::path), text to show after its state (a scheduler's view).
+std::string plan_table(const MatrixPlan& plan, const std::map<std::string, std::string>& notes = {});
 std::string plan_json(const MatrixPlan& plan);
 
 }  // namespace spa::studies

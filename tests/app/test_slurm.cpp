@@ -93,6 +93,25 @@ TEST(Slurm, OneArrayPerMagnificationEachTaskTheRunAllWouldStart) {
   fs::remove_all(base);
 }
 
+// status reads what Slurm says of each task: the job ids submit recorded, the run named at
+// the end of each task's line, one squeue line per array task.
+TEST(Slurm, EachRunHasTheStateOfItsTask) {
+  const fs::path base = fs::temp_directory_path() / ("spa_slurm_states_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  fs::create_directories(base / "slurm");
+  std::ofstream(base / "slurm/jobs") << "m1 15\nm6 16\nreport 17\n";
+  std::ofstream(base / "slurm/m1.runs") << "spa-validate run a  # group_d_dry/spa_m1_seed1\n"
+                                           "spa-validate run b  # group_d_dry/spa_m1_seed2\n";
+  std::ofstream(base / "slurm/m6.runs") << "spa-validate run c  # group_d_dry/naive_m6_seed1\n";
+  const std::map<std::string, std::string> states =
+      slurm_states(base.string(), "15_0 RUNNING\n15_1 PENDING\n17 PENDING\n");
+  EXPECT_EQ(states.at("group_d_dry/spa_m1_seed1"), "15_0 RUNNING");
+  EXPECT_EQ(states.at("group_d_dry/spa_m1_seed2"), "15_1 PENDING");
+  EXPECT_EQ(states.at("group_d_dry/naive_m6_seed1"), "16_0 not in the queue");
+  EXPECT_EQ(states.at("report"), "17 PENDING");
+  fs::remove_all(base);
+}
+
 TEST(Slurm, TheBatchScriptStopsTheRunAtTheLimitAndRequeuesItsTask) {
   const fs::path base = fs::temp_directory_path() / ("spa_slurm_term_" + std::to_string(::getpid()));
   fs::remove_all(base);

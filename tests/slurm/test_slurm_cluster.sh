@@ -54,6 +54,9 @@ wait_until 'ls stopped/beds/*.ckpt >/dev/null 2>&1' 120  # past the pour, which 
 sleep 1
 scancel --batch --signal=TERM "${array}_0"
 wait_until 'grep -q requeueing stopped/slurm/m1_0.log' 60
+# status shows the checkpoint and the task waiting in the queue again (and exits 1: the
+# run is not finished).
+wait_until '! "$cli" status stopped >status1.log && grep -q "partial (.*) \[${array}_0 PENDING\]" status1.log' 30
 # A requeued task waits about two minutes before it is eligible again; not in a test.
 wait_until 'scontrol update jobid="${array}_0" StartTime=now 2>/dev/null' 30
 wait_until '[ -z "$(squeue -h)" ]' 300
