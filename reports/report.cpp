@@ -217,11 +217,7 @@ std::string matrix_status_html(const analysis::Study& st) {
       ++complete;
       continue;
     }
-    std::string state = studies::folder_state_name(p.outline.state);
-    if (p.outline.state == studies::FolderState::failed && p.outline.id.mode != SpaMode::spa) state += " (a control: its result)";
-    if (p.outline.state == studies::FolderState::partial)
-      state += " (" + format_value(p.outline.t_done, "s") + " of " + format_value(p.outline.t_end, "s") + ")";
-    missing << "<br>" << escape_markup(p.outline.id.path() + ": " + state);
+    missing << "<br>" << escape_markup(p.outline.id.path() + ": " + studies::state_text(p.outline));
   }
   std::ostringstream h;
   h << "<p id=\"status\"" << (studies::all_finished(plan) ? "" : " class=\"INCONCLUSIVE\"") << ">Matrix (<code>spa-validate status "

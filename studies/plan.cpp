@@ -70,6 +70,17 @@ MatrixRequest matrix_of_study(const std::string& dir, const analysis::StudyRecor
   return q;
 }
 
+std::string state_text(const RunOutline& o) {
+  std::string state = folder_state_name(o.state);
+  if (o.state == FolderState::partial) {
+    char done[64];
+    std::snprintf(done, sizeof done, " (%.3g / %.3g s)", o.t_done, o.t_end);
+    state += done;
+  }
+  if (o.state == FolderState::failed) state += (o.id.mode == SpaMode::spa ? "" : " (a control: its result)") + (": " + o.error);
+  return state;
+}
+
 bool all_finished(const MatrixPlan& plan) {
   return std::all_of(plan.runs.begin(), plan.runs.end(), [](const PlannedRun& p) {
     return p.outline.state == FolderState::complete ||
@@ -85,13 +96,7 @@ std::string plan_table(const MatrixPlan& plan, const std::map<std::string, std::
   int complete = 0;
   for (const PlannedRun& p : plan.runs) {
     const RunOutline& o = p.outline;
-    std::string state = folder_state_name(o.state);
-    if (o.state == FolderState::partial) {
-      char done[64];
-      std::snprintf(done, sizeof done, " (%.3g / %.3g s)", o.t_done, o.t_end);
-      state += done;
-    }
-    if (o.state == FolderState::failed) state += ": " + o.error;
+    std::string state = state_text(o);
     if (const auto note = notes.find(o.id.path()); note != notes.end()) state += " [" + note->second + "]";
     complete += o.state == FolderState::complete;
     std::snprintf(line, sizeof line, "%-48s %9ld %14.3g %12s  ", o.id.path().c_str(), o.particles, p.particle_steps,

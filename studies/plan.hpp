@@ -51,6 +51,10 @@ MatrixRequest matrix_of_study(const std::string& dir, const analysis::StudyRecor
 // the solver cannot integrate as that control's result and goes on; SPA's failure is not).
 bool all_finished(const MatrixPlan& plan);
 
+// A run's state for a person: "partial (0.12 / 0.4 s)", "failed (a control: its result):
+// DEM blow-up …", "complete", … (the plan's table and the report's status both say it so).
+std::string state_text(const RunOutline& outline);
+
 // One line per run and a total, for a person; and the same as JSON.
 // notes: per run path (RunId::path), text to show after its state (a scheduler's view).
 std::string plan_table(const MatrixPlan& plan, const std::map<std::string, std::string>& notes = {});
