@@ -4,15 +4,19 @@
 //   bench=dem N=<N> threads=<t> particle_steps_per_s=<value>
 //   bench=spa m=<m> cohesion=<name> N=<N> threads=<t> particle_steps_per_s=<value>
 //   bench=cfd_dem N=<N> threads=<t> particle_steps_per_s=<value> fluid_share=<fraction>
+//   bench=pour N=<N> threads=<t> seconds=<wall time> t_settled=<simulated s> phi=<area fraction>
 //   bench=bubbles snapshots=50 nx=100 ny=300 levels=3 bubbles=<found> seconds=<wall time>
 //
 // DEM rows step settled beds of the paper's Group D sizes in 0.5 m x 1.5 m (k = 800 N/m,
 // e = 0.9, μ = 0.3, ρ_p = 2650 kg/m^3, dt = t_c/20): N = 7,500 (d = 6 mm), 30,000 (3 mm)
 // and 270,000 (1 mm). Settling the 270,000 bed takes minutes, so settled beds are kept as
 // checkpoints in --bed-cache and reused. SPA rows step the paper's Group D beds at m = 3
-// and 6 (k' = m³ k, dt = t_c/20 of the original), dry and with liquid bridges. The cfd_dem row fluidizes the 30,000 bed at
-// 1.5 u_mf (Wen & Yu) on a 12 mm gas grid with 20 DEM sub-steps per gas step, and reports
-// the share of the wall time spent on the gas (exchange, gas step, interpolation). `--micro` adds Google Benchmark timings of the
+// and 6 (k' = m³ k, dt = t_c/20 of the original), dry and with liquid bridges. The cfd_dem
+// rows fluidize the 30,000 bed (on a 12 mm gas grid, 42 x 125) and the 270,000 bed (on the
+// paper preset's 7 mm grid, 71 x 214) at 1.5 u_mf (Wen & Yu) with 20 DEM sub-steps per gas
+// step, and report the share of the wall time spent on the gas (exchange, gas step,
+// interpolation). A pour row is printed for every bed poured, with the threads it ran on;
+// `--fresh-beds` pours each bed again, once. `--micro` adds Google Benchmark timings of the
 // kernels (contact law, list build).
 
 #include <benchmark/benchmark.h>
@@ -24,6 +28,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -54,13 +59,15 @@ spa::DemConfig bed_config(const BedSize& b, double dt_over_tc, const std::string
 
 // A settled bed ready to step at t_c/20 with the given cohesion. It is poured dry at the
 // largest allowed step (settling only needs a static end state) and cached.
-spa::DemSystem settled_bed(const BedSize& b, const fs::path& cache, const std::string& cohesion = "none") {
+spa::DemSystem settled_bed(const BedSize& b, const fs::path& cache, const std::string& cohesion = "none",
+                           bool fresh = false) {
   std::ostringstream name;
   name << "bed_N" << b.n << "_d" << b.d;
   if (b.spa.m > 1) name << "_spa_m" << b.spa.m;
   name << ".ckpt";
   const fs::path file = cache / name.str();
-  bool usable = fs::exists(file);
+  static std::set<fs::path> poured;  // by this process: --fresh-beds pours each bed once
+  bool usable = fs::exists(file) && (!fresh || poured.count(file) > 0);
   if (usable) try {
       spa::DemSystem::load_checkpoint(file.string());
     } catch (const std::exception& e) {
@@ -81,8 +88,12 @@ spa::DemSystem settled_bed(const BedSize& b, const fs::path& cache, const std::s
                         last = now;
                         std::fprintf(stderr, "  t = %.3f s, largest speed %.3g m/s\n", t, v_max);
                       });
-    std::fprintf(stderr, "  settled in %.0f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("bench=pour N=%d threads=%d seconds=%.1f t_settled=%.3f phi=%.4f\n", b.n, omp_get_max_threads(), wall,
+                s.time(), spa::measure_bed(s).packing_fraction);
+    std::fflush(stdout);
     s.save_checkpoint(file.string());
+    poured.insert(file);
   }
   // Re-create the system at the benchmark step from the settled particles.
   const spa::DemSystem settled = spa::DemSystem::load_checkpoint(file.string());
@@ -119,14 +130,15 @@ void bench_spa(const std::vector<int>& threads, double seconds, const fs::path& 
     }
 }
 
-void bench_dem(const std::vector<int>& sizes, const std::vector<int>& threads, double seconds, const fs::path& cache) {
+void bench_dem(const std::vector<int>& sizes, const std::vector<int>& threads, double seconds, const fs::path& cache,
+               bool fresh) {
   const std::vector<BedSize> known = {{7500, 6e-3}, {30000, 3e-3}, {270000, 1e-3}};
   for (int n : sizes) {
     BedSize b{};
     for (const BedSize& k : known)
       if (k.n == n) b = k;
     if (b.n == 0) throw std::invalid_argument("bench: no DEM bed of N = " + std::to_string(n) + " (known: 7500, 30000, 270000)");
-    const spa::DemSystem bed = settled_bed(b, cache);
+    const spa::DemSystem bed = settled_bed(b, cache, "none", fresh);
     for (int t : threads) {
       std::printf("bench=dem N=%d threads=%d particle_steps_per_s=%.4g\n", n, t, time_steps(bed, t, seconds));
       std::fflush(stdout);
@@ -134,36 +146,42 @@ void bench_dem(const std::vector<int>& sizes, const std::vector<int>& threads, d
   }
 }
 
-void bench_cfd_dem(const std::vector<int>& threads, double seconds, const fs::path& cache) {
-  const BedSize b{30000, 3e-3};
-  const spa::DemSystem bed = settled_bed(b, cache);
-  const double rho_f = 1.15, mu_f = 1.75e-5, rho_p = 2650.0;
-  const double ar = rho_f * (rho_p - rho_f) * 9.81 * std::pow(b.d, 3) / (mu_f * mu_f);
-  const double u_mf = (std::sqrt(33.7 * 33.7 + 0.0408 * ar) - 33.7) * mu_f / (rho_f * b.d);  // Wen & Yu
-  spa::GasConfig gas;
-  gas.nx = 42;
-  gas.ny = 125;
-  gas.depth = b.d;
-  gas.inlet = {{{0.0, 1.5 * u_mf}}};
-  for (int t : threads) {
-    omp_set_num_threads(t);
-    spa::CfdDem s(bed, gas, {});
-    for (int k = 0; k < 50; ++k) s.step();  // onset of fluidization
-    const int steps = std::max(5, static_cast<int>(seconds * 2e7 / (b.n * 20)));
-    double gas_time = 0.0, dem_time = 0.0;
-    for (int k = 0; k < steps; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      s.step_gas();
-      const auto t1 = std::chrono::steady_clock::now();
-      s.step_particles();
-      const auto t2 = std::chrono::steady_clock::now();
-      gas_time += std::chrono::duration<double>(t1 - t0).count();
-      dem_time += std::chrono::duration<double>(t2 - t1).count();
+void bench_cfd_dem(const std::vector<int>& threads, double seconds, const fs::path& cache, bool fresh) {
+  struct CfdBed {
+    BedSize bed;
+    int nx, ny;  // gas cells
+  };
+  for (const CfdBed& c : {CfdBed{{30000, 3e-3}, 42, 125}, CfdBed{{270000, 1e-3}, 71, 214}}) {
+    const BedSize& b = c.bed;
+    const spa::DemSystem bed = settled_bed(b, cache, "none", fresh);
+    const double rho_f = 1.15, mu_f = 1.75e-5, rho_p = 2650.0;
+    const double ar = rho_f * (rho_p - rho_f) * 9.81 * std::pow(b.d, 3) / (mu_f * mu_f);
+    const double u_mf = (std::sqrt(33.7 * 33.7 + 0.0408 * ar) - 33.7) * mu_f / (rho_f * b.d);  // Wen & Yu
+    spa::GasConfig gas;
+    gas.nx = c.nx;
+    gas.ny = c.ny;
+    gas.depth = b.d;
+    gas.inlet = {{{0.0, 1.5 * u_mf}}};
+    for (int t : threads) {
+      omp_set_num_threads(t);
+      spa::CfdDem s(bed, gas, {});
+      for (int k = 0; k < 50; ++k) s.step();  // onset of fluidization
+      const int steps = std::max(5, static_cast<int>(seconds * 2e7 / (b.n * 20)));
+      double gas_time = 0.0, dem_time = 0.0;
+      for (int k = 0; k < steps; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        s.step_gas();
+        const auto t1 = std::chrono::steady_clock::now();
+        s.step_particles();
+        const auto t2 = std::chrono::steady_clock::now();
+        gas_time += std::chrono::duration<double>(t1 - t0).count();
+        dem_time += std::chrono::duration<double>(t2 - t1).count();
+      }
+      const double total = gas_time + dem_time;
+      std::printf("bench=cfd_dem N=%d threads=%d particle_steps_per_s=%.4g fluid_share=%.3f\n", b.n, t,
+                  b.n * 20.0 * steps / total, gas_time / total);
+      std::fflush(stdout);
     }
-    const double total = gas_time + dem_time;
-    std::printf("bench=cfd_dem N=%d threads=%d particle_steps_per_s=%.4g fluid_share=%.3f\n", b.n, t,
-                b.n * 20.0 * steps / total, gas_time / total);
-    std::fflush(stdout);
   }
 }
 
@@ -237,15 +255,16 @@ std::vector<int> parse_list(const std::string& s) {
 int main(int argc, char** argv) {
   std::string sizes = "7500,30000,270000", threads = "1,2", cache = "bench-beds";
   double seconds = 3.0;
-  bool micro = false, no_cfd = false, no_spa = false;
+  bool micro = false, no_cfd = false, no_spa = false, fresh = false;
   po::options_description opts("bench: solver speed in particle-steps per second");
   opts.add_options()("help,h", "show this help")
       ("sizes", po::value(&sizes)->default_value(sizes), "DEM bed sizes N (7500, 30000, 270000)")
       ("threads", po::value(&threads)->default_value(threads), "OpenMP thread counts to time")
       ("seconds", po::value(&seconds)->default_value(seconds), "approximate time per row, s (at 2e7 steps/s)")
       ("bed-cache", po::value(&cache)->default_value(cache), "folder for the settled beds")
+      ("fresh-beds", po::bool_switch(&fresh), "pour every bed again (a bench=pour row each), replacing the cache")
       ("no-spa", po::bool_switch(&no_spa), "skip the SPA rows (m = 3, 6; dry and wet)")
-      ("no-cfd", po::bool_switch(&no_cfd), "skip the coupled CFD-DEM row")
+      ("no-cfd", po::bool_switch(&no_cfd), "skip the coupled CFD-DEM rows (30,000 and 270,000)")
       ("micro", po::bool_switch(&micro), "also run the Google Benchmark kernel timings");
   try {
     po::variables_map vm;
@@ -255,10 +274,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     po::notify(vm);
-    bench_dem(parse_list(sizes), parse_list(threads), seconds, cache);
+    const std::vector<int> thread_counts = parse_list(threads);
+    bench_dem(parse_list(sizes), thread_counts, seconds, cache, fresh);
     bench_bubbles();
-    if (!no_spa) bench_spa(parse_list(threads), seconds, cache);
-    if (!no_cfd) bench_cfd_dem(parse_list(threads), seconds, cache);
+    if (!no_spa) bench_spa(thread_counts, seconds, cache);
+    if (!no_cfd) bench_cfd_dem(thread_counts, seconds, cache, fresh);
     if (micro) {
       int bargc = 1;
       benchmark::Initialize(&bargc, argv);

@@ -10,6 +10,7 @@ add_library(spa_solver
   io/binary_blocks.cpp
   io/checkpoint.cpp
   fluid/gas_phase.cpp
+  fluid/pressure_solver.cpp
   drag/drag_model.cpp
   coupling/weights.cpp
   coupling/cfd_dem.cpp
@@ -20,5 +21,5 @@ target_include_directories(spa_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spa_solver PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
 
 # GCC 12 reports a false -Wmaybe-uninitialized inside its own AVX-512 intrinsics when it
-# inlines Eigen's incomplete Cholesky with -march=native; nothing in our code is involved.
-set_source_files_properties(fluid/gas_phase.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# inlines Eigen's dense Cholesky with -march=native; nothing in our code is involved.
+set_source_files_properties(fluid/pressure_solver.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

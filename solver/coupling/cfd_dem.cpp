@@ -147,17 +147,40 @@ std::vector<double> CfdDem::voidage() const {
   return voidage_on_grid(dem_.particles(), g.width, g.height, g.nx, g.ny, g.depth);
 }
 
+namespace {
+
+// The lowest cell row a footprint touches (RowSpread's filing row).
+int first_row(const AxisWeights& y_cell) { return y_cell.count > 0 ? y_cell.index[0] : 0; }
+
+// ε = 1 − Σ solid share per cell; x_cell(i), y_cell(i): particle i's cell weights.
+template <class WeightsOf>
+std::vector<double> spread_voidage(const Particles& p, int nx, int ny, double cell_volume, const RowSpread& rows,
+                                   WeightsOf&& cell_weights) {
+  std::vector<double> eps(static_cast<std::size_t>(nx) * ny, 1.0);
+  rows.for_each([&](std::size_t i) {
+    const auto [wx, wy] = cell_weights(i);
+    const double solid = sphere_volume(p.radius[i]) / cell_volume;
+    for_each_overlap(wx, wy, [&](int cx, int cy, double w) { eps[static_cast<std::size_t>(cy) * nx + cx] -= w * solid; });
+  });
+  return eps;
+}
+
+}  // namespace
+
 std::vector<double> voidage_on_grid(const Particles& p, double width, double height, int nx, int ny, double depth) {
   const Axis cell_x{0.0, width / nx, nx, width}, cell_y{0.0, height / ny, ny, height};
-  const double cell_volume = width / nx * height / ny * depth;
-  std::vector<double> eps(static_cast<std::size_t>(nx) * ny, 1.0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const std::size_t n = p.size();
+  std::vector<AxisWeights> wx(n), wy(n);
+  std::vector<int> row(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
     const double half = 0.5 * footprint_side(2.0 * p.radius[i]);
-    const double solid = sphere_volume(p.radius[i]) / cell_volume;
-    for_each_overlap(axis_weights(cell_x, p.x[i], half), axis_weights(cell_y, p.y[i], half),
-                     [&](int cx, int cy, double w) { eps[static_cast<std::size_t>(cy) * nx + cx] -= w * solid; });
+    wx[i] = axis_weights(cell_x, p.x[i], half);
+    wy[i] = axis_weights(cell_y, p.y[i], half);
+    row[i] = first_row(wy[i]);
   }
-  return eps;
+  return spread_voidage(p, nx, ny, width / nx * height / ny * depth, RowSpread(row, ny),
+                        [&](std::size_t i) { return std::pair{wx[i], wy[i]}; });
 }
 
 void CfdDem::exchange() {
@@ -165,32 +188,45 @@ void CfdDem::exchange() {
   const Grids grids(g);
   const Particles& p = dem_.particles();
   const std::size_t n = p.size();
-  const std::vector<double> eps = voidage();
-  if (cfg_.two_way) gas_.set_voidage(eps);
 
   weights_.resize(n);
-  faces_.k_u.assign(gas_.u().size(), 0.0);
-  faces_.k_up_u.assign(gas_.u().size(), 0.0);
-  faces_.k_v.assign(gas_.v().size(), 0.0);
-  faces_.k_up_v.assign(gas_.v().size(), 0.0);
-
+  std::vector<int> row(n);
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double half = 0.5 * footprint_side(2.0 * p.radius[i]);
-    Weights& w = weights_[i];
-    w = {axis_weights(grids.cell_x, p.x[i], half), axis_weights(grids.face_x, p.x[i], half),
-         axis_weights(grids.cell_y, p.y[i], half), axis_weights(grids.face_y, p.y[i], half)};
+    weights_[i] = {axis_weights(grids.cell_x, p.x[i], half), axis_weights(grids.face_x, p.x[i], half),
+                   axis_weights(grids.cell_y, p.y[i], half), axis_weights(grids.face_y, p.y[i], half)};
+    row[i] = first_row(weights_[i].y_cell);
+  }
+  const RowSpread rows(row, g.ny);
+  const std::vector<double> eps = spread_voidage(p, g.nx, g.ny, g.dx() * g.dy() * g.depth, rows, [&](std::size_t i) {
+    return std::pair{weights_[i].x_cell, weights_[i].y_cell};
+  });
+  if (cfg_.two_way) gas_.set_voidage(eps);
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Weights& w = weights_[i];
     double eps_p = 0.0, ux = 0.0, uy = 0.0;
     for_each_overlap(w.x_cell, w.y_cell, [&](int cx, int cy, double wt) { eps_p += wt * eps[gas_.cell(cx, cy)]; });
     for_each_overlap(w.x_face, w.y_cell, [&](int fx, int cy, double wt) { ux += wt * gas_.u()[gas_.xface(fx, cy)]; });
     for_each_overlap(w.x_cell, w.y_face, [&](int cx, int fy, double wt) { uy += wt * gas_.v()[gas_.yface(cx, fy)]; });
     const double slip = std::hypot(ux - p.vx[i], uy - p.vy[i]);
-    const double c = particle_drag_coefficient(*drag_, cfg_.spa, eps_p, 2.0 * p.radius[i], g.mu_f, g.rho_f, slip);
     const auto id = static_cast<std::size_t>(p.id[i]);
     eps_p_[id] = eps_p;
-    c_p_[id] = c;
+    c_p_[id] = particle_drag_coefficient(*drag_, cfg_.spa, eps_p, 2.0 * p.radius[i], g.mu_f, g.rho_f, slip);
     v_x_[id] = p.vx[i];
     v_y_[id] = p.vy[i];
-    if (!cfg_.two_way) continue;
+  }
+
+  faces_.k_u.assign(gas_.u().size(), 0.0);
+  faces_.k_up_u.assign(gas_.u().size(), 0.0);
+  faces_.k_v.assign(gas_.v().size(), 0.0);
+  faces_.k_up_v.assign(gas_.v().size(), 0.0);
+  if (!cfg_.two_way) return;
+  rows.for_each([&](std::size_t i) {
+    const Weights& w = weights_[i];
+    const double c = c_p_[static_cast<std::size_t>(p.id[i])];
     for_each_overlap(w.x_face, w.y_cell, [&](int fx, int cy, double wt) {
       const std::size_t f = gas_.xface(fx, cy);
       faces_.k_u[f] += wt * c / face_volume(fx, g.nx, g);
@@ -201,7 +237,7 @@ void CfdDem::exchange() {
       faces_.k_v[f] += wt * c / face_volume(fy, g.ny, g);
       faces_.k_up_v[f] += wt * c * p.vy[i] / face_volume(fy, g.ny, g);
     });
-  }
+  });
 }
 
 void CfdDem::interpolate_gas() {
@@ -220,6 +256,7 @@ void CfdDem::interpolate_gas() {
     if (j == g.ny) return (0.0 - pr[gas_.cell(i, j - 1)]) / (0.5 * dy);
     return (pr[gas_.cell(i, j)] - pr[gas_.cell(i, j - 1)]) / dy;
   };
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Weights& w = weights_[i];
     double ux = 0.0, uy = 0.0, gx = 0.0, gy = 0.0;
@@ -238,16 +275,34 @@ void CfdDem::interpolate_gas() {
     fp_x_[id] = -v_p * gx;
     fp_y_[id] = -v_p * gy;
   }
+  force_.mark_stale();
 }
 
+// The coupling's arrays are by id, but the sub-steps run in index order, which changes
+// only when the neighbour list is rebuilt; copying them into index order then, rather than
+// gathering by id at every sub-step, takes the gather off the DEM's hot loop.
 void CfdDem::GasForce::add_to(const Particles& p, Forces& f) {
   const CfdDem& o = owner_;
   const std::size_t n = p.size();
+  const std::int64_t builds = o.dem_.neighbor_list().builds();
+  if (stale_ || builds != gathered_at_) {
+    for (auto* a : {&c_, &ux_, &uy_, &fx_, &fy_}) a->resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto id = static_cast<std::size_t>(p.id[i]);
+      c_[i] = o.c_p_[id];
+      ux_[i] = o.ug_x_[id];
+      uy_[i] = o.ug_y_[id];
+      fx_[i] = o.fp_x_[id];
+      fy_[i] = o.fp_y_[id];
+    }
+    stale_ = false;
+    gathered_at_ = builds;
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const auto id = static_cast<std::size_t>(p.id[i]);
-    f.fx[i] += o.c_p_[id] * (o.ug_x_[id] - p.vx[i]) + o.fp_x_[id];
-    f.fy[i] += o.c_p_[id] * (o.ug_y_[id] - p.vy[i]) + o.fp_y_[id];
+    f.fx[i] += c_[i] * (ux_[i] - p.vx[i]) + fx_[i];
+    f.fy[i] += c_[i] * (uy_[i] - p.vy[i]) + fy_[i];
   }
 }
 

@@ -120,9 +120,15 @@ class CfdDem {
    public:
     explicit GasForce(const CfdDem& owner) : owner_(owner) {}
     void add_to(const Particles& p, Forces& f) override;
+    void mark_stale() { stale_ = true; }  // the owner's by-id arrays changed
 
    private:
     const CfdDem& owner_;
+    // The owner's c, u at the particle and pressure force, in particle index order as of
+    // the neighbour list's build `gathered_at_`.
+    std::vector<double> c_, ux_, uy_, fx_, fy_;
+    std::int64_t gathered_at_ = -1;
+    bool stale_ = true;
   };
 
   void exchange();         // steps 1–2 and the face coupling K, K ū_p

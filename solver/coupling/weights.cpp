@@ -25,4 +25,14 @@ AxisWeights axis_weights(const Axis& a, double centre, double half) {
   return w;
 }
 
+// A counting sort: stable, so each row keeps the particles in index order.
+RowSpread::RowSpread(const std::vector<int>& first_row, int rows)
+    : start_(static_cast<std::size_t>(rows) + 1, 0), particle_(first_row.size()) {
+  for (int r : first_row) ++start_[static_cast<std::size_t>(r) + 1];
+  for (std::size_t r = 1; r < start_.size(); ++r) start_[r] += start_[r - 1];
+  std::vector<std::int32_t> next(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < first_row.size(); ++i)
+    particle_[static_cast<std::size_t>(next[static_cast<std::size_t>(first_row[i])]++)] = static_cast<std::int32_t>(i);
+}
+
 }  // namespace spa

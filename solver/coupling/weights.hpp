@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 namespace spa {
 
@@ -38,5 +39,33 @@ AxisWeights axis_weights(const Axis& a, double centre, double half);
 
 // Side of the area-equivalent square of a disc of diameter d.
 double footprint_side(double d);
+
+// Spreading particles onto a grid in parallel, without races and with the same bits for
+// any thread count. Each particle is filed under the lowest grid row its footprint
+// touches; it then adds to rows first..first + 2 at most (two cell rows, or the face rows
+// of a grid staggered by half a cell). Rows three apart therefore never add to the same
+// control volume: `for_each` visits the rows in three passes (first % 3 = 0, 1, 2), rows of
+// one pass in parallel, each row's particles in index order. A control volume so receives
+// its shares in one fixed order, whatever the threads.
+class RowSpread {
+ public:
+  // first_row[i] in [0, rows) for particle i.
+  RowSpread(const std::vector<int>& first_row, int rows);
+
+  // f(i) for every particle, in the order above.
+  template <class F>
+  void for_each(F&& f) const {
+    const int rows = static_cast<int>(start_.size()) - 1;
+    for (int pass = 0; pass < 3; ++pass) {
+#pragma omp parallel for schedule(dynamic, 1)
+      for (int row = pass; row < rows; row += 3)
+        for (std::int32_t k = start_[static_cast<std::size_t>(row)]; k < start_[static_cast<std::size_t>(row) + 1]; ++k)
+          f(static_cast<std::size_t>(particle_[static_cast<std::size_t>(k)]));
+    }
+  }
+
+ private:
+  std::vector<std::int32_t> start_, particle_;  // particles of row r: particle_[start_[r] .. start_[r + 1])
+};
 
 }  // namespace spa

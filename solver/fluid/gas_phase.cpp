@@ -1,13 +1,12 @@
 #include "gas_phase.hpp"
 
-#include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "../io/binary_blocks.hpp"
 #include "../params.hpp"
+#include "pressure_solver.hpp"
 
 namespace spa {
 
@@ -44,13 +43,6 @@ void GasConfig::validate() const {
   inlet.validate();
 }
 
-struct GasPhase::PressureSolver {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
-  bool analyzed = false;
-
-  // p from A p = b; throws SimulationError, naming the time t, when A is not positive definite.
-  Eigen::VectorXd solve(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b, double t);
-};
 
 GasPhase::~GasPhase() = default;
 GasPhase::GasPhase(GasPhase&&) noexcept = default;
@@ -109,32 +101,6 @@ struct GasPhase::FaceMomentum {
   std::vector<double> hat, d;
 };
 
-// Σ a_nb (p_P − p_nb) = b_P, one row per cell in p's order.
-struct GasPhase::PressureSystem {
-  Eigen::SparseMatrix<double> A;
-  Eigen::VectorXd b;
-};
-
-Eigen::VectorXd GasPhase::PressureSolver::solve(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b,
-                                                double t) {
-  // The stencil never changes, so the fill-reducing ordering and symbolic factorization are
-  // done once; each step refactorizes the values.
-  if (!analyzed) {
-    ldlt.analyzePattern(A);
-    analyzed = true;
-  }
-  ldlt.factorize(A);
-  Eigen::VectorXd x;
-  if (ldlt.info() == Eigen::Success) x = ldlt.solve(b);
-  if (ldlt.info() != Eigen::Success) {
-    std::ostringstream s;
-    s << "gas pressure equation could not be solved at t = " << t
-      << " s (matrix not positive definite: check the voidage and the time step)";
-    throw SimulationError(s.str());
-  }
-  return x;
-}
-
 double GasPhase::cell_voidage(int i, int j) const {
   return eps_[cell(std::clamp(i, 0, nx_ - 1), std::clamp(j, 0, ny_ - 1))];
 }
@@ -147,8 +113,10 @@ double GasPhase::node_voidage(int i, int j) const {
 void GasPhase::check_step_limits(double dt) const {
   const double dx = cfg_.dx(), dy = cfg_.dy();
   double cfl = 0.0;
-  for (double w : u_) cfl = std::max(cfl, std::abs(w) * dt / dx);
-  for (double w : v_) cfl = std::max(cfl, std::abs(w) * dt / dy);
+#pragma omp parallel for schedule(static) reduction(max : cfl)
+  for (std::size_t f = 0; f < u_.size(); ++f) cfl = std::max(cfl, std::abs(u_[f]) * dt / dx);
+#pragma omp parallel for schedule(static) reduction(max : cfl)
+  for (std::size_t f = 0; f < v_.size(); ++f) cfl = std::max(cfl, std::abs(v_[f]) * dt / dy);
   const double visc = cfg_.mu_f / cfg_.rho_f * dt / std::pow(std::min(dx, dy), 2);
   if (cfl > cfg_.max_cfl || visc > 0.25) {
     std::ostringstream s;
@@ -168,6 +136,7 @@ GasPhase::FaceMomentum GasPhase::predict_u(double dt, const FaceCoupling& coupli
   const bool coupled = !coupling.k_u.empty();
   // Wall faces (i = 0, nx) keep û = d = 0: no flow through them, whatever the pressure.
   std::vector<double> u_hat(u_.size(), 0.0), d_u(u_.size(), 0.0);
+#pragma omp parallel for schedule(static)
   for (int j = 0; j < ny_; ++j)
     for (int i = 1; i < nx_; ++i) {
       const double uc = u_at(i, j), ue = u_at(i + 1, j), uw = u_at(i - 1, j);
@@ -199,6 +168,7 @@ GasPhase::FaceMomentum GasPhase::predict_v(double dt, const FaceCoupling& coupli
   const bool coupled = !coupling.k_u.empty();
   // The inlet faces (j = 0) keep û = d = 0: set_inlet fixes them, and correct_velocities skips them.
   std::vector<double> v_hat(v_.size(), 0.0), d_v(v_.size(), 0.0);
+#pragma omp parallel for schedule(static)
   for (int j = 1; j <= ny_; ++j)
     for (int i = 0; i < nx_; ++i) {
       const bool outlet = j == ny_;
@@ -226,47 +196,38 @@ GasPhase::FaceMomentum GasPhase::predict_v(double dt, const FaceCoupling& coupli
   return {std::move(v_hat), std::move(d_v)};
 }
 
-// The outlet face sees p = 0 half a cell up.
-GasPhase::PressureSystem GasPhase::assemble_pressure(double dt, double u0, const FaceMomentum& u,
-                                                     const FaceMomentum& v) const {
+// The links are ε_face d_face / h²; the outlet face sees p = 0 half a cell up.
+FivePointSystem GasPhase::assemble_pressure(double dt, double u0, const FaceMomentum& u, const FaceMomentum& v) const {
   const double dx = cfg_.dx(), dy = cfg_.dy();
-  const int n = nx_ * ny_;
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(static_cast<std::size_t>(5 * n));
-  Eigen::VectorXd b(n);
-  for (int j = 0; j < ny_; ++j)
+  FivePointSystem s(nx_, ny_);
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < ny_; ++j) {
+    for (int i = 1; i < nx_; ++i) s.ax[xface(i, j)] = face_voidage_x(i, j) * u.d[xface(i, j)] / (dx * dx);
+    if (j > 0)
+      for (int i = 0; i < nx_; ++i) s.ay[yface(i, j)] = face_voidage_y(i, j) * v.d[yface(i, j)] / (dy * dy);
+    if (j + 1 == ny_)
+      for (int i = 0; i < nx_; ++i) s.ay[yface(i, ny_)] = face_voidage_y(i, ny_) * v.d[yface(i, ny_)] / (dy * 0.5 * dy);
     for (int i = 0; i < nx_; ++i) {
-      const auto P = static_cast<int>(cell(i, j));
-      double diag = 0.0;
-      auto link = [&](int nb, double a) {
-        diag += a;
-        triplets.emplace_back(P, nb, -a);
-      };
-      if (i > 0) link(static_cast<int>(cell(i - 1, j)), face_voidage_x(i, j) * u.d[xface(i, j)] / (dx * dx));
-      if (i + 1 < nx_) link(static_cast<int>(cell(i + 1, j)), face_voidage_x(i + 1, j) * u.d[xface(i + 1, j)] / (dx * dx));
-      if (j > 0) link(static_cast<int>(cell(i, j - 1)), face_voidage_y(i, j) * v.d[yface(i, j)] / (dy * dy));
-      if (j + 1 < ny_) link(static_cast<int>(cell(i, j + 1)), face_voidage_y(i, j + 1) * v.d[yface(i, j + 1)] / (dy * dy));
-      else diag += face_voidage_y(i, ny_) * v.d[yface(i, ny_)] / (dy * 0.5 * dy);
-      triplets.emplace_back(P, P, diag);
-
       const double flux_e = i + 1 < nx_ ? face_voidage_x(i + 1, j) * u.hat[xface(i + 1, j)] : 0.0;
       const double flux_w = i > 0 ? face_voidage_x(i, j) * u.hat[xface(i, j)] : 0.0;
       const double flux_n = face_voidage_y(i, j + 1) * v.hat[yface(i, j + 1)];
       const double flux_s = j > 0 ? face_voidage_y(i, j) * v.hat[yface(i, j)] : u0;
-      b[P] = -((eps_[cell(i, j)] - eps_old_[cell(i, j)]) / dt + (flux_e - flux_w) / dx + (flux_n - flux_s) / dy);
+      s.b[cell(i, j)] =
+          -((eps_[cell(i, j)] - eps_old_[cell(i, j)]) / dt + (flux_e - flux_w) / dx + (flux_n - flux_s) / dy);
     }
-  Eigen::SparseMatrix<double> A(n, n);
-  A.setFromTriplets(triplets.begin(), triplets.end());
-  return {std::move(A), std::move(b)};
+  }
+  return s;
 }
 
 void GasPhase::correct_velocities(const FaceMomentum& u, const FaceMomentum& v) {
   const double dx = cfg_.dx(), dy = cfg_.dy();
+#pragma omp parallel for schedule(static)
   for (int j = 0; j < ny_; ++j)
     for (int i = 1; i < nx_; ++i) {
       const std::size_t f = xface(i, j);
       u_[f] = u.hat[f] - u.d[f] * (p_[cell(i, j)] - p_[cell(i - 1, j)]) / dx;
     }
+#pragma omp parallel for schedule(static)
   for (int j = 1; j <= ny_; ++j)
     for (int i = 0; i < nx_; ++i) {
       const std::size_t f = yface(i, j);
@@ -283,9 +244,7 @@ void GasPhase::step(double dt, const FaceCoupling& coupling) {
   set_inlet(u0);
   const FaceMomentum u = predict_u(dt, coupling);
   const FaceMomentum v = predict_v(dt, coupling);
-  const PressureSystem system = assemble_pressure(dt, u0, u, v);
-  const Eigen::VectorXd x = solver_->solve(system.A, system.b, t_);
-  for (Eigen::Index k = 0; k < x.size(); ++k) p_[static_cast<std::size_t>(k)] = x[k];
+  solver_->solve(assemble_pressure(dt, u0, u, v), p_, t_);
   correct_velocities(u, v);
   t_ += dt;
 }

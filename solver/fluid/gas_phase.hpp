@@ -18,10 +18,9 @@
 // SIMPLE's pressure-correction equation is then exact: one outer iteration satisfies both
 // momentum and continuity, and no under-relaxation is needed (α_p = α_u = 1). The pressure
 // equation Σ_nb a_nb (p_P − p_nb) = −[(ε^{n+1} − ε^n)/Δt + ∇·(ε û)] is symmetric positive
-// definite and solved directly (Eigen's sparse LDLᵀ, ordering and symbolic factorization
-// reused across steps), so continuity holds to round-off every step. Measured on the 30,000-
-// particle bench bed (42 x 125 cells): 124 conjugate-gradient iterations with incomplete
-// Cholesky took 14.5 ms a step, the direct solve is faster (see the bench's fluid_share).
+// definite; pressure_solver.hpp solves it (multigrid-preconditioned conjugate gradients) to
+// a residual 10⁻¹⁰ of the divergence it removes, in parallel and with the same bits for any
+// thread count, as every loop of the step.
 // Explicit terms limit the step: the convective CFL |u| Δt/Δx and the viscous number
 // ν Δt/Δx² are checked every step.
 //
@@ -39,6 +38,7 @@
 
 #include "../constants.hpp"
 #include "../params.hpp"
+#include "pressure_solver.hpp"
 
 namespace spa {
 
@@ -132,12 +132,11 @@ class GasPhase {
  private:
   // One step's phases, in the order step() runs them (defined in gas_phase.cpp).
   struct FaceMomentum;
-  struct PressureSystem;
   void check_step_limits(double dt) const;
   void set_inlet(double u0);
   FaceMomentum predict_u(double dt, const FaceCoupling& coupling) const;
   FaceMomentum predict_v(double dt, const FaceCoupling& coupling) const;
-  PressureSystem assemble_pressure(double dt, double u0, const FaceMomentum& u, const FaceMomentum& v) const;
+  FivePointSystem assemble_pressure(double dt, double u0, const FaceMomentum& u, const FaceMomentum& v) const;
   void correct_velocities(const FaceMomentum& u, const FaceMomentum& v);
 
   // Voidage of cell (i, j) with the indices clamped into the grid, and at grid node (i, j).
@@ -151,7 +150,6 @@ class GasPhase {
   int nx_, ny_;
   double t_ = 0.0;
   std::vector<double> u_, v_, p_, eps_, eps_old_;
-  struct PressureSolver;
   std::unique_ptr<PressureSolver> solver_;
   bool voidage_set_ = false;
 };

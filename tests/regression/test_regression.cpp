@@ -3,8 +3,11 @@
 // cohesion) fails a named test instead of drifting through the nightly unnoticed.
 //
 // Provenance: the `smoke` preset at m = 3, seed 1, run by `spa-validate all --preset smoke`
-// at the commit after 7f5acb1 (2026-12-17: the pour's times in units of t_g = sqrt(d'/g), in
-// place of an absolute 0.05 s settling drag; before that, 6d7675e: the 7 d mesh) on the
+// at the commit after 2fa931e (2026-12-17: the gas pressure solved by multigrid-preconditioned
+// CG to 1e-10 in place of a direct LDLT, and the particles spread onto the grid row by row:
+// round-off only, which the bubbling beds amplify to 0.4% in dP and 1e-4 in H_L by t = 0.05 s,
+// while the wet plug keeps every printed digit; before that, 7f5acb1: the pour's times in
+// units of t_g = sqrt(d'/g); 6d7675e: the 7 d mesh) on the
 // development machine (x86-64, GCC 12, -march=native,
 // Release), last row of each run's timeseries.csv (t = 0.05 s: u0 back at 0 after the
 // smoke protocol), and for the dry bed also its third row (t = 0.02 s, at the top of the
@@ -57,7 +60,7 @@ void expect_regression(const std::string& scenario, const std::vector<Stored>& s
 }
 
 TEST(Regression, GroupDDrySmokeAtM3) {
-  expect_regression("group_d_dry", {{2, 0.02008704084, 1332.92375, 0.01293901286, 0.0518386366}, {5, 0.05007875158, -20.84094755, 0.01538517643, 0.05448477678}});
+  expect_regression("group_d_dry", {{2, 0.02008704084, 1332.923931, 0.01293901284, 0.05183863663}, {5, 0.05007875158, -20.91544611, 0.01538333595, 0.0544850569}});
 }
 
 TEST(Regression, GroupDWetSmokeAtM3) {
@@ -65,7 +68,7 @@ TEST(Regression, GroupDWetSmokeAtM3) {
 }
 
 TEST(Regression, GroupABubblingSmokeAtM3) {
-  expect_regression("group_a_bubbling", {{5, 0.05006134603, 17.97704468, 0.001900542742, 0.006037003231}});
+  expect_regression("group_a_bubbling", {{5, 0.05006134603, 18.12093429, 0.001900498118, 0.006038429986}});
 }
 
 }  // namespace

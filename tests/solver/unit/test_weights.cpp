@@ -1,11 +1,17 @@
 // Area weights: a particle's footprint is shared between at most two control volumes per
 // axis, the shares sum to one, move continuously as the particle crosses an edge, and the
-// end volumes of a face grid are half volumes.
+// end volumes of a face grid are half volumes. Spreading particles onto a grid by rows.
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <numbers>
+#include <thread>
+#include <vector>
 
 #include "solver/coupling/weights.hpp"
 
@@ -63,3 +69,44 @@ TEST(AreaWeights, FootprintHasTheDiscsArea) {
 
 }  // namespace
 }  // namespace spa
+
+namespace spa::test {
+namespace {
+
+// RowSpread's promise: rows whose reach (first .. first + 2) overlaps are never visited at
+// the same time, and every control volume sees its particles in one order, whatever the
+// threads. Each visit holds its three rows for a moment; a second visitor of a held row
+// counts as a clash.
+std::vector<std::vector<std::size_t>> visit_order(int threads, std::int64_t& clashes) {
+  const int rows = 40;
+  std::vector<int> first(600);
+  for (std::size_t i = 0; i < first.size(); ++i) first[i] = static_cast<int>((i * 7919) % (rows - 2));
+  const RowSpread spread(first, rows);
+  std::vector<std::atomic<int>> busy(rows);
+  std::vector<std::vector<std::size_t>> order(rows);
+  std::atomic<std::int64_t> clash{0};
+  omp_set_num_threads(threads);
+  spread.for_each([&](std::size_t i) {
+    for (int r = first[i]; r < first[i] + 3; ++r)
+      if (busy[static_cast<std::size_t>(r)].fetch_add(1) != 0) ++clash;
+    for (int r = first[i]; r < first[i] + 3; ++r) order[static_cast<std::size_t>(r)].push_back(i);
+    std::this_thread::sleep_for(std::chrono::microseconds(20));
+    for (int r = first[i]; r < first[i] + 3; ++r) busy[static_cast<std::size_t>(r)].fetch_sub(1);
+  });
+  omp_set_num_threads(1);
+  clashes = clash;
+  return order;
+}
+
+TEST(RowSpread, RowsThatShareAControlVolumeAreNeverSpreadAtOnceAndTheOrderIsFixed) {
+  std::int64_t clashes_1 = 0, clashes_2 = 0;
+  const auto one = visit_order(1, clashes_1), two = visit_order(2, clashes_2);
+  EXPECT_EQ(clashes_2, 0);
+  EXPECT_EQ(one, two);
+  std::size_t visits = 0;
+  for (const auto& row : one) visits += row.size();
+  EXPECT_EQ(visits, 3u * 600u);
+}
+
+}  // namespace
+}  // namespace spa::test
