@@ -39,15 +39,19 @@ int NeighborList::cell_of(const Grid& g, double x, double y) {
   return cy * g.nx + cx;
 }
 
+std::vector<std::int32_t> NeighborList::cells_of(const Grid& g, const Particles& p) {
+  std::vector<std::int32_t> cell(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p.size(); ++i) cell[i] = cell_of(g, p.x[i], p.y[i]);
+  return cell;
+}
+
 std::vector<std::int32_t> NeighborList::cell_order(const Particles& p) const {
   const Grid g = grid_for(p);
   const std::size_t n = p.size();
-  std::vector<std::int32_t> cell(n);
+  const std::vector<std::int32_t> cell = cells_of(g, p);
   std::vector<std::int32_t> start(static_cast<std::size_t>(g.nx) * g.ny + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell[i] = cell_of(g, p.x[i], p.y[i]);
-    ++start[static_cast<std::size_t>(cell[i]) + 1];
-  }
+  for (std::size_t i = 0; i < n; ++i) ++start[static_cast<std::size_t>(cell[i]) + 1];
   for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
   std::vector<std::int32_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[static_cast<std::size_t>(start[static_cast<std::size_t>(cell[i])]++)] = static_cast<std::int32_t>(i);
@@ -60,11 +64,9 @@ void NeighborList::build(const Particles& p) {
   const std::size_t n_cells = static_cast<std::size_t>(g.nx) * g.ny;
 
   // Bin (stable): cell_members[cell_begin[c] .. cell_begin[c+1]) ascending in particle index.
-  std::vector<std::int32_t> cell(n), cell_begin(n_cells + 1, 0), cell_members(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell[i] = cell_of(g, p.x[i], p.y[i]);
-    ++cell_begin[static_cast<std::size_t>(cell[i]) + 1];
-  }
+  const std::vector<std::int32_t> cell = cells_of(g, p);
+  std::vector<std::int32_t> cell_begin(n_cells + 1, 0), cell_members(n);
+  for (std::size_t i = 0; i < n; ++i) ++cell_begin[static_cast<std::size_t>(cell[i]) + 1];
   for (std::size_t c = 1; c <= n_cells; ++c) cell_begin[c] += cell_begin[c - 1];
   {
     std::vector<std::int32_t> fill(cell_begin.begin(), cell_begin.end() - 1);

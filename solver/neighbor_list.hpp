@@ -59,6 +59,7 @@ class NeighborList {
   };
   Grid grid_for(const Particles& p) const;
   static int cell_of(const Grid& g, double x, double y);
+  static std::vector<std::int32_t> cells_of(const Grid& g, const Particles& p);  // cell_of of each particle
   void build_reverse(std::size_t n);
 
   double width_, height_, skin_, range_;

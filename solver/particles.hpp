@@ -54,6 +54,7 @@ struct Forces {
 template <class T>
 void permute_array(std::vector<T>& a, const std::vector<std::int32_t>& order) {
   std::vector<T> out(a.size());
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < order.size(); ++i) out[i] = a[static_cast<std::size_t>(order[i])];
   a.swap(out);
 }

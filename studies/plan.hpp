@@ -20,8 +20,12 @@ namespace spa::studies {
 // particle-steps/s on one thread: the 16 runs of the nightly at 103231e measured
 // 0.88e7–1.27e7 (pours included), 21,600 to 600 particles.
 inline constexpr double kDefaultRate = 1.0e7;
-// The gas phase's share of a coupled step on one thread (issue 14: 16% at 30,000 particles).
-inline constexpr double kSerialShare = 0.16;
+// The serial share f of a coupled step, from its measured speed-up S₂ on 2 threads,
+// f = 2/S₂ − 1: the 270,000-particle bench bed (the paper preset's m = 1 size, 7 mm gas
+// grid) gave S₂ = 1.87 (median of three interleaved 1/2-thread pairs, 0130265), so
+// f = 0.07; the 30,000 bed gave 1.77 (f = 0.13). Before the gas phase ran in parallel the
+// estimate was its one-thread share, 16%.
+inline constexpr double kSerialShare = 0.07;
 
 double amdahl_speedup(int threads);
 

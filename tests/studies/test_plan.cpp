@@ -51,7 +51,7 @@ TEST(Plan, TheMatrixWithItsCostAndHowFarEachFolderIs) {
     EXPECT_DOUBLE_EQ(before.runs[k].wall_s, before.runs[k].particle_steps / (kDefaultRate * amdahl_speedup(4)));
   }
   EXPECT_EQ(before.rate_runs, 0) << "nothing measured yet: the default rate";
-  EXPECT_NEAR(amdahl_speedup(16), 4.7, 0.05) << "issue 14: a 16% serial share caps 16 threads at 4.7x";
+  EXPECT_NEAR(amdahl_speedup(16), 7.8, 0.05) << "issue 14: a 7% serial share gives 16 threads 7.8x";
   EXPECT_FALSE(fs::exists(base / "group_d_dry")) << "the plan runs nothing";
 
   // Seed 1 complete on one thread, seed 2 stopped after 5 gas steps.
