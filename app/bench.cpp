@@ -27,7 +27,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <string>
@@ -130,14 +133,16 @@ void bench_spa(const std::vector<int>& threads, double seconds, const fs::path& 
     }
 }
 
+BedSize known_bed(int n) {
+  for (const BedSize& k : {BedSize{7500, 6e-3}, BedSize{30000, 3e-3}, BedSize{270000, 1e-3}})
+    if (k.n == n) return k;
+  throw std::invalid_argument("no DEM bed of N = " + std::to_string(n) + " (known: 7500, 30000, 270000)");
+}
+
 void bench_dem(const std::vector<int>& sizes, const std::vector<int>& threads, double seconds, const fs::path& cache,
                bool fresh) {
-  const std::vector<BedSize> known = {{7500, 6e-3}, {30000, 3e-3}, {270000, 1e-3}};
   for (int n : sizes) {
-    BedSize b{};
-    for (const BedSize& k : known)
-      if (k.n == n) b = k;
-    if (b.n == 0) throw std::invalid_argument("bench: no DEM bed of N = " + std::to_string(n) + " (known: 7500, 30000, 270000)");
+    const BedSize b = known_bed(n);
     const spa::DemSystem bed = settled_bed(b, cache, "none", fresh);
     for (int t : threads) {
       std::printf("bench=dem N=%d threads=%d particle_steps_per_s=%.4g\n", n, t, time_steps(bed, t, seconds));
@@ -243,6 +248,38 @@ void BM_ListBuild30k(benchmark::State& state) {
 }
 BENCHMARK(BM_ListBuild30k)->Unit(benchmark::kMillisecond);
 
+// The settled bed of N particles as LAMMPS input for the side-by-side DEM comparison
+// (app/bench_lammps.in): DIR/bed_N<N>.data (diameter, density, position) and
+// DIR/bed_N<N>.in, the contact law in LAMMPS' gran/hooke/history terms (γ = η / m_eff, the
+// tangential dashpot equal to the normal one, as HookeContact; walls: m_eff = m), the
+// bench's step t_c/20 and skin.
+void write_lammps(const std::vector<int>& sizes, const fs::path& cache, const fs::path& dir) {
+  fs::create_directories(dir);
+  for (int n : sizes) {
+    const BedSize b = known_bed(n);
+    const spa::DemSystem bed = settled_bed(b, cache);
+    const spa::Particles& p = bed.particles();
+    const std::string stem = (dir / ("bed_N" + std::to_string(n))).string();
+    std::ofstream data(stem + ".data");
+    data << std::setprecision(17) << "spa-validate bench bed N = " << n << "\n\n" << p.size() << " atoms\n1 atom types\n\n0 "
+         << bed.config().width << " xlo xhi\n0 " << bed.config().height << " ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n";
+    for (std::size_t i = 0; i < p.size(); ++i)
+      data << i + 1 << " 1 " << 2.0 * p.radius[i] << ' ' << p.mass[i] / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3))
+           << ' ' << p.x[i] << ' ' << p.y[i] << " 0\n";
+    const spa::HookeContact& law = bed.contact_law();
+    const double m = p.mass[0];
+    std::ofstream params(stem + ".in");
+    params << std::setprecision(17) << "variable kn equal " << law.k_n << "\nvariable kt equal " << law.k_t
+           << "\nvariable mu equal " << law.mu << "\nvariable gn equal " << law.eta(0.5 * m) / (0.5 * m)
+           << "\nvariable gw equal " << law.eta(m) / m << "\nvariable dt equal " << bed.config().dt
+           << "\nvariable skin equal " << bed.config().skin_over_d * 2.0 * p.radius[0] << "\nvariable width equal "
+           << bed.config().width << "\nvariable height equal " << bed.config().height << '\n';
+    if (!data || !params) throw std::runtime_error("could not write " + stem + ".data / .in");
+    std::printf("lammps: wrote %s.data and %s.in; run: lmp -in app/bench_lammps.in -var bed %s -var steps 3000\n",
+                stem.c_str(), stem.c_str(), stem.c_str());
+  }
+}
+
 std::vector<int> parse_list(const std::string& s) {
   std::vector<int> out;
   std::stringstream ss(s);
@@ -253,7 +290,7 @@ std::vector<int> parse_list(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string sizes = "7500,30000,270000", threads = "1,2", cache = "bench-beds";
+  std::string sizes = "7500,30000,270000", threads = "1,2", cache = "bench-beds", lammps;
   double seconds = 3.0;
   bool micro = false, no_cfd = false, no_spa = false, fresh = false;
   po::options_description opts("bench: solver speed in particle-steps per second");
@@ -265,7 +302,8 @@ int main(int argc, char** argv) {
       ("fresh-beds", po::bool_switch(&fresh), "pour every bed again (a bench=pour row each), replacing the cache")
       ("no-spa", po::bool_switch(&no_spa), "skip the SPA rows (m = 3, 6; dry and wet)")
       ("no-cfd", po::bool_switch(&no_cfd), "skip the coupled CFD-DEM rows (30,000 and 270,000)")
-      ("micro", po::bool_switch(&micro), "also run the Google Benchmark kernel timings");
+      ("micro", po::bool_switch(&micro), "also run the Google Benchmark kernel timings")
+      ("write-lammps", po::value(&lammps), "write the --sizes beds as LAMMPS input into this folder and stop (see app/bench_lammps.in)");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, opts), vm);
@@ -275,6 +313,10 @@ int main(int argc, char** argv) {
     }
     po::notify(vm);
     const std::vector<int> thread_counts = parse_list(threads);
+    if (!lammps.empty()) {
+      write_lammps(parse_list(sizes), cache, lammps);
+      return 0;
+    }
     bench_dem(parse_list(sizes), thread_counts, seconds, cache, fresh);
     bench_bubbles();
     if (!no_spa) bench_spa(thread_counts, seconds, cache);

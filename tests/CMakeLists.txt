@@ -86,6 +86,10 @@ set_tests_properties(slurm.matrix_on_a_private_cluster PROPERTIES LABELS slurm T
 
 # The command line end to end: a small pour reports its bed; bad input is named. Each also
 # checks the exit status (a crash after printing the expected line must fail).
+add_test(NAME bench.writes_the_lammps_comparison_input
+         COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:bench> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_lammps_test.cmake)
+
 function(spa_add_cli_test name status regex)
   add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:spa-validate> "-DARGS=${ARGN}"
                                 -DSTATUS=${status} "-DREGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.cmake)
