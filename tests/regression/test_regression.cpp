@@ -5,9 +5,9 @@
 // Provenance: the `smoke` preset at m = 3, seed 1, run by `spa-validate all --preset smoke`
 // at the commit after 2fa931e (2026-12-17: the gas pressure solved by multigrid-preconditioned
 // CG to 1e-10 in place of a direct LDLT, and the particles spread onto the grid row by row:
-// round-off only, which the bubbling beds amplify to 0.4% in dP and 1e-4 in H_L by t = 0.05 s,
-// while the wet plug keeps every printed digit; before that, 7f5acb1: the pour's times in
-// units of t_g = sqrt(d'/g); 6d7675e: the 7 d mesh) on the
+// round-off only, which the bubbling beds amplify to 0.4% (D) and 0.8% (A) in dP and 1e-4
+// in H_L by t = 0.05 s, while the wet plug keeps every printed digit; before that, 7f5acb1:
+// the pour's times in units of t_g = sqrt(d'/g); 6d7675e: the 7 d mesh) on the
 // development machine (x86-64, GCC 12, -march=native,
 // Release), last row of each run's timeseries.csv (t = 0.05 s: u0 back at 0 after the
 // smoke protocol), and for the dry bed also its third row (t = 0.02 s, at the top of the
