@@ -19,8 +19,13 @@ cleanup() {
   rm -rf "$tmp"
 }
 trap cleanup EXIT
+# On failure the task logs go to stderr before cleanup deletes them: a requeued task that
+# left the queue unfinished (seen once in six runs) is otherwise undiagnosable.
 fail() {
   echo "FAIL: $*" >&2
+  for log in "$tmp"/*/slurm/*.log; do
+    [ -f "$log" ] && { echo "==> $log" >&2; tail -n 30 "$log" >&2; }
+  done
   exit 1
 }
 # Polls `$1` (a shell condition) once a second for up to $2 s.
