@@ -1,7 +1,10 @@
 #include "bed.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <numeric>
 #include <random>
@@ -58,23 +61,30 @@ void run_unless_stopped(DemSystem& s, std::int64_t n, const StopRequested& stop)
 
 }  // namespace
 
-DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgress& progress, const StopRequested& stop) {
-  cfg.validate();
-  bed.validate();
+namespace {
+
+// The pouring lattice: sites row by row from the bottom, in the order of their ids.
+struct Lattice {
+  std::vector<ParticleSpec> sites;
+  std::vector<std::size_t> row_start;  // sites of row k: [row_start[k], row_start[k + 1])
+  double top = 0.0;                    // top of the highest disc, m
+};
+
+// Sites 1.25 d apart, jittered by up to 45% of the gap so no two discs touch; the partly
+// filled top row takes a random subset of its sites.
+Lattice lattice(const DemConfig& cfg, const BedSpec& bed) {
   const double a = kLatticeSpacing * bed.d;
   const auto cols = static_cast<std::int64_t>((cfg.width - bed.d) / a) + 1;
   const std::int64_t rows = (bed.n + cols - 1) / cols;
-  const double top = 0.5 * bed.d + (rows - 1) * a + 0.5 * bed.d;
-  if (cols < 1 || top > cfg.height) {
+  Lattice l;
+  l.top = 0.5 * bed.d + (rows - 1) * a + 0.5 * bed.d;
+  if (cols < 1 || l.top > cfg.height) {
     std::ostringstream s;
     s << "bed of N = " << bed.n << " particles of d = " << bed.d << " m does not fit in the " << cfg.width << " x "
-      << cfg.height << " m box while pouring (needs " << top << " m of height at " << kLatticeSpacing
+      << cfg.height << " m box while pouring (needs " << l.top << " m of height at " << kLatticeSpacing
       << " d spacing); use a taller box or fewer particles";
     throw ParameterError(s.str());
   }
-
-  // Lattice sites, jittered by up to 45% of the gap so no two discs touch; the partly
-  // filled top row takes a random subset of its sites.
   std::mt19937_64 rng(bed.seed);
   const double x0 = 0.5 * (cfg.width - (cols - 1) * a);
   const double jitter = 0.45 * (a - bed.d);
@@ -83,10 +93,9 @@ DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgres
   std::shuffle(last_row.begin(), last_row.end(), rng);
   const std::int64_t in_last = bed.n - (rows - 1) * cols;
   std::sort(last_row.begin(), last_row.begin() + in_last);
-
-  DemSystem s(cfg);
   const double m = sphere_mass(bed.rho_p, bed.d);
   for (std::int64_t row = 0; row < rows; ++row) {
+    l.row_start.push_back(l.sites.size());
     const std::int64_t count = row + 1 < rows ? cols : in_last;
     for (std::int64_t k = 0; k < count; ++k) {
       const std::int64_t col = row + 1 < rows ? k : last_row[static_cast<std::size_t>(k)];
@@ -96,24 +105,148 @@ DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgres
       p.lever = bed.lever_ratio * 0.5 * bed.d;
       p.x = std::clamp(x0 + col * a + jitter * (2.0 * uniform(rng) - 1.0), 0.5 * bed.d, cfg.width - 0.5 * bed.d);
       p.y = 0.5 * bed.d + row * a + jitter * (2.0 * uniform(rng) - 1.0) + jitter;
-      s.add_particle(p);
+      l.sites.push_back(p);
     }
   }
+  l.row_start.push_back(l.sites.size());
+  return l;
+}
 
-  const double g = std::hypot(cfg.gx, cfg.gy);
-  if (!(g > 0.0)) throw ParameterError("pouring a bed needs gravity (gx, gy are both 0)");
+// The lattice falls as one rigid body until the rising bed meets it: every site starts at
+// rest and feels only gravity and the settling drag, so all move alike. Stepping those
+// particles would change nothing but the cost, so they join the DEM a few rows at a time,
+// once something that has left the lattice's motion (landed, bounced, pushed) comes within
+// kReach of them; until then each is wherever a free particle would be. One free particle,
+// stepped alongside the bed by the same integrator, says where that is. The pour is then
+// the one the whole lattice would make, to round-off (test_static_bed.cpp), at the cost of
+// the bed and the rows in flight just above it.
+class FallingLattice {
+ public:
+  // The bed is tested after every step, in which a particle moves a few hundredths of d
+  // (a tenth of a contact time at ten times sqrt(g d)), so rows join while kReach still
+  // separates them from the bed; kBatch more join with them, so that the neighbour list is
+  // rebuilt for a group of rows, not for each. follow() throws if the bed ever got there
+  // first.
+  static constexpr double kReach = 2.0, kBatch = 4.0;  // in d
+
+  FallingLattice(Lattice l, const DemConfig& cfg, ExternalForce& drag)
+      : l_(std::move(l)), probe_(probe_config(cfg, l_.sites.front().d)) {
+    const double d = l_.sites.front().d;
+    probe_.add_particle({.x = 1.5 * d, .y = probe_.config().height - d, .d = d, .mass = l_.sites.front().mass});
+    probe_.add_external_force(drag);
+    x0_ = probe_.particles().x[0];
+    y0_ = probe_.particles().y[0];
+  }
+
+  bool empty() const { return next_row_ + 1 >= l_.row_start.size(); }
+
+  // The rows within kReach + kBatch of the floor, before the first step.
+  void start(DemSystem& s) { join(s, (kReach + kBatch) * d()); }
+
+  // After each step of `s`: the free particle keeps pace, and the rows the bed is about to
+  // reach join it.
+  void follow(DemSystem& s) {
+    if (empty()) return;
+    // One particle: OpenMP's fork and join would cost more than its step.
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    probe_.step();
+    omp_set_num_threads(threads);
+    const double top = bed_top(s);
+    if (top > lowest_falling()) throw std::logic_error("pour_bed: the bed reached the falling lattice before it joined");
+    if (lowest_falling() < top + kReach * d()) join(s, top + (kReach + kBatch) * d());
+  }
+
+  // Every row, at once: the whole lattice stepped from the start.
+  void join_all(DemSystem& s) { join(s, std::numeric_limits<double>::infinity()); }
+
+ private:
+  double d() const { return l_.sites.front().d; }
+
+  // Rows whose lowest disc is below `level` (m) join `s`, moving as the free particle.
+  void join(DemSystem& s, double level) {
+    const Particles& q = probe_.particles();
+    for (; !empty() && lowest_falling() < level; ++next_row_)
+      for (std::size_t i = l_.row_start[next_row_]; i < l_.row_start[next_row_ + 1]; ++i) {
+        ParticleSpec p = l_.sites[i];
+        p.x += q.x[0] - x0_;
+        p.y += q.y[0] - y0_;
+        p.vx = q.vx[0];
+        p.vy = q.vy[0];
+        if (s.steps() == 0) {
+          s.add_particle(p);
+        } else {
+          s.add_moving_particle(p, probe_.forces().fx[0], probe_.forces().fy[0]);
+        }
+      }
+  }
+
+  // The top of the highest particle in `s` whose velocity is not the free particle's, m (0,
+  // the floor, when there is none). A falling row integrates exactly what the free particle
+  // does, so its velocity stays the free particle's to the bit until something touches it.
+  double bed_top(const DemSystem& s) const {
+    const Particles& p = s.particles();
+    const double vx = probe_.particles().vx[0], vy = probe_.particles().vy[0];
+    const std::size_t n = p.size();
+    double top = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : top)
+    for (std::size_t i = 0; i < n; ++i)
+      if (p.vx[i] != vx || p.vy[i] != vy) top = std::max(top, p.y[i] + p.radius[i]);
+    return top;
+  }
+
+  // The bottom of the lowest disc still falling, m.
+  double lowest_falling() const {
+    double y = l_.sites[l_.row_start[next_row_]].y;
+    for (std::size_t i = l_.row_start[next_row_]; i < l_.row_start[next_row_ + 1]; ++i) y = std::min(y, l_.sites[i].y);
+    return y - 0.5 * d() + probe_.particles().y[0] - y0_;
+  }
+
+  // Tall enough that the free particle falls as far as the top row without meeting the
+  // floor, and narrow, so that its neighbour grid costs nothing.
+  static DemConfig probe_config(DemConfig cfg, double d) {
+    cfg.height *= 2.0;
+    cfg.width = 3.0 * d;
+    return cfg;
+  }
+
+  Lattice l_;
+  DemSystem probe_;
+  double x0_ = 0.0, y0_ = 0.0;
+  std::size_t next_row_ = 0;
+};
+
+}  // namespace
+
+DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgress& progress, const StopRequested& stop) {
+  cfg.validate();
+  bed.validate();
+  if (!(cfg.gx == 0.0 && cfg.gy < 0.0))
+    throw ParameterError("pouring a bed needs gravity along -y (gx = 0, gy < 0): the lattice fills the box from the bottom");
+  const double g = -cfg.gy;
+  Lattice sites = lattice(cfg, bed);
+  const double fall_time = std::sqrt(2.0 * sites.top / g);
   const double t_g = std::sqrt(bed.d / g);
   const double v_tol = bed.settle_speed * std::sqrt(g * bed.d);
-  SettlingDrag drag(bed.settle_tau_over_tg * t_g);
+  const double tau = bed.settle_tau_over_tg * t_g;
+  SettlingDrag drag(tau);
+  FallingLattice falling(std::move(sites), cfg, drag);
+  DemSystem s(cfg);
+  if (bed.feed_lattice) {
+    falling.start(s);
+  } else {
+    falling.join_all(s);
+  }
   s.add_external_force(drag);
-  const auto chunk = std::max<std::int64_t>(1, static_cast<std::int64_t>(t_g / cfg.dt));
-  // Let the pour reach the floor before testing for rest: a falling bed is not static.
-  const double fall_time = std::sqrt(2.0 * top / g);
+  const auto chunk = std::max<std::int64_t>(1, static_cast<std::int64_t>(t_g / cfg.dt));  // rest is tested every t_g
   while (true) {
-    run_unless_stopped(s, chunk, stop);
+    for (std::int64_t k = 0; k < chunk; ++k) {
+      run_unless_stopped(s, 1, stop);
+      falling.follow(s);
+    }
     const double v_max = s.max_speed();
     if (progress) progress(s.time(), v_max);
-    if (s.time() > fall_time && v_max < v_tol) break;
+    if (falling.empty() && s.time() > fall_time && v_max < v_tol) break;
     if (s.time() > bed.settle_max_over_tg * t_g) {
       std::ostringstream msg;
       msg << "bed did not settle within settle_max_over_tg = " << bed.settle_max_over_tg << " t_g = "

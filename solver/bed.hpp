@@ -8,6 +8,12 @@
 // which would otherwise ring for many seconds. The drag is removed for a final stretch of
 // plain DEM, so the bed returned is static under the model's own forces.
 //
+// The lattice falls as one rigid body until the rising bed meets it, so its particles join
+// the DEM row by row, just before anything in the bed could reach them (FallingLattice in
+// bed.cpp): the pour is the one the whole lattice would make, while the DEM steps only the
+// bed and the rows just above it. That halves the cost of the fall, which is most of the
+// pour of a tall bed.
+//
 // The protocol has no length or time of its own: every time in it is a multiple of the
 // particles' free-fall time t_g = sqrt(d/|g|), every length and speed one of d and
 // sqrt(|g| d). So the pour is the same in units of d' at every m, and a bed differs from
@@ -37,6 +43,9 @@ struct BedSpec {
   double settle_max_over_tg = 1000.0;  // give up (error) after this long, in t_g, -
   double relax_over_tg = 2.0;          // plain DEM after the drag is removed, in t_g, -
   double lever_ratio = 1.0;     // rotation radius / contact radius (SpaScaling::rotation_ratio), -
+  // Rows join the DEM as the bed reaches them; false steps the whole lattice from the
+  // start: the same pour at about twice the cost, the reference the feeding is tested on.
+  bool feed_lattice = true;
 
   void validate() const;
 };

@@ -77,6 +77,27 @@ DemSystem::DemSystem(const DemConfig& cfg)
 
 void DemSystem::add_particle(const ParticleSpec& s) {
   if (prepared_) throw std::logic_error("DemSystem::add_particle: particles must be added before the first step");
+  check_spec(s);
+  p_.push_back(s);
+}
+
+void DemSystem::add_moving_particle(const ParticleSpec& s, double fx, double fy) {
+  if (!prepared_) throw std::logic_error("DemSystem::add_moving_particle: only once the system has stepped");
+  check_spec(s);
+  p_.push_back(s);
+  f_.fx.push_back(fx);
+  f_.fy.push_back(fy);
+  f_.torque.push_back(0.0);
+  // The next step predicts every velocity afresh and, seeing a new particle, rebuilds the
+  // neighbour list (NeighborList::needs_rebuild).
+  v_pred_.vx.push_back(s.vx);
+  v_pred_.vy.push_back(s.vy);
+  v_pred_.omega.push_back(s.omega);
+  wall_history_.push_back({0.0, 0.0, 0.0, 0.0});
+  wall_bridge_.push_back({0, 0, 0, 0});
+}
+
+void DemSystem::check_spec(const ParticleSpec& s) const {
   const std::string who = "particle " + std::to_string(p_.size()) + ": ";
   require_in(who + "d (diameter)", s.d, "m", positive());
   require_in(who + "mass", s.mass, "kg", positive());
@@ -86,7 +107,6 @@ void DemSystem::add_particle(const ParticleSpec& s) {
   require_in(who + "vy", s.vy, "m/s", finite());
   require_in(who + "omega", s.omega, "rad/s", finite());
   require_in(who + "lever (rotation radius)", s.lever, "m", closed(0.0, 0.5 * s.d));
-  p_.push_back(s);
 }
 
 TimestepReport check_timestep(const DemConfig& cfg, double m_min) {
@@ -150,6 +170,7 @@ void DemSystem::rebuild_neighbors() {
   }
 
   const std::vector<std::int32_t> old_start = list_.row_start();
+  const auto n_old = static_cast<std::int32_t>(old_start.empty() ? 0 : old_start.size() - 1);
   const std::vector<std::int32_t> old_nbr = list_.neighbors();
   const std::vector<double> old_hist = std::move(pair_history_);
   const std::vector<std::uint8_t> old_bridge = std::move(pair_bridge_);
@@ -169,6 +190,7 @@ void DemSystem::rebuild_neighbors() {
         const auto j = static_cast<std::size_t>(nbr[static_cast<std::size_t>(k)]);
         const std::int32_t a = identity ? static_cast<std::int32_t>(i) : order[i];
         const std::int32_t b = identity ? static_cast<std::int32_t>(j) : order[j];
+        if (std::max(a, b) >= n_old) continue;  // a particle added since: no history yet
         const auto lo = static_cast<std::size_t>(std::min(a, b));
         const std::int32_t hi = std::max(a, b);
         for (auto q = old_start[lo]; q < old_start[lo + 1]; ++q)

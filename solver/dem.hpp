@@ -117,6 +117,13 @@ class DemSystem {
   // non-positive diameter or mass, or a centre outside the box.
   void add_particle(const ParticleSpec& s);
 
+  // Adds a particle to a system that has stepped already, with (fx, fy) the force on it now,
+  // which its first half-kick uses: its weight plus the external forces, as it must touch
+  // nothing (it joins with no contact history; a particle that lands inside another is a
+  // caller's bug that the overlap check reports). The pour feeds its falling lattice in
+  // this way (bed.hpp). Same checks as add_particle.
+  void add_moving_particle(const ParticleSpec& s, double fx, double fy);
+
   // check_timestep for the current particles.
   TimestepReport timestep_report() const;
 
@@ -167,6 +174,7 @@ class DemSystem {
   void compute_forces(double dt_history, double kick);
   template <bool Cohesive>
   double pair_forces(double dt_history);
+  void check_spec(const ParticleSpec& s) const;  // ParameterError naming the bad field
   bool healthy(std::size_t i) const;  // inside the box with finite velocities
   [[noreturn]] void report_blow_up(std::int64_t n_bad) const;
   void check_overlap() const;  // throws when the last force pass saw a runaway overlap

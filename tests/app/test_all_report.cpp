@@ -52,9 +52,10 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   // and no mixing to measure (INCONCLUSIVE), the paper-scale bands are NOT-RUN, and what
   // can be measured passes. A change of any row is a change of the harness to look at.
   // (The 0.7 mm analysis grid, common to every m, cuts the 5 mm smoke bed into 7 cells: its
-  // original Group A bed shows no bubble at eps_bcl = 0.8, so that band is INCONCLUSIVE. Since
-  // the pour is in units of t_g, the smoke m = 6 Group D bed shows none at eps_bcl = 0.6 where
-  // m = 3 shows one and m = 1 two, so m = 3 is the closer there: PASS.)
+  // original Group A bed shows no bubble at eps_bcl = 0.8, so that band is INCONCLUSIVE. At
+  // eps_bcl = 0.6 the smoke Group D beds poured since the lattice is fed row by row show no
+  // bubble at m = 3 and 6, so m = 3 cannot be the closer: INCONCLUSIVE. Before, one bubble
+  // at m = 3 and none at m = 6 made it PASS: at 300 particles the realization decides.)
   const std::vector<std::tuple<const char*, int, const char*>> expected = {
       {"umf_spa_group_d_dry", 3, "INCONCLUSIVE"},          {"umf_spa_group_d_dry", 6, "INCONCLUSIVE"},
       {"umf_spa_group_d_wet", 3, "INCONCLUSIVE"},          {"umf_spa_group_d_wet", 6, "INCONCLUSIVE"},
@@ -64,7 +65,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
       {"umf_paper_group_a", 3, "NOT-RUN"},                 {"wen_yu_group_d", 1, "NOT-RUN"},
       {"H_L_group_d_dry", 3, "PASS"},                      {"H_L_group_d_dry", 6, "PASS"},
       {"breakthrough_order_group_a", 3, "INCONCLUSIVE"},   {"breakthrough_order_group_a", 6, "INCONCLUSIVE"},
-      {"bubbles_m3_closer_group_d_06", 3, "PASS"}, {"bubbles_m3_closer_group_d_08", 3, "INCONCLUSIVE"},
+      {"bubbles_m3_closer_group_d_06", 3, "INCONCLUSIVE"}, {"bubbles_m3_closer_group_d_08", 3, "INCONCLUSIVE"},
       {"bubbles_m3_closer_group_a_07", 3, "PASS"},         {"bubbles_m3_closer_group_a_08", 3, "INCONCLUSIVE"},
       {"bubble_sizes_paper_m1", 1, "NOT-RUN"},             {"bubble_sizes_paper_m3", 3, "NOT-RUN"},
       // The absolute bubble bands: the smoke beds hold too few bubbles for a KS p-value.
@@ -83,7 +84,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
       }
     EXPECT_EQ(status, want) << band << " m = " << m;
   }
-  EXPECT_NE(log.find("summary: 4 PASS, 0 FAIL, 20 INCONCLUSIVE, 13 NOT-RUN -> exit status 0"), std::string::npos) << log;
+  EXPECT_NE(log.find("summary: 3 PASS, 0 FAIL, 21 INCONCLUSIVE, 13 NOT-RUN -> exit status 0"), std::string::npos) << log;
   // The naive control beside SPA: the smoke beds are too short for most bands, but the H_L
   // band passes the naive beds as well (and the report says it cannot tell them apart); the
   // naive Group A m = 6 beds blow up in the pour under the smoke's soft spring, and the
@@ -167,7 +168,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   // Strict: the same verdicts, and every INCONCLUSIVE band now fails the run.
   ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string(), "--strict"}, (base / "strict.log").string())), 1)
       << read(base / "strict.log");
-  EXPECT_NE(read(base / "strict.log").find("20 INCONCLUSIVE, 13 NOT-RUN (strict: INCONCLUSIVE fails) -> exit status 1"),
+  EXPECT_NE(read(base / "strict.log").find("21 INCONCLUSIVE, 13 NOT-RUN (strict: INCONCLUSIVE fails) -> exit status 1"),
             std::string::npos) << read(base / "strict.log");
   ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string()}, (base / "report.log").string())), 0);
 

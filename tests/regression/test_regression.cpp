@@ -2,8 +2,13 @@
 // silent change of physics (a contact law, the gas solver, the coupling, the pour, the
 // cohesion) fails a named test instead of drifting through the nightly unnoticed.
 //
-// Provenance: the `smoke` preset at m = 3, seed 1, run by `spa-validate all --preset smoke`
-// at the commit after 2fa931e (2026-12-17: the gas pressure solved by multigrid-preconditioned
+// Provenance: the `smoke` preset at m = 3, seed 1, run by `spa-validate run … --preset smoke`
+// at the commit after d91ec9f (2026-12-17: the pour feeds its falling lattice into the DEM
+// row by row, the same pour to round-off, which a 300-particle bed turns into another
+// realization of its packing: Group D's smoke bed went from area fraction 0.889, nearly
+// crystalline, to 0.842, 2.6% taller, so dP at the top of the ramp fell 10% (Group A's:
+// 0.852 to 0.854); before that,
+// the commit after 2fa931e: the gas pressure solved by multigrid-preconditioned
 // CG to 1e-10 in place of a direct LDLT, and the particles spread onto the grid row by row:
 // round-off only, which the bubbling beds amplify to 0.4% (D) and 0.8% (A) in dP and 1e-4
 // in H_L by t = 0.05 s, while the wet plug keeps every printed digit; before that, 7f5acb1:
@@ -60,15 +65,15 @@ void expect_regression(const std::string& scenario, const std::vector<Stored>& s
 }
 
 TEST(Regression, GroupDDrySmokeAtM3) {
-  expect_regression("group_d_dry", {{2, 0.02008704084, 1332.923931, 0.01293901284, 0.05183863663}, {5, 0.05007875158, -20.91544611, 0.01538333595, 0.0544850569}});
+  expect_regression("group_d_dry", {{2, 0.02008704084, 1201.387038, 0.01318947803, 0.05316943565}, {5, 0.05007875158, -8.801745044, 0.01505255533, 0.05509045396}});
 }
 
 TEST(Regression, GroupDWetSmokeAtM3) {
-  expect_regression("group_d_wet", {{5, 0.05007875158, -21.29136661, 0.01551505958, 0.05442970152}});
+  expect_regression("group_d_wet", {{5, 0.05007875158, -8.190203279, 0.0150604034, 0.05505654368}});
 }
 
 TEST(Regression, GroupABubblingSmokeAtM3) {
-  expect_regression("group_a_bubbling", {{5, 0.05006134603, 18.12093429, 0.001900498118, 0.006038429986}});
+  expect_regression("group_a_bubbling", {{5, 0.05006134603, 18.27394093, 0.001902794421, 0.00600797481}});
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The external-force interface (drag and pressure gradient plug in here): a constant force
 // on a free particle gives x = x0 + F t² / 2M exactly under velocity Verlet, and a force
-// keyed by particle id follows its particle through the spatial re-sorting.
+// keyed by particle id follows its particle through the spatial re-sorting; a particle
+// added to a running system with its current force goes on exactly as if it had been there.
 
 #include <gtest/gtest.h>
 
@@ -54,6 +55,60 @@ TEST(ExternalForce, ConstantForceGivesUniformAcceleration) {
   const double v_coast = p.vx[pushed];
   s.run(10);
   EXPECT_EQ(s.particles().vx[pushed], v_coast) << "a removed force must stop acting";
+}
+
+// Linear drag −M v/τ, as the pour's settling drag: a force that depends on the state.
+class Drag final : public ExternalForce {
+ public:
+  explicit Drag(double tau) : tau_(tau) {}
+  void add_to(const Particles& p, Forces& f) override {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      f.fx[i] -= p.mass[i] * p.vx[i] / tau_;
+      f.fy[i] -= p.mass[i] * p.vy[i] / tau_;
+    }
+  }
+
+ private:
+  double tau_;
+};
+
+// Particle 1 falls onto particle 0, which rests on the floor. Added in flight to a system
+// that held only particle 0, with the state and force it has in the system that held both
+// from the start, it follows the same trajectory to the bit, through the collision.
+TEST(ExternalForce, AParticleAddedInFlightGoesOnAsIfItHadBeenThere) {
+  const DemConfig cfg = config_for(0.9, 0.3, 0.05, 0.05, 0.1, -9.81);
+  Drag drag(0.05);
+  const ParticleSpec resting{.x = 0.025, .y = 0.5 * kD, .d = kD, .mass = kMass()};
+  DemSystem both(cfg), one(cfg);
+  both.add_particle(resting);
+  both.add_particle({.x = 0.0251, .y = 0.05, .d = kD, .mass = kMass()});
+  one.add_particle(resting);
+  for (DemSystem* s : {&both, &one}) s->add_external_force(drag);
+  EXPECT_THROW(one.add_moving_particle(resting, 0.0, 0.0), std::logic_error) << "only once it has stepped";
+  const std::int64_t flight = 300, rest = 8000;
+  both.run(flight);
+  one.run(flight);
+  const Particles& b = both.particles();
+  const std::size_t k = b.id[0] == 1 ? 0 : 1;
+  ASSERT_GT(b.y[k] - b.y[1 - k], kD) << "no contact yet";
+  one.add_moving_particle({.x = b.x[k], .y = b.y[k], .d = kD, .mass = kMass(), .vx = b.vx[k], .vy = b.vy[k]},
+                          both.forces().fx[k], both.forces().fy[k]);
+  bool touched = false;
+  for (std::int64_t n = 0; n < rest; ++n) {
+    both.step();
+    one.step();
+    touched = touched || both.contact_count() > 0;
+  }
+  ASSERT_TRUE(touched) << "the test must go through the collision";
+  const Particles& o = one.particles();
+  ASSERT_EQ(o.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(o.id[i], b.id[i]);
+    EXPECT_EQ(o.x[i], b.x[i]) << i;
+    EXPECT_EQ(o.y[i], b.y[i]) << i;
+    EXPECT_EQ(o.vy[i], b.vy[i]) << i;
+    EXPECT_EQ(o.omega[i], b.omega[i]) << i;
+  }
 }
 
 }  // namespace

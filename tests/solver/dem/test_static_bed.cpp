@@ -89,6 +89,37 @@ TEST(StaticBed, APourStopsBeforeItsNextStepAndAskingChangesNothing) {
   EXPECT_EQ(progress_calls, 0);
 }
 
+// Feeding the falling lattice row by row changes nothing but the cost. In a one-disc-wide
+// column (every centre at x = d/2, so every contact is head-on and nothing turns) the fed
+// pour must follow the pour of the whole lattice: the same largest speed at each report
+// through the first landings, rest at the same step, the same stack. A row that joined
+// late, early, with the wrong velocity or force would not. Even this column amplifies
+// round-off: the two part at 1e-10 of the speed at the first landing and at 1e-3 later,
+// the ringing below the rest threshold differs by a few 1e-6 d, and from about 20 discs
+// on, the rest step differs too.
+TEST(StaticBed, TheFedPourIsThePourOfTheWholeLattice) {
+  DemConfig cfg;
+  cfg.width = kD;
+  cfg.height = 0.3;
+  cfg.dt = 0.05 * HookeContact(cfg.material).contact_time(0.5 * kMass());
+  constexpr std::size_t n = 10;
+  BedSpec bed{.n = n, .d = kD, .rho_p = kRho};
+  std::vector<double> v_fed, v_whole;
+  const DemSystem fed = pour_bed(cfg, bed, [&](double, double v) { v_fed.push_back(v); });
+  bed.feed_lattice = false;
+  const DemSystem whole = pour_bed(cfg, bed, [&](double, double v) { v_whole.push_back(v); });
+  ASSERT_EQ(fed.particles().size(), n);
+  ASSERT_GE(v_fed.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(v_fed[k], v_whole[k], 1e-8 * v_whole[k]) << "report " << k;
+  EXPECT_EQ(fed.steps(), whole.steps());
+  std::vector<double> y_fed(n), y_whole(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    y_fed[static_cast<std::size_t>(fed.particles().id[i])] = fed.particles().y[i];
+    y_whole[static_cast<std::size_t>(whole.particles().id[i])] = whole.particles().y[i];
+  }
+  for (std::size_t k = 0; k < n; ++k) EXPECT_NEAR(y_fed[k], y_whole[k], 1e-4 * kD) << "id " << k;
+}
+
 // The pour adds no length or time of its own (solver/bed.hpp), so a bed m times larger in
 // every length, with springs m² stiffer (the same overlap relative to d under its weight)
 // and a step sqrt(m) longer, is the same pour in units of d and t_g. With m = 4 every

@@ -159,8 +159,8 @@ double wen_yu_umf(double d, double rho_p) {
 struct SmallBed {
   static constexpr double d = 2e-3, rho_p = 2650.0, width = 0.064, height = 0.32;
   static constexpr int n = 1500;
-  static CfdDem make(double u0) {
-    DemSystem bed = pour_bed(dem_config(width, height, d, rho_p), {.n = n, .d = d, .rho_p = rho_p});
+  static CfdDem make(double u0, std::uint64_t seed = 1) {
+    DemSystem bed = pour_bed(dem_config(width, height, d, rho_p), {.n = n, .d = d, .rho_p = rho_p, .seed = seed});
     return CfdDem(std::move(bed), gas_config(width, height, 8, 40, d, u0), {.probe_height = 0.3});
   }
 };
@@ -177,34 +177,42 @@ TEST(FluidizedBed, BelowMinimumFluidizationTheBedStaysAndFollowsErgun) {
   EXPECT_NEAR(gradient, ergun, 0.03 * ergun);
 }
 
+// The mean of three beds: one bed's mean dP over 0.8 s of slugging scatters by 1.7% around
+// the weight from one poured bed to the next (measured over seeds 1-6 at d91ec9f and after,
+// mean 0.995 W), so a single bed tested to 3% would fail a sound model one time in ten.
 TEST(FluidizedBed, AtTwiceMinimumFluidizationPressureDropCarriesTheBed) {
   const double u_mf = wen_yu_umf(SmallBed::d, SmallBed::rho_p);
-  CfdDem s = SmallBed::make(2.0 * u_mf);
-  const double h0 = measure_bed(s.dem()).height;
   // Bed weight less buoyancy per distributor area (width x depth = one diameter).
   const double m = sphere_mass(SmallBed::rho_p, SmallBed::d);
   const double weight_per_area = SmallBed::n * m * (1.0 - kRhoF / SmallBed::rho_p) * 9.81 / (SmallBed::width * SmallBed::d);
-  double h_sum = 0.0;
-  int samples = 0;
-  while (s.time() < 1.2) {
-    s.step();
-    if (s.time() < 0.4) continue;  // start-up
-    h_sum += measure_bed(s.dem()).height;
-    ++samples;
-  }
-  // The probe (at 0.3 m, above the bed) recorded every gas step.
-  const auto& series = s.pressure_history();
-  ASSERT_EQ(series.size(), static_cast<std::size_t>(std::lround(s.time() / s.fluid_dt())));
-  EXPECT_DOUBLE_EQ(series.back().dp, s.gas().pressure_drop(0.3));
-  double dp_sum = 0.0;
-  int dp_samples = 0;
-  for (const PressureSample& sample : series)
-    if (sample.t >= 0.4) {
-      dp_sum += sample.dp;
-      ++dp_samples;
+  constexpr int beds = 3;
+  double dp_of_beds = 0.0;
+  for (std::uint64_t seed = 1; seed <= beds; ++seed) {
+    CfdDem s = SmallBed::make(2.0 * u_mf, seed);
+    const double h0 = measure_bed(s.dem()).height;
+    double h_sum = 0.0;
+    int samples = 0;
+    while (s.time() < 1.2) {
+      s.step();
+      if (s.time() < 0.4) continue;  // start-up
+      h_sum += measure_bed(s.dem()).height;
+      ++samples;
     }
-  EXPECT_NEAR(dp_sum / dp_samples, weight_per_area, 0.03 * weight_per_area);
-  EXPECT_GT(h_sum / samples, 1.05 * h0) << "a fluidized bed expands";
+    // The probe (at 0.3 m, above the bed) recorded every gas step.
+    const auto& series = s.pressure_history();
+    ASSERT_EQ(series.size(), static_cast<std::size_t>(std::lround(s.time() / s.fluid_dt())));
+    EXPECT_DOUBLE_EQ(series.back().dp, s.gas().pressure_drop(0.3));
+    double dp_sum = 0.0;
+    int dp_samples = 0;
+    for (const PressureSample& sample : series)
+      if (sample.t >= 0.4) {
+        dp_sum += sample.dp;
+        ++dp_samples;
+      }
+    dp_of_beds += dp_sum / dp_samples / beds;
+    EXPECT_GT(h_sum / samples, 1.05 * h0) << "a fluidized bed expands (seed " << seed << ")";
+  }
+  EXPECT_NEAR(dp_of_beds, weight_per_area, 0.03 * weight_per_area);
 }
 
 TEST(Coupling, DragLawIsChosenByNameAndAnUnknownNameListsTheKnownOnes) {
