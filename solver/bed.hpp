@@ -11,8 +11,8 @@
 // The lattice falls as one rigid body until the rising bed meets it, so its particles join
 // the DEM row by row, just before anything in the bed could reach them (FallingLattice in
 // bed.cpp): the pour is the one the whole lattice would make, while the DEM steps only the
-// bed and the rows just above it. That halves the cost of the fall, which is most of the
-// pour of a tall bed.
+// bed and the rows just above it. That cuts the cost of the fall, most of the pour of a
+// tall bed, by 40% (measured, README Benchmarks).
 //
 // The protocol has no length or time of its own: every time in it is a multiple of the
 // particles' free-fall time t_g = sqrt(d/|g|), every length and speed one of d and
@@ -44,7 +44,7 @@ struct BedSpec {
   double relax_over_tg = 2.0;          // plain DEM after the drag is removed, in t_g, -
   double lever_ratio = 1.0;     // rotation radius / contact radius (SpaScaling::rotation_ratio), -
   // Rows join the DEM as the bed reaches them; false steps the whole lattice from the
-  // start: the same pour at about twice the cost, the reference the feeding is tested on.
+  // start: the same pour, its fall 1.7x dearer, the reference the feeding is tested on.
   bool feed_lattice = true;
 
   void validate() const;

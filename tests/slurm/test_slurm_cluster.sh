@@ -19,13 +19,18 @@ cleanup() {
   rm -rf "$tmp"
 }
 trap cleanup EXIT
-# On failure the task logs go to stderr before cleanup deletes them: a requeued task that
-# left the queue unfinished (seen once in six runs) is otherwise undiagnosable.
+# On failure the task logs and what the controller said of the stopped array's job go to
+# stderr before cleanup deletes them: a requeued task that left the queue without a second
+# segment (seen twice in about fifteen runs) is otherwise undiagnosable.
 fail() {
   echo "FAIL: $*" >&2
   for log in "$tmp"/*/slurm/*.log; do
     [ -f "$log" ] && { echo "==> $log" >&2; tail -n 30 "$log" >&2; }
   done
+  if [ -n "${array:-}" ]; then
+    echo "==> slurmctld.log, job $array" >&2
+    grep -E "JobId=${array}[_ ]|${array}_0|job_id=${array}" "$tmp/cluster/log/slurmctld.log" | tail -n 40 >&2 || true
+  fi
   exit 1
 }
 # Polls `$1` (a shell condition) once a second for up to $2 s.
