@@ -152,9 +152,9 @@ class FallingLattice {
     omp_set_num_threads(1);
     probe_.step();
     omp_set_num_threads(threads);
-    const double top = bed_top(s);
-    if (top > lowest_falling()) throw std::logic_error("pour_bed: the bed reached the falling lattice before it joined");
-    if (lowest_falling() < top + kReach * d()) join(s, top + (kReach + kBatch) * d());
+    const double top = bed_top(s), lowest = lowest_falling();
+    if (top > lowest) throw std::logic_error("pour_bed: the bed reached the falling lattice before it joined");
+    if (lowest < top + kReach * d()) join(s, top + (kReach + kBatch) * d());
   }
 
   // Every row, at once: the whole lattice stepped from the start.
