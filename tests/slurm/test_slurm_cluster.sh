@@ -20,17 +20,18 @@ cleanup() {
 }
 trap cleanup EXIT
 # On failure the task logs and what the controller said of the stopped array's job go to
-# stderr before cleanup deletes them: a requeued task that left the queue without a second
-# segment (seen twice in about fifteen runs) is otherwise undiagnosable.
+# stderr before cleanup deletes them: they found why a requeued task once left the queue
+# without a second segment (below, at StartTime).
+# The daemons' lines come first: CI keeps the head and the tail of a long output.
 fail() {
   echo "FAIL: $*" >&2
+  if [ -n "${array:-}" ]; then
+    echo "==> slurmctld.log and slurmd.log, job $array" >&2
+    grep -hE "JobId=${array}[_ :(]|${array}_0|[Jj]ob ${array} " "$tmp"/cluster/log/slurm{ctld,d}.log | tail -n 40 >&2 || true
+  fi
   for log in "$tmp"/*/slurm/*.log; do
     [ -f "$log" ] && { echo "==> $log" >&2; tail -n 30 "$log" >&2; }
   done
-  if [ -n "${array:-}" ]; then
-    echo "==> slurmctld.log, job $array" >&2
-    grep -E "JobId=${array}[_ ]|${array}_0|job_id=${array}" "$tmp/cluster/log/slurmctld.log" | tail -n 40 >&2 || true
-  fi
   exit 1
 }
 # Polls `$1` (a shell condition) once a second for up to $2 s.
@@ -67,8 +68,12 @@ wait_until 'grep -q requeueing stopped/slurm/m1_0.log' 60
 # status shows the checkpoint and the task waiting in the queue again (and exits 1: the
 # run is not finished).
 wait_until '! "$cli" status stopped >status1.log && grep -q "partial (.*) \[${array}_0 PENDING\]" status1.log' 30
-# A requeued task waits about two minutes before it is eligible again; not in a test.
-wait_until 'scontrol update jobid="${array}_0" StartTime=now 2>/dev/null' 30
+# A requeued task waits about two minutes before it is eligible again; not in a test. Not
+# "now" either: slurmd refuses a launch credential of the job's id issued in the second
+# it revoked the last one or before (whole seconds, `ctime <= revoked`), logs "already
+# killed, do not launch batch job", and the task leaves the queue without a second segment
+# (3 of 8 trials). The revoke comes before the requeue, and this update after it.
+wait_until 'scontrol update jobid="${array}_0" StartTime=now+2 2>/dev/null' 30
 wait_until '[ -z "$(squeue -h)" ]' 300
 "$cli" status stopped >status2.log || fail "status of the stopped matrix: $(cat status2.log)"
 grep -q "complete (resumed)" stopped/slurm/m1_0.log || fail "the task did not resume: $(cat stopped/slurm/m1_0.log)"
