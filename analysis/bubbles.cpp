@@ -53,27 +53,37 @@ std::vector<Bubble> find_bubbles(const ScalarField& eps, double eps_bcl, const B
     }
   }
 
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, options.connectivity, CV_32S);
+  cv::Mat labels;
+  const int n = cv::connectedComponents(mask, labels, options.connectivity, CV_32S);
 
-  std::vector<char> is_freeboard(static_cast<std::size_t>(n), 0);
+  // Per label: freeboard or not, its cells, and the sums of the centroid's weights ε − ε_bcl.
+  struct Region {
+    bool freeboard = false;
+    int cells = 0;
+    double w = 0.0, wi = 0.0, wj = 0.0;
+  };
+  std::vector<Region> regions(static_cast<std::size_t>(n));
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const int l = labels.at<int>(j, i);
-      if (l > 0 && (j == ny - 1 || freeboard.at<unsigned char>(j, i))) is_freeboard[static_cast<std::size_t>(l)] = 1;
+      if (l == 0) continue;
+      Region& r = regions[static_cast<std::size_t>(l)];
+      if (j == ny - 1 || freeboard.at<unsigned char>(j, i)) r.freeboard = true;
+      const double w = eps.at(i, j) - eps_bcl;  // > 0 in every cell of a bubble
+      ++r.cells, r.w += w, r.wi += w * i, r.wj += w * j;
     }
 
   std::vector<Bubble> out;
   const double cell_area = eps.dx * eps.dy;
   for (int l = 1; l < n; ++l) {  // label 0 is the dense background
-    const int cells = stats.at<int>(l, cv::CC_STAT_AREA);
-    if (is_freeboard[static_cast<std::size_t>(l)] || cells < options.min_cells) continue;
+    const Region& r = regions[static_cast<std::size_t>(l)];
+    if (r.freeboard || r.cells < options.min_cells) continue;
     Bubble b;
-    b.cells = cells;
-    b.area = cells * cell_area;
+    b.cells = r.cells;
+    b.area = r.cells * cell_area;
     b.D_b = std::sqrt(4.0 * b.area / std::numbers::pi);
-    b.x = eps.x0 + centroids.at<double>(l, 0) * eps.dx;
-    b.y = eps.y0 + centroids.at<double>(l, 1) * eps.dy;
+    b.x = eps.x0 + r.wi / r.w * eps.dx;
+    b.y = eps.y0 + r.wj / r.w * eps.dy;
     out.push_back(b);
   }
   return out;
@@ -99,8 +109,10 @@ Histogram histogram(const std::vector<double>& D_b, double bin_width, double max
   return h;
 }
 
-std::vector<TrackedBubble> track(const std::vector<std::vector<Bubble>>& snapshots, const std::vector<double>& times,
-                                 const TrackOptions& options) {
+namespace {
+
+void check_track_input(const std::vector<std::vector<Bubble>>& snapshots, const std::vector<double>& times,
+                       const TrackOptions& options) {
   if (times.size() != snapshots.size())
     throw ParameterError("track: " + std::to_string(snapshots.size()) + " snapshots but " +
                          std::to_string(times.size()) + " times");
@@ -111,68 +123,119 @@ std::vector<TrackedBubble> track(const std::vector<std::vector<Bubble>>& snapsho
                            "] = " + std::to_string(times[s]) + " s follows " + std::to_string(times[s - 1]) + " s");
   }
   require_in("max_distance", options.max_distance, "D_b", positive());
-  require_in("area_weight", options.area_weight, "-", non_negative());
+  require_in("max_gap", options.max_gap, "snapshots", Interval{0.0, kInf, true, false});
+}
 
-  struct Active {
-    int id;
-    Bubble b;
-    double vx, vy;  // m/s; zero (predict "stays put") for a track seen once
-  };
+struct Active {
+  int id;
+  Bubble b;       // last seen
+  double t;       // when, s
+  double vx, vy;  // m/s; zero (predict "stays put") for a track seen once
+  int missed;     // snapshots missed since
+};
+
+// Least-squares slope of y(t) and its standard error, over one track's rows.
+void fit_rise_velocity(std::vector<TrackedBubble*>& rows) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t n = rows.size();
+  double u = nan, se = nan;
+  if (n >= kMinTrackSnapshots) {
+    double t_mean = 0.0, y_mean = 0.0;
+    for (const TrackedBubble* r : rows) t_mean += r->t, y_mean += r->y;
+    t_mean /= static_cast<double>(n), y_mean /= static_cast<double>(n);
+    double sxx = 0.0, sxy = 0.0;
+    for (const TrackedBubble* r : rows) sxx += (r->t - t_mean) * (r->t - t_mean), sxy += (r->t - t_mean) * (r->y - y_mean);
+    u = sxy / sxx;
+    double ss = 0.0;
+    for (const TrackedBubble* r : rows) {
+      const double e = r->y - y_mean - u * (r->t - t_mean);
+      ss += e * e;
+    }
+    se = std::sqrt(ss / static_cast<double>(n - 2) / sxx);
+  }
+  for (TrackedBubble* r : rows) r->u_b = u, r->u_b_se = se;
+}
+
+}  // namespace
+
+std::vector<TrackedBubble> track(const std::vector<std::vector<Bubble>>& snapshots, const std::vector<double>& times,
+                                 const TrackOptions& options) {
+  check_track_input(snapshots, times, options);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<Active> active;
   std::vector<TrackedBubble> rows;
   int next_id = 0;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-
-  auto row = [&](std::size_t s, int id, const Bubble& b, double u_b) {
-    rows.push_back({s, times[s], id, b.x, b.y, b.area, b.D_b, u_b});
-  };
 
   for (std::size_t s = 0; s < snapshots.size(); ++s) {
     const std::vector<Bubble>& cand = snapshots[s];
-    std::vector<Active> next;
-    std::vector<char> taken(cand.size(), 0);
-    const std::size_t first_row = rows.size();
-    if (s > 0) {
-      const double dt = times[s] - times[s - 1];
-      struct Pair {
-        double cost;
-        std::size_t a, c;
-      };
-      std::vector<Pair> pairs;
-      for (std::size_t a = 0; a < active.size(); ++a) {
-        const Active& tr = active[a];
-        const double px = tr.b.x + tr.vx * dt, py = tr.b.y + tr.vy * dt;
-        for (std::size_t c = 0; c < cand.size(); ++c) {
-          const double miss = std::hypot(cand[c].x - px, cand[c].y - py);
-          if (!(miss <= options.max_distance * tr.b.D_b)) continue;
-          const double a_max = std::max(cand[c].area, tr.b.area);
-          const double d_area = a_max > 0.0 ? std::abs(cand[c].area - tr.b.area) / a_max : 0.0;
-          pairs.push_back({miss / tr.b.D_b + options.area_weight * d_area, a, c});
+    const std::size_t na = active.size();
+    // Who is in whose gate: a pair continues only if each counts the other alone.
+    std::vector<int> gated_tracks(cand.size(), 0), gated_cands(na, 0);
+    std::vector<std::size_t> partner(na, 0);
+    for (std::size_t a = 0; a < na; ++a) {
+      const Active& tr = active[a];
+      const double dt = times[s] - tr.t;
+      const double px = tr.b.x + tr.vx * dt, py = tr.b.y + tr.vy * dt;
+      for (std::size_t c = 0; c < cand.size(); ++c)
+        if (std::hypot(cand[c].x - px, cand[c].y - py) <= options.max_distance * tr.b.D_b) {
+          ++gated_tracks[c], ++gated_cands[a];
+          partner[a] = c;
         }
+    }
+    std::vector<Active> next;
+    std::vector<char> continued(cand.size(), 0);
+    const std::size_t first_row = rows.size();
+    for (std::size_t a = 0; a < na; ++a) {
+      Active tr = active[a];
+      if (gated_cands[a] == 0) {  // nothing in the gate: a gap, or the end
+        if (++tr.missed <= options.max_gap) next.push_back(tr);
+        continue;
       }
-      std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& p, const Pair& q) { return p.cost < q.cost; });
-      std::vector<char> used(active.size(), 0);
-      for (const Pair& p : pairs) {
-        if (used[p.a] || taken[p.c]) continue;
-        used[p.a] = taken[p.c] = 1;
-        const Active& tr = active[p.a];
-        const Bubble& b = cand[p.c];
-        const double vx = (b.x - tr.b.x) / dt, vy = (b.y - tr.b.y) / dt;
-        next.push_back({tr.id, b, vx, vy});
-        row(s, tr.id, b, vy);
-      }
+      const std::size_t c = partner[a];
+      if (gated_cands[a] > 1 || gated_tracks[c] > 1) continue;  // a split or a merge ends it
+      const Bubble& b = cand[c];
+      const double dt = times[s] - tr.t;
+      const double vx = (b.x - tr.b.x) / dt, vy = (b.y - tr.b.y) / dt;
+      next.push_back({tr.id, b, times[s], vx, vy, 0});
+      rows.push_back({s, times[s], tr.id, b.x, b.y, b.area, b.D_b, nan, nan, vy});
+      continued[c] = 1;
     }
     for (std::size_t c = 0; c < cand.size(); ++c) {
-      if (taken[c]) continue;
-      next.push_back({next_id, cand[c], 0.0, 0.0});
-      row(s, next_id, cand[c], nan);
+      if (continued[c]) continue;
+      next.push_back({next_id, cand[c], times[s], 0.0, 0.0, 0});
+      rows.push_back({s, times[s], next_id, cand[c].x, cand[c].y, cand[c].area, cand[c].D_b, nan, nan, nan});
       ++next_id;
     }
     std::sort(rows.begin() + static_cast<std::ptrdiff_t>(first_row), rows.end(),
               [](const TrackedBubble& p, const TrackedBubble& q) { return p.track < q.track; });
     active = std::move(next);
   }
+
+  std::vector<std::vector<TrackedBubble*>> by_track(static_cast<std::size_t>(next_id));
+  for (TrackedBubble& r : rows) by_track[static_cast<std::size_t>(r.track)].push_back(&r);
+  for (auto& t : by_track) fit_rise_velocity(t);
   return rows;
+}
+
+std::vector<BubbleTrack> tracks_of(const std::vector<TrackedBubble>& rows) {
+  std::vector<BubbleTrack> out;
+  for (const TrackedBubble& r : rows) {
+    const auto k = static_cast<std::size_t>(r.track);
+    if (k >= out.size()) out.resize(k + 1);
+    BubbleTrack& t = out[k];
+    if (t.snapshots++ == 0) t.track = r.track, t.t_first = r.t, t.u_b = r.u_b, t.u_b_se = r.u_b_se;
+    t.t_last = r.t;
+    t.D_b += r.D_b;
+  }
+  for (BubbleTrack& t : out) t.D_b /= static_cast<double>(t.snapshots);
+  return out;
+}
+
+std::vector<double> rise_velocities(const BubbleLevel& level) {
+  std::vector<double> u;
+  for (const BubbleTrack& t : level.tracks)
+    if (std::isfinite(t.u_b)) u.push_back(t.u_b);
+  return u;
 }
 
 std::vector<BubbleLevel> analyse_snapshots(const std::vector<ScalarField>& fields, const std::vector<double>& times,
@@ -182,7 +245,8 @@ std::vector<BubbleLevel> analyse_snapshots(const std::vector<ScalarField>& field
   for (double level : eps_bcl) {
     std::vector<std::vector<Bubble>> snapshots;
     for (const ScalarField& f : fields) snapshots.push_back(find_bubbles(f, level, options));
-    BubbleLevel l{.eps_bcl = level, .bubbles = track(snapshots, times), .histogram = {}};
+    BubbleLevel l{.eps_bcl = level, .bubbles = track(snapshots, times), .tracks = {}, .histogram = {}};
+    l.tracks = tracks_of(l.bubbles);
     std::vector<double> diameters;
     for (const TrackedBubble& b : l.bubbles) diameters.push_back(b.D_b);
     l.histogram = histogram(diameters, bin_width, max_D_b);
@@ -205,7 +269,7 @@ std::string csv_number(double v) {
 }  // namespace
 
 std::string bubbles_csv(const std::vector<BubbleLevel>& levels) {
-  std::string out = "snapshot,t,eps_bcl,id,track,x,y,area,D_b,u_b\n";
+  std::string out = "snapshot,t,eps_bcl,id,track,x,y,area,D_b,u_b,u_b_se,u_b_step\n";
   for (const BubbleLevel& l : levels) {
     int id = 0;
     std::size_t last_snapshot = 0;
@@ -213,7 +277,8 @@ std::string bubbles_csv(const std::vector<BubbleLevel>& levels) {
       if (b.snapshot != last_snapshot) id = 0, last_snapshot = b.snapshot;
       out += std::to_string(b.snapshot) + ',' + csv_number(b.t) + ',' + csv_number(l.eps_bcl) + ',' +
              std::to_string(id++) + ',' + std::to_string(b.track) + ',' + csv_number(b.x) + ',' + csv_number(b.y) +
-             ',' + csv_number(b.area) + ',' + csv_number(b.D_b) + ',' + csv_number(b.u_b) + '\n';
+             ',' + csv_number(b.area) + ',' + csv_number(b.D_b) + ',' + csv_number(b.u_b) + ',' + csv_number(b.u_b_se) +
+             ',' + csv_number(b.u_b_step) + '\n';
     }
   }
   return out;

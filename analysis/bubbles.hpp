@@ -3,11 +3,15 @@
 //
 // Detection (the paper's method): threshold the voidage ε at the bubble-boundary value
 // ε_bcl, take the connected regions of ε > ε_bcl as bubbles, their area A_b (m²) and the
-// equivalent-circle diameter D_b = sqrt(4 A_b / π) (m). The centroid (x, y) is the mean
-// position of the region's cells (m).
+// equivalent-circle diameter D_b = sqrt(4 A_b / π) (m). The centroid (x, y) weighs each
+// cell of the region by how far its voidage is past the contour, ε − ε_bcl (m): a cell
+// enters and leaves the bubble with weight zero, so the centroid moves with the bubble
+// instead of in whole cells. Measured on a coarse-grained 8-cell disc at 20 sub-cell
+// offsets: within 0.12 cells (the 0/1 mask's mean: 0.18; a linearly interpolated contour
+// did no better, 0.11). What makes u_b accurate is the fit over a track (below).
 //
 // Rules, and why:
-//  * Connected components (cv::connectedComponentsWithStats, 8-connectivity by default, as
+//  * Connected components (cv::connectedComponents, 8-connectivity by default, as
 //    cv::findContours traces), not contour areas. A region's cells are exactly the cells
 //    above ε_bcl, so A_b = cells · dx · dy is exact for the thresholded field, and a dense
 //    hole inside a bubble is not in the region: the bubble counts once with the hole's
@@ -29,21 +33,30 @@
 // above the last edge go to `overflow`. kDefaultBinWidthGroupD = 10 mm suits Group D beds
 // (bubbles of several cm); the caller picks the width for other beds.
 //
-// Tracking: bubbles are matched one-to-one between successive snapshots. The cost of a
-// pair is |c − p| / D_prev + area_weight · |A − A_prev| / max(A, A_prev), with p the
-// predicted centroid (previous centroid + previous velocity · Δt; the previous centroid
-// for a track seen once) and c the candidate centroid; pairs with |c − p| > max_distance ·
-// D_prev are never matched. Pairs are taken greedily, lowest cost first (Hungarian would
-// differ only for crowded, ambiguous frames, where a velocity from one Δt is doubtful
-// anyway). An unmatched bubble starts a new track; an unmatched track ends (no gap
-// bridging, so a bubble that splits keeps its id on the closer piece, the other starts a
-// new track, and after a coalescence only one id continues).
-// u_b = Δy / Δt between the two snapshots (m/s, y upward), so a bubble moving down has
-// u_b < 0; it is NaN at a track's first appearance.
+// Tracking links a bubble's snapshots into a track, by these rules:
+//  * Prediction: a track is expected at its last centroid plus its last velocity times the
+//    time since it was last seen (at its last centroid when seen once).
+//  * Gate: a bubble of the next snapshot can belong to a track only if its centroid lies
+//    within max_distance · D_b (of the track's last bubble) of that prediction.
+//  * Only an unambiguous pair continues a track: the track has that one bubble in its
+//    gate, and that bubble is in no other track's gate. Two or more bubbles in one gate
+//    is a split (or a neighbour too close to tell apart), one bubble in two or more gates a
+//    merge: either way the centroid jumps, so every track involved ends and every bubble
+//    involved starts a new track. No guess hands a track to the wrong fragment.
+//  * Gap: a track with nothing in its gate may miss up to max_gap snapshots (default one,
+//    e.g. a bubble that dips below min_cells once) and continue; then it ends.
+//  * A bubble in no gate starts a new track.
+// Rise velocity, m/s, y upward (a bubble moving down has u_b < 0):
+//  * u_b: the slope of a least-squares fit of y(t) over all snapshots of the track, with
+//    its standard error u_b_se; NaN for tracks of fewer than kMinTrackSnapshots, and the
+//    same on every row of a track. The fit averages the centroids' remaining sub-cell
+//    error over the track instead of dividing one cell's error by one step.
+//  * u_b_step: Δy / Δt since the track's previous snapshot; NaN at its first.
 //
 // Invalid input throws spa::ParameterError naming the parameter.
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "analysis/vtk.hpp"
@@ -79,9 +92,11 @@ Histogram histogram(const std::vector<double>& D_b, double bin_width = kDefaultB
                     double max = kDefaultHistogramMax);
 
 struct TrackOptions {
-  double max_distance = 1.0;  // largest centroid miss from the prediction, in D_b of the earlier bubble
-  double area_weight = 1.0;   // weight of the relative area change in the cost, -
+  double max_distance = 1.0;  // gate radius around the prediction, in D_b of the track's last bubble
+  int max_gap = 1;            // snapshots a track may miss and still continue
 };
+
+inline constexpr std::size_t kMinTrackSnapshots = 3;  // fewest snapshots a u_b fit takes
 
 struct TrackedBubble {
   std::size_t snapshot = 0;  // index into the snapshots
@@ -90,28 +105,47 @@ struct TrackedBubble {
   double x = 0.0, y = 0.0;   // m
   double area = 0.0;         // m²
   double D_b = 0.0;          // m
-  double u_b = 0.0;          // rise velocity since the previous snapshot, m/s; NaN when first seen
+  double u_b = 0.0;          // the track's rise velocity (fit), m/s; NaN below kMinTrackSnapshots
+  double u_b_se = 0.0;       // its standard error, m/s; NaN with u_b
+  double u_b_step = 0.0;     // rise velocity since the track's previous snapshot, m/s; NaN when first seen
+};
+
+// One track: what a u_b-against-D_b plot or a u_b distribution counts once.
+struct BubbleTrack {
+  int track = 0;
+  std::size_t snapshots = 0;
+  double t_first = 0.0, t_last = 0.0;  // s
+  double D_b = 0.0;                    // mean over its snapshots, m
+  double u_b = 0.0, u_b_se = 0.0;      // m/s, as on its rows
 };
 
 // Rows ordered by snapshot, then track id. times must be strictly increasing, one per snapshot.
 std::vector<TrackedBubble> track(const std::vector<std::vector<Bubble>>& snapshots, const std::vector<double>& times,
                                  const TrackOptions& options = {});
 
+// The tracks of track()'s rows, in order of id.
+std::vector<BubbleTrack> tracks_of(const std::vector<TrackedBubble>& rows);
+
 // The whole analysis of a snapshot sequence at each contour level: bubbles found, tracked
 // and binned (histogram of D_b in bins of bin_width up to max_D_b).
 struct BubbleLevel {
   double eps_bcl = 0.0;
   std::vector<TrackedBubble> bubbles;  // all snapshots, with u_b where tracked
+  std::vector<BubbleTrack> tracks;     // tracks_of(bubbles)
   Histogram histogram;
 };
+
+// u_b of the tracks that have one (kMinTrackSnapshots or more), one value per track.
+std::vector<double> rise_velocities(const BubbleLevel& level);
 
 std::vector<BubbleLevel> analyse_snapshots(const std::vector<ScalarField>& fields, const std::vector<double>& times,
                                            const std::vector<double>& eps_bcl, double bin_width, double max_D_b,
                                            const BubbleOptions& options = {});
 
 // The tables `spa-validate bubbles` writes: bubbles.csv (snapshot, t, eps_bcl, id, track, x,
-// y, area, D_b, u_b; u_b empty when untracked) and histogram.csv (eps_bcl, D_b_lo, D_b_hi,
-// count; the overflow bin has D_b_hi = inf).
+// y, area, D_b, u_b, u_b_se, u_b_step; empty where NaN; u_b repeats on a track's rows, so
+// count it once per eps_bcl and track) and histogram.csv (eps_bcl, D_b_lo, D_b_hi, count;
+// the overflow bin has D_b_hi = inf).
 std::string bubbles_csv(const std::vector<BubbleLevel>& levels);
 std::string histogram_csv(const std::vector<BubbleLevel>& levels);
 

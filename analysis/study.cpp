@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <tuple>
 #include <set>
 #include <sstream>
@@ -319,12 +320,9 @@ std::vector<MetricRow> study_metrics(const Study& st) {
       char eps[16];
       std::snprintf(eps, sizeof eps, " at %.2g", l.eps_bcl);
       const std::vector<double> d = diameters(l);
-      double u_sum = 0.0;
-      int u_n = 0;
-      for (const auto& b : l.bubbles)
-        if (std::isfinite(b.u_b)) u_sum += b.u_b, ++u_n;
+      const std::vector<double> u = rise_velocities(l);
       add(std::string("bubbles") + eps, "-", static_cast<double>(d.size()));
-      add(std::string("mean u_b") + eps, "m/s", u_n ? u_sum / u_n : nan);
+      add(std::string("mean u_b") + eps, "m/s", u.empty() ? nan : std::accumulate(u.begin(), u.end(), 0.0) / static_cast<double>(u.size()));
       if (!ref) continue;
       const BubbleLevel* l1 = ref->level(l.eps_bcl);
       const std::vector<double> d1 = l1 ? diameters(*l1) : std::vector<double>{};

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <numeric>
+#include <set>
 #include <sstream>
 
 #include "analysis/bubbles.hpp"
@@ -85,7 +87,10 @@ int run_bubbles(const std::vector<std::string>& args) {
   bool json = false;
   po::options_description opts(
       "spa-validate bubbles FILES...: bubble sizes and rise velocities from voidage snapshots\n"
-      "(VTK legacy STRUCTURED_POINTS, ASCII or BINARY, POINT_DATA or CELL_DATA, in time order)");
+      "(VTK legacy STRUCTURED_POINTS, ASCII or BINARY, POINT_DATA or CELL_DATA, in time order).\n"
+      "u_b is a track's: the slope of a least-squares fit of its centroid height over 3 or more\n"
+      "snapshots, with its standard error u_b_se; u_b_step is the velocity since the previous\n"
+      "snapshot. Tracking rules: analysis/bubbles.hpp");
   opts.add_options()("help,h", "show this help")
       ("eps-bcl", po::value(&levels)->default_value(levels), "contour voidages eps_bcl, comma separated")
       ("field", po::value(&field), "scalar name (default: the first of voidage, EP_G, voidfraction)")
@@ -115,19 +120,17 @@ int run_bubbles(const std::vector<std::string>& args) {
   std::ostringstream summary;
   summary << "{\"snapshots\": " << fields.size() << ", \"levels\": [";
   for (std::size_t l = 0; l < result.size(); ++l) {
-    double d_sum = 0.0, u_sum = 0.0;
-    int u_n = 0;
-    for (const auto& b : result[l].bubbles) {
-      d_sum += b.D_b;
-      if (std::isfinite(b.u_b)) u_sum += b.u_b, ++u_n;
-    }
-    const std::size_t n = result[l].bubbles.size();
-    const double d_mean = n ? d_sum / static_cast<double>(n) : NAN, u_mean = u_n ? u_sum / u_n : NAN;
+    double d_sum = 0.0;
+    for (const auto& b : result[l].bubbles) d_sum += b.D_b;
+    const std::vector<double> u = analysis::rise_velocities(result[l]);
+    const std::size_t n = result[l].bubbles.size(), u_n = u.size();
+    const double d_mean = n ? d_sum / static_cast<double>(n) : NAN;
+    const double u_mean = u_n ? std::accumulate(u.begin(), u.end(), 0.0) / static_cast<double>(u_n) : NAN;
     summary << (l ? ", " : "") << "{\"eps_bcl\": " << analysis::json_number(eps_bcl[l]) << ", \"bubbles\": " << n
             << ", \"mean_D_b\": " << analysis::json_number(d_mean) << ", \"mean_u_b\": " << analysis::json_number(u_mean) << '}';
     if (!json)
-      std::printf("eps_bcl = %.2f: %zu bubbles in %zu snapshots, mean D_b %.4g m, mean u_b %.4g m/s (%d tracked steps)\n",
-                  eps_bcl[l], n, fields.size(), d_mean, u_mean, u_n);
+      std::printf("eps_bcl = %.2f: %zu bubbles in %zu snapshots, mean D_b %.4g m, mean u_b %.4g m/s (%zu tracks of %zu or more snapshots)\n",
+                  eps_bcl[l], n, fields.size(), d_mean, u_mean, u_n, analysis::kMinTrackSnapshots);
   }
   summary << "]}";
   std::filesystem::create_directories(out);
@@ -182,7 +185,7 @@ int run_metrics(const std::vector<std::string>& args) {
   po::options_description opts(
       "spa-validate metrics TEST.csv REFERENCE.csv: how far a result (an SPA bed) is from a reference\n"
       "(the original bed). bubbles.csv files: per eps_bcl, bubble count ratio and the Wasserstein-1 and\n"
-      "Kolmogorov-Smirnov distances of D_b and u_b; H_L(t) files (columns t, H_L): the mean relative\n"
+      "Kolmogorov-Smirnov distances of D_b (per bubble) and u_b (per track); H_L(t) files (columns t, H_L): the mean relative\n"
       "error of H_L over the common time range");
   opts.add_options()("help,h", "show this help")("json", po::bool_switch(&json), "print the result as JSON");
   po::variables_map vm;
@@ -202,14 +205,20 @@ int run_metrics(const std::vector<std::string>& args) {
     else std::printf("H_L mean relative error  %.4g\n", e);
     return 0;
   }
-  const auto a = analysis::read_csv_columns(files[0], {"eps_bcl", "D_b"}, {"u_b"});
-  const auto r = analysis::read_csv_columns(files[1], {"eps_bcl", "D_b"}, {"u_b"});
-  // Values of one column per eps_bcl (u_b rows without a velocity are skipped).
+  const auto a = analysis::read_csv_columns(files[0], {"eps_bcl", "D_b"}, {"u_b", "track"});
+  const auto r = analysis::read_csv_columns(files[1], {"eps_bcl", "D_b"}, {"u_b", "track"});
+  // Values of one column per eps_bcl (rows without a value are skipped). u_b is a track's
+  // and repeats on its rows: once per track (a file without track ids counts every row).
   auto by_level = [](const analysis::CsvColumns& c, const std::string& column) {
     std::map<double, std::vector<double>> out;
     if (!c.has(column)) return out;
-    for (std::size_t k = 0; k < c.rows; ++k)
-      if (std::isfinite(c.values.at(column)[k])) out[c.values.at("eps_bcl")[k]].push_back(c.values.at(column)[k]);
+    const bool per_track = column == "u_b" && c.has("track");
+    std::set<std::pair<double, double>> seen;  // (eps_bcl, track)
+    for (std::size_t k = 0; k < c.rows; ++k) {
+      const double level = c.values.at("eps_bcl")[k], v = c.values.at(column)[k];
+      if (!std::isfinite(v) || (per_track && !seen.insert({level, c.values.at("track")[k]}).second)) continue;
+      out[level].push_back(v);
+    }
     return out;
   };
   const auto d_a = by_level(a, "D_b"), d_r = by_level(r, "D_b"), u_a = by_level(a, "u_b"), u_r = by_level(r, "u_b");

@@ -381,8 +381,7 @@ std::optional<Figure> bubble_size_plot(const std::vector<Source>& sources, const
 
 bool has_rise_velocity(const analysis::RunAnalysis& r) {
   for (const analysis::BubbleLevel& l : r.bubbles)
-    for (const analysis::TrackedBubble& b : l.bubbles)
-      if (std::isfinite(b.u_b)) return true;
+    if (!analysis::rise_velocities(l).empty()) return true;
   return false;
 }
 
@@ -404,17 +403,17 @@ std::optional<Figure> rise_velocity_plot(const std::vector<Source>& sources, con
       if (c.m != m) continue;
       for (std::size_t l = 0; l < c.run->bubbles.size(); ++l) {
         const analysis::BubbleLevel& level = c.run->bubbles[l];
-        std::vector<const analysis::TrackedBubble*> tracked;
-        for (const analysis::TrackedBubble& b : level.bubbles)
-          if (std::isfinite(b.u_b)) tracked.push_back(&b);
+        std::vector<const analysis::BubbleTrack*> tracked;
+        for (const analysis::BubbleTrack& t : level.tracks)
+          if (std::isfinite(t.u_b)) tracked.push_back(&t);
         if (tracked.empty()) continue;
         const int k = f.data.block(label(sources, c, m_text(c)) + ", eps_bcl = " + num(level.eps_bcl) +
-                                   ": D_b (mm), u_b (m/s)");
-        for (const analysis::TrackedBubble* b : tracked) {
-          f.data.row({b->D_b * 1e3, b->u_b});
-          d_max = std::max(d_max, b->D_b * 1e3);
+                                   ": per track, mean D_b (mm), u_b and its standard error (m/s)");
+        for (const analysis::BubbleTrack* t : tracked) {
+          f.data.row({t->D_b * 1e3, t->u_b, t->u_b_se});
+          d_max = std::max(d_max, t->D_b * 1e3);
         }
-        elements.push_back(element(k, "1:2", "with points " + point_style(c, level_colour(l)),
+        elements.push_back(element(k, "1:2:3", "with yerrorbars " + point_style(c, level_colour(l)),
                                    label(sources, c, "ε_bcl = " + num(level.eps_bcl))));
       }
     }

@@ -181,13 +181,6 @@ const BubbleLevel* level_of(const Band& b, const RunAnalysis& run, std::string& 
   return l;
 }
 
-std::vector<double> rise_velocities(const BubbleLevel& l) {
-  std::vector<double> u;
-  for (const auto& bub : l.bubbles)
-    if (std::isfinite(bub.u_b)) u.push_back(bub.u_b);
-  return u;
-}
-
 // The two-sample KS test of a bubble property at m against the same seed's m = 1 at the
 // band's eps_bcl: its p-value, with the sample sizes. An empty sample is no evidence.
 Measured ks_p_vs_m1(const Band& b, int m, int seed, const Study& st, const char* what,
@@ -222,7 +215,7 @@ Measured bubble_ks_p_vs_m1(const Band& b, int m, int seed, const Study& st) {
 }
 
 Measured rise_velocity_ks_p_vs_m1(const Band& b, int m, int seed, const Study& st) {
-  return ks_p_vs_m1(b, m, seed, st, "tracked bubbles", &rise_velocities);
+  return ks_p_vs_m1(b, m, seed, st, "tracked bubbles", &analysis::rise_velocities);
 }
 
 constexpr std::array kQuantities{

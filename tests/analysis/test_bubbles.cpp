@@ -19,16 +19,18 @@ constexpr int kNx = 100, kNy = 300, kSurface = 250;  // cells
 constexpr double kDx = 0.001;                          // m
 constexpr double kEpsBcl = 0.8;
 
-ScalarField bed() {
+// The bed on cells of dx (m): the same 0.1 m x 0.3 m.
+ScalarField bed(double dx = kDx) {
   ScalarField f;
-  f.nx = kNx;
-  f.ny = kNy;
-  f.dx = f.dy = kDx;
-  f.x0 = f.y0 = 0.5 * kDx;  // cell centres
+  f.nx = static_cast<int>(std::lround(kNx * kDx / dx));
+  f.ny = static_cast<int>(std::lround(kNy * kDx / dx));
+  f.dx = f.dy = dx;
+  f.x0 = f.y0 = 0.5 * dx;  // cell centres
   f.name = "voidage";
-  f.values.resize(static_cast<std::size_t>(kNx) * kNy);
-  for (int j = 0; j < kNy; ++j)
-    for (int i = 0; i < kNx; ++i) f.at(i, j) = j >= kSurface ? 1.0 : 0.4 + 0.02 * std::sin(12.9898 * i + 78.233 * j);
+  f.values.resize(static_cast<std::size_t>(f.nx) * f.ny);
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i)
+      f.at(i, j) = (j + 0.5) * dx >= kSurface * kDx ? 1.0 : 0.4 + 0.02 * std::sin(12.9898 * i + 78.233 * j);
   return f;
 }
 
@@ -226,12 +228,16 @@ TEST(Track, RiseVelocitiesOfTwoBubbles) {
     EXPECT_NEAR(a.D_b, 0.020, kDx);
     EXPECT_NEAR(b.D_b, 0.008, kDx);
     if (s == 0) {
-      EXPECT_TRUE(std::isnan(a.u_b));
-      EXPECT_TRUE(std::isnan(b.u_b));
+      EXPECT_TRUE(std::isnan(a.u_b_step));
+      EXPECT_TRUE(std::isnan(b.u_b_step));
     } else {
-      EXPECT_NEAR(a.u_b, 0.5, 0.05 * 0.5) << "snapshot " << s;
-      EXPECT_NEAR(b.u_b, 0.2, 0.05 * 0.2) << "snapshot " << s;
+      EXPECT_NEAR(a.u_b_step, 0.5, 0.05 * 0.5) << "snapshot " << s;
+      EXPECT_NEAR(b.u_b_step, 0.2, 0.05 * 0.2) << "snapshot " << s;
     }
+    // The fit over five snapshots, the same on every row of the track.
+    EXPECT_NEAR(a.u_b, 0.5, 0.01 * 0.5) << "snapshot " << s;
+    EXPECT_NEAR(b.u_b, 0.2, 0.01 * 0.2) << "snapshot " << s;
+    EXPECT_DOUBLE_EQ(a.u_b, rows[0].u_b);
   }
 }
 
@@ -242,41 +248,30 @@ TEST(Track, BubbleMovingDownHasNegativeRiseVelocity) {
   ASSERT_EQ(rows.size(), 5u);
   for (std::size_t s = 1; s < 5; ++s) {
     EXPECT_EQ(rows[s].track, 0);
-    EXPECT_NEAR(rows[s].u_b, -0.3, 0.05 * 0.3);
+    EXPECT_NEAR(rows[s].u_b_step, -0.3, 0.05 * 0.3);
+    EXPECT_NEAR(rows[s].u_b, -0.3, 0.01 * 0.3);
   }
 }
 
-TEST(Track, PredictedCentroidBeatsNearestPreviousCentroid) {
-  // A rises 10 mm per step. At the third snapshot a second, equal bubble Y sits 1 mm above
-  // A's last position and X sits where A's velocity puts it: X continues A's track, Y is new.
-  const double D = 0.012, area = std::numbers::pi * D * D / 4.0;
-  auto at = [&](double y) { return Bubble{.x = 0.05, .y = y, .area = area, .D_b = D, .cells = 113}; };
-  const auto rows = track({{at(0.100)}, {at(0.110)}, {at(0.121), at(0.120)}}, {0.0, 0.02, 0.04});
+TEST(Track, PredictionMovesTheGate) {
+  // A (D = 8 mm) rises 5 mm per step. At the third snapshot X sits where A's velocity puts
+  // it and Y 4 mm below A's last centroid: both within a gate around that centroid, but Y
+  // 9 mm from the prediction. X continues A's track alone; Y is new.
+  const double D = 0.008, area = std::numbers::pi * D * D / 4.0;
+  auto at = [&](double y) { return Bubble{.x = 0.05, .y = y, .area = area, .D_b = D, .cells = 50}; };
+  const auto rows = track({{at(0.100)}, {at(0.105)}, {at(0.110), at(0.101)}}, {0.0, 0.02, 0.04});
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[1].track, 0);
-  EXPECT_NEAR(rows[1].u_b, 0.5, 1e-12);
+  EXPECT_NEAR(rows[1].u_b_step, 0.25, 1e-12);
   EXPECT_EQ(rows[2].track, 0);
-  EXPECT_DOUBLE_EQ(rows[2].y, 0.120);
-  EXPECT_NEAR(rows[2].u_b, 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(rows[2].y, 0.110);
+  EXPECT_NEAR(rows[2].u_b_step, 0.25, 1e-9);
+  EXPECT_NEAR(rows[2].u_b, 0.25, 1e-9);  // three collinear points: the fit is exact
+  EXPECT_NEAR(rows[2].u_b_se, 0.0, 1e-9);
   EXPECT_EQ(rows[3].track, 1);
-  EXPECT_DOUBLE_EQ(rows[3].y, 0.121);
-  EXPECT_TRUE(std::isnan(rows[3].u_b));
-}
-
-TEST(Track, AreaTermBreaksADistanceTie) {
-  // Two candidates equally far from the prediction; the one of similar area continues.
-  Bubble a{.x = 0.05, .y = 0.05, .area = 1e-4, .D_b = std::sqrt(4e-4 / std::numbers::pi), .cells = 100};
-  Bubble big = a, same = a;
-  big.x -= 0.003;
-  big.area = 3e-4;
-  big.D_b = std::sqrt(4 * big.area / std::numbers::pi);
-  same.x += 0.003;
-  const auto rows = track({{a}, {big, same}}, {0.0, 0.01});
-  ASSERT_EQ(rows.size(), 3u);
-  EXPECT_EQ(rows[1].track, 0);
-  EXPECT_DOUBLE_EQ(rows[1].x, same.x);
-  EXPECT_EQ(rows[2].track, 1);
-  EXPECT_DOUBLE_EQ(rows[2].x, big.x);
+  EXPECT_DOUBLE_EQ(rows[3].y, 0.101);
+  EXPECT_TRUE(std::isnan(rows[3].u_b_step));
+  EXPECT_TRUE(std::isnan(rows[3].u_b));  // seen once
 }
 
 TEST(Track, UnmatchedBubblesStartNewTracksAndGatingHolds) {
@@ -287,10 +282,221 @@ TEST(Track, UnmatchedBubblesStartNewTracksAndGatingHolds) {
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[0].track, 0);
   EXPECT_EQ(rows[1].track, 1);
-  EXPECT_TRUE(std::isnan(rows[1].u_b));
-  EXPECT_EQ(rows[2].track, 2);  // a gap ends a track
+  EXPECT_TRUE(std::isnan(rows[1].u_b_step));
+  EXPECT_EQ(rows[2].track, 2);  // a gap of two snapshots ends a track
   EXPECT_THROW(track({{a}, {a}}, {0.0, 0.0}), ParameterError);
   EXPECT_THROW(track({{a}}, {0.0, 1.0}), ParameterError);
+}
+
+// A voidage field as a coarse-grained solver writes it: each cell's ε is the bed's plus
+// (1 − bed) times the fraction of the cell the bubble covers (16 x 16 sub-samples in the
+// cells the edge crosses), so a bubble moving a fraction of a cell changes the field.
+void smooth_disc(ScalarField& f, double cx, double cy, double d) {
+  const double r = 0.5 * d, h = 0.5 * std::hypot(f.dx, f.dy);
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i) {
+      const double x = f.x0 + i * f.dx, y = f.y0 + j * f.dy, rc = std::hypot(x - cx, y - cy);
+      if (rc >= r + h) continue;
+      double covered = 1.0;
+      if (rc > r - h) {
+        int in = 0;
+        for (int a = 0; a < 16; ++a)
+          for (int b = 0; b < 16; ++b)
+            in += std::hypot(x + ((a + 0.5) / 16 - 0.5) * f.dx - cx, y + ((b + 0.5) / 16 - 0.5) * f.dy - cy) < r;
+        covered = in / 256.0;
+      }
+      f.at(i, j) += (1.0 - f.at(i, j)) * covered;
+    }
+}
+
+// Bubbles of `movie`'s movers drawn by smooth_disc on a bed of cell size dx.
+std::vector<std::vector<Bubble>> smooth_movie(const std::vector<Mover>& movers, int n, double dx,
+                                              std::vector<double>& times) {
+  std::vector<std::vector<Bubble>> snaps;
+  times.clear();
+  for (int s = 0; s < n; ++s) {
+    ScalarField f = bed(dx);
+    for (const Mover& m : movers) smooth_disc(f, m.x, m.y0 + m.u * s * kDt, m.d);
+    snaps.push_back(find_bubbles(f, kEpsBcl));
+    times.push_back(1.0 + s * kDt);
+  }
+  return snaps;
+}
+
+// The bubbles of n snapshots kDt apart, each a bed on which draw(field, s) puts them.
+template <class Draw>
+std::vector<std::vector<Bubble>> drawn(int n, Draw draw, std::vector<double>& times) {
+  std::vector<std::vector<Bubble>> snaps;
+  times.clear();
+  for (int s = 0; s < n; ++s) {
+    ScalarField f = bed();
+    draw(f, s);
+    snaps.push_back(find_bubbles(f, kEpsBcl));
+    times.push_back(s * kDt);
+  }
+  return snaps;
+}
+
+TEST(FindBubbles, CentroidOfACoarseGrainedDiscWithinAFractionOfACell) {
+  // 20 sub-cell offsets of an 8 mm disc on 1 mm cells: the worst is 0.12 cells. The mean
+  // of the 0/1 mask is off by up to 0.18.
+  for (double o = 0.0; o < 1.0; o += 0.05) {
+    ScalarField f = bed();
+    const double x = 0.0503 + 0.3 * o * kDx, y = 0.1 + o * kDx;
+    smooth_disc(f, x, y, 0.008);
+    const auto b = find_bubbles(f, kEpsBcl);
+    ASSERT_EQ(b.size(), 1u);
+    EXPECT_LT(std::hypot(b[0].x - x, b[0].y - y), 0.15 * kDx) << "offset " << o << " cells";
+  }
+}
+
+TEST(Track, RiseVelocityWithinThreePercentFromHalfACellToThreeCellsASnapshot) {
+  // An 8 mm bubble on 1 mm cells, five snapshots, at four sub-cell starting offsets. The
+  // centroid of a 0/1 mask moves in whole cells, so over half a cell per snapshot its
+  // steps jump between 0 and 2x the truth. Measured: within 0.25% at 20 offsets a cell.
+  for (double cells_per_snapshot : {0.5, 1.0, 2.0, 3.0})
+    for (double offset : {0.0, 0.25, 0.5, 0.75}) {
+      const double u = cells_per_snapshot * kDx / kDt;
+      std::vector<double> times;
+      const auto snaps = smooth_movie({{0.0503 + 0.3 * offset * kDx, 0.1 + offset * kDx, 0.008, u}}, 5, kDx, times);
+      const auto rows = track(snaps, times);
+      ASSERT_EQ(rows.size(), 5u) << cells_per_snapshot << " cells per snapshot, offset " << offset;
+      EXPECT_EQ(rows.back().track, 0);
+      EXPECT_NEAR(rows[0].u_b, u, 0.03 * u) << cells_per_snapshot << " cells per snapshot, offset " << offset;
+    }
+}
+
+TEST(Track, TheSameFieldAtTwiceTheResolutionGivesTheSameRiseVelocity) {
+  const double u = 1.5 * kDx / kDt;
+  std::vector<double> t1, t2;
+  const auto coarse = track(smooth_movie({{0.0502, 0.1003, 0.009, u}}, 6, kDx, t1), t1);
+  const auto fine = track(smooth_movie({{0.0502, 0.1003, 0.009, u}}, 6, 0.5 * kDx, t2), t2);
+  ASSERT_EQ(coarse.size(), 6u);
+  ASSERT_EQ(fine.size(), 6u);
+  EXPECT_NEAR(coarse[0].u_b, fine[0].u_b, 0.03 * fine[0].u_b);
+  EXPECT_NEAR(fine[0].u_b, u, 0.03 * u);
+}
+
+TEST(Track, ABubbleAtRestHasZeroRiseVelocityWithinTwoStandardErrors) {
+  // Its voidage flickers by up to ±0.05 from snapshot to snapshot, as a real bubble's does,
+  // so its centroid jitters by a fraction of a cell.
+  std::vector<std::vector<Bubble>> snaps;
+  std::vector<double> times;
+  for (int s = 0; s < 8; ++s) {
+    ScalarField f = bed();
+    smooth_disc(f, 0.0503, 0.1007, 0.010);
+    for (int j = 0; j < kNy; ++j)
+      for (int i = 0; i < kNx; ++i)
+        if (f.at(i, j) > kEpsBcl && j < kSurface) f.at(i, j) -= 0.05 * (1.0 + std::sin(3.1 * i + 7.7 * j + 5.3 * s)) / 2.0;
+    snaps.push_back(find_bubbles(f, kEpsBcl));
+    times.push_back(s * kDt);
+  }
+  const auto rows = track(snaps, times);
+  ASSERT_EQ(rows.size(), 8u);
+  EXPECT_EQ(rows.back().track, 0);
+  EXPECT_GT(rows[0].u_b_se, 0.0);
+  EXPECT_LT(rows[0].u_b_se, 0.1 * kDx / kDt);  // a tenth of a cell per snapshot
+  EXPECT_LE(std::abs(rows[0].u_b), 2.0 * rows[0].u_b_se);
+}
+
+TEST(Track, ASplitEndsTheTrackAndStartsOneForEachFragment) {
+  // A 14 mm bubble rises 2 mm per snapshot for four snapshots, then is two 9 mm bubbles
+  // 11 mm either side of where it would be: both within the parent's gate.
+  std::vector<double> times;
+  const auto snaps = drawn(7, [](ScalarField& f, int s) {
+    const double y = 0.100 + 0.002 * s;
+    if (s < 4) smooth_disc(f, 0.050, y, 0.014);
+    else smooth_disc(f, 0.039, y, 0.009), smooth_disc(f, 0.061, y, 0.009);
+  }, times);
+  const auto rows = track(snaps, times);
+  ASSERT_EQ(rows.size(), 4u + 2 * 3);
+  for (const TrackedBubble& r : rows) EXPECT_EQ(r.track == 0, r.snapshot < 4) << "snapshot " << r.snapshot;
+  const auto tracks = tracks_of(rows);
+  ASSERT_EQ(tracks.size(), 3u);
+  EXPECT_EQ(tracks[0].snapshots, 4u);
+  EXPECT_NEAR(tracks[0].D_b, 0.014, 0.05 * 0.014);
+  for (int k : {1, 2}) {
+    EXPECT_EQ(tracks[k].snapshots, 3u);
+    EXPECT_NEAR(tracks[k].u_b, 0.002 / kDt, 0.03 * 0.002 / kDt);
+    EXPECT_NEAR(tracks[k].D_b, 0.009, 0.05 * 0.009);
+  }
+}
+
+TEST(Track, AMergeEndsBothTracksAndStartsOne) {
+  // Two 9 mm bubbles side by side rise 2 mm per snapshot and become one 14 mm bubble
+  // between them: the greedy matcher of old handed it to one of them.
+  std::vector<double> times;
+  const auto snaps = drawn(7, [](ScalarField& f, int s) {
+    const double y = 0.100 + 0.002 * s;
+    if (s < 3) smooth_disc(f, 0.044, y, 0.009), smooth_disc(f, 0.0564, y, 0.009);
+    else smooth_disc(f, 0.050, y, 0.014);
+  }, times);
+  const auto rows = track(snaps, times);
+  ASSERT_EQ(rows.size(), 2 * 3 + 4u);
+  for (const TrackedBubble& r : rows) EXPECT_EQ(r.track == 2, r.snapshot >= 3) << "snapshot " << r.snapshot;
+  const auto tracks = tracks_of(rows);
+  ASSERT_EQ(tracks.size(), 3u);
+  EXPECT_EQ(tracks[2].snapshots, 4u);
+  EXPECT_NEAR(tracks[2].u_b, 0.002 / kDt, 0.03 * 0.002 / kDt);
+  EXPECT_NEAR(tracks[0].u_b, 0.002 / kDt, 0.03 * 0.002 / kDt);
+}
+
+TEST(Track, TheFitAndItsStandardErrorOnThreeKnownPoints) {
+  // y = 0, 1, 3 mm at t = 0, 1, 2 s: slope 1.5 mm/s, residuals 1/6, −1/3, 1/6 mm, so
+  // se = sqrt((1/6) / (3 − 2) / 2) = sqrt(1/12) mm/s.
+  Bubble a{.x = 0.05, .y = 0.05, .area = 1e-4, .D_b = std::sqrt(4e-4 / std::numbers::pi), .cells = 100};
+  auto up = [&](double dy) { Bubble b = a; b.y += dy; return b; };
+  const auto rows = track({{up(0.0)}, {up(0.001)}, {up(0.003)}}, {0.0, 1.0, 2.0});
+  ASSERT_EQ(rows.size(), 3u);
+  for (const TrackedBubble& r : rows) {
+    EXPECT_NEAR(r.u_b, 1.5e-3, 1e-15);
+    EXPECT_NEAR(r.u_b_se, std::sqrt(1.0 / 12.0) * 1e-3, 1e-15);
+  }
+  EXPECT_NEAR(rows[2].u_b_step, 2e-3, 1e-15);
+  const auto two = track({{up(0.0)}, {up(0.001)}}, {0.0, 1.0});  // below kMinTrackSnapshots
+  EXPECT_TRUE(std::isnan(two[1].u_b));
+  EXPECT_TRUE(std::isnan(two[1].u_b_se));
+  EXPECT_NEAR(two[1].u_b_step, 1e-3, 1e-15);
+}
+
+TEST(Track, AOneSnapshotGapIsBridged) {
+  // The bubble is missing from snapshot 2 (below min_cells, say): one track of four rows,
+  // its u_b_step at snapshot 3 over the two intervals. With max_gap = 0 it is two tracks.
+  Bubble a{.x = 0.05, .y = 0.05, .area = 1e-4, .D_b = std::sqrt(4e-4 / std::numbers::pi), .cells = 100};
+  auto up = [&](double dy) { Bubble b = a; b.y += dy; return b; };
+  const std::vector<std::vector<Bubble>> snaps{{up(0.0)}, {up(0.002)}, {}, {up(0.006)}, {up(0.008)}};
+  const std::vector<double> times{0.0, 0.01, 0.02, 0.03, 0.04};
+  const auto rows = track(snaps, times);
+  ASSERT_EQ(rows.size(), 4u);
+  for (const TrackedBubble& r : rows) EXPECT_EQ(r.track, 0);
+  EXPECT_NEAR(rows[2].u_b_step, 0.2, 1e-9);
+  EXPECT_NEAR(rows[0].u_b, 0.2, 1e-9);
+  const auto strict = track(snaps, times, {.max_distance = 1.0, .max_gap = 0});
+  ASSERT_EQ(strict.size(), 4u);
+  EXPECT_EQ(strict[2].track, 1);
+  EXPECT_THROW(track(snaps, times, {.max_distance = 1.0, .max_gap = -1}), ParameterError);
+}
+
+TEST(AnalyseSnapshots, EachTrackCountsOnceInTheRiseVelocities) {
+  // A bubble rising through five snapshots, and one seen in the last two only: one u_b.
+  std::vector<ScalarField> fields;
+  std::vector<double> times;
+  for (int s = 0; s < 5; ++s) {
+    fields.push_back(bed());
+    smooth_disc(fields.back(), 0.030, 0.100 + 0.002 * s, 0.010);
+    if (s >= 3) smooth_disc(fields.back(), 0.070, 0.150, 0.010);
+    times.push_back(s * kDt);
+  }
+  const auto levels = analyse_snapshots(fields, times, {kEpsBcl}, 0.005, 0.05);
+  ASSERT_EQ(levels.size(), 1u);
+  EXPECT_EQ(levels[0].bubbles.size(), 7u);
+  ASSERT_EQ(levels[0].tracks.size(), 2u);
+  EXPECT_EQ(levels[0].tracks[0].snapshots, 5u);
+  EXPECT_EQ(levels[0].tracks[1].snapshots, 2u);
+  EXPECT_DOUBLE_EQ(levels[0].tracks[1].t_first, 3 * kDt);
+  const std::vector<double> u = rise_velocities(levels[0]);
+  ASSERT_EQ(u.size(), 1u);
+  EXPECT_NEAR(u[0], 0.002 / kDt, 0.03 * 0.002 / kDt);
 }
 
 }  // namespace

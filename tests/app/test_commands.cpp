@@ -97,21 +97,25 @@ TEST(BubblesCommand, WritesBubblesAndHistogramFromSnapshots) {
   std::ifstream rows(dir / "out" / "bubbles.csv");
   std::string header, line;
   std::getline(rows, header);
-  EXPECT_EQ(header, "snapshot,t,eps_bcl,id,track,x,y,area,D_b,u_b");
+  // The first ten columns as before; the track's fit and the step velocity after them.
+  EXPECT_EQ(header, "snapshot,t,eps_bcl,id,track,x,y,area,D_b,u_b,u_b_se,u_b_step");
   int n = 0;
-  double last_u_b = NAN, d_b = 0.0;
+  double u_b = NAN, u_b_step = NAN, d_b = 0.0;
   while (std::getline(rows, line)) {
     ++n;
     std::vector<std::string> cells;
-    std::stringstream ss(line);
+    std::stringstream ss(line + ",");  // keep an empty last field
     for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    ASSERT_GE(cells.size(), 9u) << line;
+    ASSERT_EQ(cells.size(), 12u) << line;
+    EXPECT_EQ(cells[4], "0") << "one track";
     d_b = std::stod(cells[8]);
-    if (cells.size() == 10 && !cells[9].empty()) last_u_b = std::stod(cells[9]);
+    u_b = std::stod(cells[9]);
+    if (!cells[11].empty()) u_b_step = std::stod(cells[11]);
   }
   EXPECT_EQ(n, 3) << "one bubble per snapshot, the freeboard never counted";
   EXPECT_NEAR(d_b, 0.05, 0.005) << "within one cell";
-  EXPECT_NEAR(last_u_b, 0.5, 0.05 * 0.5);
+  EXPECT_NEAR(u_b, 0.5, 0.05 * 0.5);
+  EXPECT_NEAR(u_b_step, 0.5, 0.05 * 0.5);
   EXPECT_TRUE(fs::exists(dir / "out" / "histogram.csv"));
   fs::remove_all(dir);
 }
@@ -148,6 +152,19 @@ TEST(MetricsCommand, BubbleTablesAndHLRecordsAgainstAReference) {
   EXPECT_NE(out.find("\"count_ratio\": 1"), std::string::npos) << out;
   EXPECT_NEAR(std::stod(out.substr(out.find("\"D_b_wasserstein1\": ") + 21)), 0.01, 1e-12) << out;
   EXPECT_NEAR(std::stod(out.substr(out.find("\"D_b_ks\": ") + 10)), 0.5, 1e-12) << out;
+  // u_b repeats on a track's rows and counts once per track: reference tracks {0.5, 0.3},
+  // test {0.5, 0.4}, so W1 = 0.05 m/s (counted per row, 5 rows against 1: 0.083).
+  std::ofstream ref(dir / "ref_u.csv"), test(dir / "test_u.csv");
+  ref << "snapshot,t,eps_bcl,id,track,x,y,area,D_b,u_b,u_b_se,u_b_step\n";
+  test << "snapshot,t,eps_bcl,id,track,x,y,area,D_b,u_b,u_b_se,u_b_step\n";
+  for (int k = 0; k < 3; ++k) ref << k << ",0,0.7,0,0,0,0,0,0.01,0.5,0.01,\n" << k << ",0,0.7,1,1,0,0,0,0.01,0.3,0.01,\n";
+  for (int k = 0; k < 5; ++k) test << k << ",0,0.7,0,0,0,0,0,0.01,0.5,0.01,\n";
+  test << "5,0,0.7,0,1,0,0,0,0.01,0.4,0.01,\n";
+  ref.close(), test.close();
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(run_metrics({(dir / "test_u.csv").string(), (dir / "ref_u.csv").string(), "--json"}), 0);
+  out = ::testing::internal::GetCapturedStdout();
+  EXPECT_NEAR(std::stod(out.substr(out.find("\"u_b_wasserstein1\": ") + 21)), 0.05, 1e-12) << out;
   // H_L records: the test is 10% above the reference everywhere.
   std::ofstream(dir / "hl_ref.csv") << "t,H_L\n0,0.1\n1,0.2\n";
   std::ofstream(dir / "hl_test.csv") << "t,H_L\n0,0.11\n0.5,0.165\n1,0.22\n";

@@ -124,13 +124,15 @@ RunAnalysis run(const fs::path& dir, const std::string& scenario, int m, bool wi
       analysis::TrackedBubble b;
       b.snapshot = static_cast<std::size_t>(k);
       b.t = 1.0 + 0.1 * k;
-      b.track = 0;
+      b.track = k;  // one row per track, the first too short for a u_b
       b.y = 0.02 + 0.01 * k;
       b.D_b = 0.012 + 0.004 * k * eps;
       b.area = M_PI / 4 * b.D_b * b.D_b;
       b.u_b = k == 0 ? kNaN : 0.25 + 0.02 * k + 0.01 * m;
+      b.u_b_se = k == 0 ? kNaN : 0.01;
       level.bubbles.push_back(b);
     }
+    level.tracks = analysis::tracks_of(level.bubbles);
     level.histogram.edges = {0.0, 0.01, 0.02, 0.03};
     level.histogram.counts = {0, 3, 1};
     level.histogram.overflow = m == 6 ? 1 : 0;
