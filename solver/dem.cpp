@@ -307,12 +307,14 @@ void DemSystem::compute_forces(double dt_history, double kick) {
                gap_ratio = cfg_.cohesion.gap_ratio;
 
   // External forces first, into zeroed accumulators, so that pass 2 can finish each
-  // particle (sum of all forces, then the half-kick) in one sweep.
+  // particle (sum of all forces, then the half-kick) in one sweep. Zeroed by the threads
+  // that use them, in the same static split: a serial fill left every line in one core's
+  // cache, and the other thread's half then crossed over every step (2 threads, 30,000
+  // particles: it waited ~30% of its time in the barriers).
   const bool external = !external_.empty();
   if (external) {
-    std::fill(f_.fx.begin(), f_.fx.end(), 0.0);
-    std::fill(f_.fy.begin(), f_.fy.end(), 0.0);
-    std::fill(f_.torque.begin(), f_.torque.end(), 0.0);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) f_.fx[i] = f_.fy[i] = f_.torque[i] = 0.0;
     for (ExternalForce* e : external_) e->add_to(p_, f_);
   }
 
