@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "reports/findings.hpp"
 #include "reports/markup.hpp"
 #include "reports/mesh_effect.hpp"
 #include "reports/sensitivity.hpp"
@@ -61,6 +62,9 @@ th { background: #eee; }
 figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
 pre { background: #f6f6f6; padding: 0.5em; font-size: 0.8em; overflow-x: auto; }
 .stamp td:first-child { font-weight: bold; }
+.grid { font-size: 0.8em; } .grid td, .grid th { padding: 0.1em 0.4em; white-space: nowrap; }
+.grid th { font-weight: normal; text-align: left; } .grid details[open] { white-space: normal; max-width: 40em; }
+.grid td.none { background: #fff; } summary { cursor: pointer; }
 </style>
 )";
 
@@ -91,6 +95,39 @@ std::string models_of(const analysis::Study& st) {
          (gap.empty() ? "" : "; liquid-bridge gap: " + list(gap)) + (walls.empty() ? "" : "; walls: " + list(walls));
 }
 
+// Particle-steps of each run of the study's matrix (studies/plan.hpp), by run folder;
+// empty when the matrix is unknown.
+std::map<std::string, double> particle_steps(const analysis::Study& st) {
+  std::map<std::string, double> out;
+  try {
+    for (const studies::PlannedRun& p : studies::plan_matrix(studies::matrix_of_study(st.dir, st.record), 1).runs)
+      out[p.outline.id.path()] = p.particle_steps;
+  } catch (const ParameterError&) {
+  }
+  return out;
+}
+
+// One line per run: what its bed and mesh were, and what it cost.
+std::string run_line(const analysis::RunAnalysis& r, double particle_steps) {
+  const auto num = [](double v, const char* fmt) {
+    if (!std::isfinite(v) || v <= 0.0) return std::string("n/a");
+    char b[32];
+    std::snprintf(b, sizeof b, fmt, v);
+    return std::string(b);
+  };
+  std::string cells = "n/a";
+  try {
+    cells = std::to_string(gas_cells_across(r));
+  } catch (const ParameterError&) {  // inputs that do not make a run (hand-made studies): no mesh to state
+  }
+  return r.scenario + ", m = " + std::to_string(r.m) + ", seed " + std::to_string(r.seed) + ": " +
+         std::to_string(r.particles) + " particles; φ " + num(r.packing.area_fraction, "%.4f") + ", ε_0 " +
+         num(r.packing.voidage, "%.4f") + ", ε_mf " + num(r.eps_mf, "%.4f") + "; W/d' " +
+         num(r.bed_width / (r.m * r.d), "%.0f") + "; " + cells + " gas cells across; " +
+         num(r.wall_s, "%.0f") + " s on " + std::to_string(r.threads) + " thread(s), " +
+         num(particle_steps / r.wall_s, "%.3g") + " particle-steps/s; build " + r.build;
+}
+
 std::string verdict_rows(const std::vector<Verdict>& verdicts, const std::set<std::string>& plot_ids) {
   std::ostringstream h;
   for (const Verdict& v : verdicts) {
@@ -108,10 +145,62 @@ std::string verdict_rows(const std::vector<Verdict>& verdicts, const std::set<st
       << "</td><td>" << escape_markup(measured) << "</td><td>" << escape_markup(v.band.describe())
       << (v.band.units == "-" ? "" : " ") << (v.band.units == "-" ? "" : escape_markup(v.band.units)) << "</td><td>"
       << escape_markup(v.band.paper)
-      << "</td><td>" << escape_markup(v.band.source) << "</td><td>" << escape_markup(v.note) << "</td><td>"
+      << "</td><td>" << escape_markup(v.band.source) << "</td><td>"
+      << (v.note.empty() ? "" : "<details><summary>note</summary>" + escape_markup(v.note) + "</details>") << "</td><td>"
       << (plot_ids.count(v.plot) ? "<a href=\"#" : "") << (plot_ids.count(v.plot) ? v.plot + "\">plot</a>" : "")
       << "</td></tr>\n";
   }
+  return h.str();
+}
+
+// A verdict's place in the summary grid, which the browser test looks up.
+std::string cell_id(const Verdict& v) {
+  std::string arm = arm_label(v);
+  std::replace(arm.begin(), arm.end(), ' ', '_');
+  return "cell-" + v.band.id + "-" + arm;
+}
+
+// The matrix at a glance, the page's first screen: a row per band, a column per arm and m
+// (SPA's first, then each control's). A cell is the verdict and its value, the value links
+// to the band's plot and the note opens with a click; the band's own words open from its name.
+std::string summary_grid(const std::vector<Verdict>& verdicts, const std::set<std::string>& plot_ids) {
+  std::vector<std::string> bands;
+  std::set<std::tuple<bool, std::string, int>> columns;  // (control, arm, m)
+  std::map<std::pair<std::string, std::tuple<bool, std::string, int>>, const Verdict*> cells;
+  for (const Verdict& v : verdicts) {
+    if (std::find(bands.begin(), bands.end(), v.band.id) == bands.end()) bands.push_back(v.band.id);
+    const auto column = std::make_tuple(v.control(), std::string(mode_name(v.arm)), v.m);
+    columns.insert(column);
+    cells[{v.band.id, column}] = &v;
+  }
+  std::ostringstream h;
+  h << "<table class=\"grid\" id=\"grid\"><tr><th>band</th>";
+  for (const auto& [control, arm, m] : columns) h << "<th>" << (control ? escape_markup(arm) + " " : "") << "m = " << m << "</th>";
+  h << "</tr>\n";
+  for (const std::string& band : bands) {
+    const Verdict* any = nullptr;
+    for (const auto& column : columns)
+      if (const auto it = cells.find({band, column}); it != cells.end()) any = any ? any : it->second;
+    const Band& b = any->band;
+    h << "<tr><th><details><summary>" << escape_markup(band) << "</summary>" << escape_markup(b.quantity)
+      << (b.eps_bcl ? " at ε_bcl = " + format_value(*b.eps_bcl, "-") : "") << "; band " << escape_markup(b.describe())
+      << (b.units == "-" ? "" : " " + escape_markup(b.units)) << "; paper: " << escape_markup(b.paper) << " ("
+      << escape_markup(b.source) << ")</details></th>";
+    for (const auto& column : columns) {
+      const auto it = cells.find({band, column});
+      if (it == cells.end()) {
+        h << "<td class=\"none\"></td>";
+        continue;
+      }
+      const Verdict& v = *it->second;
+      const std::string status = status_name(v.status), value = escape_markup(value_text(v));
+      h << "<td class=\"" << status << "\" id=\"" << escape_markup(cell_id(v)) << "\"><details><summary><b>" << status
+        << "</b> " << (plot_ids.count(v.plot) ? "<a href=\"#" + escape_markup(v.plot) + "\">" + value + "</a>" : value)
+        << "</summary>" << escape_markup(v.note.empty() ? "no note" : v.note) << "</details></td>";
+    }
+    h << "</tr>\n";
+  }
+  h << "</table>\n";
   return h.str();
 }
 
@@ -240,6 +329,12 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
     << "</title>\n" << kStyle << "</head><body>\n<h1>spa-validate: does SPA at m = 3 and 6 reproduce m = 1?</h1>\n";
   if (const std::string w = mixed_builds_warning(st); !w.empty())
     h << "<p class=\"FAIL\" id=\"mixed-builds\"><b>" << escape_markup(w) << "</b></p>\n";
+  h << "<p><b>" << count[Status::pass] << " PASS, " << count[Status::fail] << " FAIL, "
+    << count[Status::inconclusive] << " INCONCLUSIVE, " << count[Status::not_run] << " NOT-RUN</b> of "
+    << spa.size() << " verdicts (bands: reference/bands.ini; a verdict per band and m)"
+    << (spa.size() < verdicts.size() ? "; the <a href=\"#controls\">negative control</a> in its own columns, never in the exit status" : "")
+    << ". Click a verdict for its note, a value for its plot, a band for its words.</p>\n"
+    << summary_grid(verdicts, ids) << sections.status;
   h << "<table class=\"stamp\">"
     << "<tr><td>results</td><td>" << escape_markup(fs::absolute(st.dir).string()) << "</td></tr>"
     << "<tr><td>preset</td><td>" << escape_markup(st.record.preset) << "</td></tr>"
@@ -254,11 +349,7 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
   std::string sets;
   for (const std::string& s : st.record.sets) sets += s + " ";
   if (!sets.empty()) h << "<tr><td>--set</td><td>" << escape_markup(sets) << "</td></tr>";
-  h << "</table>\n<p><b>" << count[Status::pass] << " PASS, " << count[Status::fail] << " FAIL, "
-    << count[Status::inconclusive] << " INCONCLUSIVE, " << count[Status::not_run] << " NOT-RUN</b> of "
-    << spa.size() << " verdicts (bands: reference/bands.ini; a verdict per band and m)"
-    << (spa.size() < verdicts.size() ? "; the <a href=\"#controls\">negative control</a> is judged below" : "") << ".</p>\n";
-  h << sections.status;
+  h << "</table>\n";
   if (!st.failed.empty()) {
     h << "<p class=\"INCONCLUSIVE\">Runs the solver could not go on with (failed.json): ";
     for (const analysis::FailedRun& f : st.failed) h << escape_markup(f.dir + ": " + f.error) << "<br>";
@@ -272,12 +363,14 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
   for (const analysis::MetricRow& r : metrics)
     h << "<tr><td>" << escape_markup(r.scenario) << "</td><td>" << r.m << "</td><td>" << r.seed << "</td><td>"
       << escape_markup(r.name) << "</td><td>" << escape_markup(format_value(r.value, r.units)) << "</td></tr>\n";
-  h << "</table>\n<h2>Runs and their inputs</h2>\n";
+  h << "</table>\n<h2>Runs and their inputs</h2>\n<p>Per run: the settled bed's area fraction φ and voidage ε_0, ε at "
+       "u_mf on the way down (ε_mf), bed width over d', gas cells across, wall time and rate, build; click for its "
+       "inputs.</p>\n";
+  const std::map<std::string, double> steps = particle_steps(st);
   for (const analysis::RunAnalysis& r : st.runs) {
-    char line[256];
-    std::snprintf(line, sizeof line, "%s, m = %d, seed %d: %ld particles, %.0f s wall on %d thread(s), build %s",
-                  r.scenario.c_str(), r.m, r.seed, r.particles, r.wall_s, r.threads, r.build.c_str());
-    h << "<details><summary>" << escape_markup(line) << "</summary><pre>" << escape_markup(r.inputs) << "</pre></details>\n";
+    const auto n = steps.find(r.id.path());
+    h << "<details><summary>" << escape_markup(run_line(r, n == steps.end() ? NAN : n->second)) << "</summary><pre>"
+      << escape_markup(r.inputs) << "</pre></details>\n";
   }
   h << "</body></html>\n";
   return h.str();

@@ -1,8 +1,9 @@
 #pragma once
 // The nightly report: a results folder analysed (study.hpp), every band judged
 // (verdicts.hpp), the plots drawn (plots.hpp), and one HTML page that opens offline (the
-// PNGs are embedded, the SVGs linked). Written into DIR/report/: index.html, verdicts.json,
-// plots/. `compare` puts two result sets side by side the same way.
+// PNGs are embedded, the SVGs linked), whose first screen is a grid of every verdict (a
+// row per band, a column per arm and m). Written into DIR/report/: index.html,
+// verdicts.json, plots/. `compare` puts two result sets side by side the same way.
 
 #include <string>
 #include <vector>

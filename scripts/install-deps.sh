@@ -14,6 +14,7 @@ packages=(
   gnuplot-nox                # plots in the report
   nlohmann-json3-dev         # the run record (meta.json, study.json)
   slurm-wlm slurmctld slurmd slurm-client munge  # the Slurm test's private cluster (scripts/slurm-local.sh)
+  chromium                   # the report test renders the page headless (tests/reports/test_report_in_browser.sh)
 )
 
 missing=()

@@ -84,6 +84,12 @@ add_test(NAME slurm.matrix_on_a_private_cluster
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_cluster.sh $<TARGET_FILE:spa-validate> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm.matrix_on_a_private_cluster PROPERTIES LABELS slurm TIMEOUT 900)
 
+# The smoke report in headless chromium (install-deps.sh installs it): images decode, a
+# grid cell per verdict, every link has its target, under 10 MB. About 30 s.
+add_test(NAME browser.smoke_report_renders
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_report_in_browser.sh $<TARGET_FILE:spa-validate>)
+set_tests_properties(browser.smoke_report_renders PROPERTIES LABELS browser TIMEOUT 600)
+
 # The command line end to end: a small pour reports its bed; bad input is named. Each also
 # checks the exit status (a crash after printing the expected line must fail).
 add_test(NAME bench.writes_the_lammps_comparison_input

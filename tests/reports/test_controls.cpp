@@ -143,6 +143,12 @@ TEST(Controls, TheNaiveArmIsJudgedBesideSpaAndNeverChangesTheExitStatus) {
   EXPECT_NE(html.find("id=\"controls\""), std::string::npos);
   EXPECT_NE(html.find("cannot tell a good coarse graining from a bad one"), std::string::npos);
   EXPECT_NE(html.find("DEM blow-up at t = 0.03 s"), std::string::npos) << "failed runs are named on the page";
+  // The summary grid gives the control arm its own columns, after SPA's.
+  const std::size_t grid = html.find("id=\"grid\""), spa3 = html.find("<th>m = 3</th>", grid),
+                    naive3 = html.find("<th>naive m = 3</th>", grid);
+  ASSERT_NE(naive3, std::string::npos) << "no control column";
+  EXPECT_LT(spa3, naive3);
+  EXPECT_NE(html.find("id=\"cell-umf_spa_group_d_dry-naive_m_=_3\"", grid), std::string::npos);
 }
 
 TEST(Controls, AStudyWithoutControlsHasNoControlVerdicts) {

@@ -321,6 +321,29 @@ TEST(Verdicts, TheReportPageNamesEveryVerdict) {
   EXPECT_EQ(html.find("http"), std::string::npos) << "offline: nothing fetched";
 }
 
+TEST(Verdicts, TheSummaryGridComesFirstWithACellPerVerdict) {
+  const Study st = constructed_study(0.70, 0.90, 0.2, 0.1);
+  const std::vector<Verdict> vs = evaluate(load_bands(default_bands_file()), st);
+  // One plot on the page (its PNG need not exist here): the H_L cells link to it.
+  const std::vector<Plot> plots{{.id = "H_L_group_d_dry", .title = "H_L", .scenario = "group_d_dry", .png = "none.png", .svg = ""}};
+  const std::string html = report_html(st, vs, plots, study_metrics(st), ".");
+  const std::size_t grid = html.find("<table class=\"grid\" id=\"grid\">"), end = html.find("</table>", grid);
+  ASSERT_NE(grid, std::string::npos);
+  EXPECT_LT(grid, html.find("class=\"stamp\"")) << "the grid is the first screen";
+  EXPECT_LT(end, html.find("<h2>Verdicts</h2>"));
+  for (const Verdict& v : vs) {
+    const std::string cell = "<td class=\"" + std::string(status_name(v.status)) + "\" id=\"cell-" + v.band.id + "-m_=_" +
+                             std::to_string(v.m) + "\"><details><summary><b>" + status_name(v.status) + "</b> ";
+    const std::size_t at = html.find(cell, grid);
+    EXPECT_LT(at, end) << v.band.id << " m = " << v.m;
+  }
+  const std::size_t hl = html.find("id=\"cell-H_L_group_d_dry-m_=_3\"", grid);
+  ASSERT_LT(hl, end);
+  EXPECT_EQ(html.find("<a href=\"#H_L_group_d_dry\">", hl), html.find("</b> ", hl) + 5) << "its value links to its plot";
+  EXPECT_EQ(html.find("<a href=\"#", grid), hl > grid ? html.find("<a href=\"#H_L_group_d_dry\">", grid) : 0)
+      << "no link to a plot the page lacks";
+}
+
 TEST(WenYu, MatchesThePapersTable2) {
   // Table 2: 0.57 m/s (Group D, 1 mm, 2650 kg/m^3) and 0.0027 m/s (Group A, 0.1 mm, 800)
   // in air (1.15 kg/m^3, 1.75e-5 Pa s); the paper prints two significant digits.
