@@ -58,6 +58,23 @@ int run_report(const std::vector<std::string>& args) {
   return report_and_summarize(q);
 }
 
+int run_history(const std::vector<std::string>& args) {
+  std::vector<std::string> dirs;
+  std::string out = "history";
+  po::options_description opts(
+      "spa-validate history DIR...: the verdicts of several result sets over time (each DIR a results folder\n"
+      "with report/ and study.json, or a folder of them): OUT/index.html, a column per set oldest first and\n"
+      "a row per band, arm and m, and a plot per band of its measured value with the band drawn in.\n"
+      "Reads what each report judged (report/verdicts.json); judges nothing again");
+  opts.add_options()("help,h", "show this help")("out", po::value(&out)->default_value(out), "output folder");
+  po::variables_map vm;
+  if (!parse_command(args, opts, vm, "dirs", -1, po::value(&dirs))) return 0;
+  if (dirs.empty()) throw ParameterError("give one or more results folders (see --help)");
+  const reports::HistoryResult r = reports::build_history(dirs, out);
+  std::printf("history: %zu sets, %zu series -> %s\n", r.sets, r.series, r.html.c_str());
+  return 0;
+}
+
 int run_compare(const std::vector<std::string>& args) {
   std::vector<std::string> dirs;
   reports::CompareRequest q;

@@ -30,6 +30,7 @@ int run_metrics(const Args& args);
 // command_report.cpp: verdicts, plots and pages of finished results
 int run_report(const Args& args);
 int run_compare(const Args& args);
+int run_history(const Args& args);
 int run_findings(const Args& args);
 
 // The report step of `all` and `report`: analyses the results folder, judges the bands,

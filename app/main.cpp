@@ -40,6 +40,8 @@ constexpr Command kCommands[] = {
     {"status", "how far every run of a results folder's matrix is; exit 0 when all are finished", &spa::app::run_status},
     {"report", "rebuild the report (verdicts, plots, HTML) of a results folder", &spa::app::run_report},
     {"compare", "two results folders side by side (verdicts, metrics, plots overlaid)", &spa::app::run_compare},
+    {"history", "the verdicts of several nightly result folders over time: a trend page and plots",
+     &spa::app::run_history},
     {"findings", "the u_mf table of results folders: SPA error with 95% intervals, packing, W/d', mesh",
      &spa::app::run_findings},
     {"umf", "minimum fluidization velocity from a u0, dP defluidization record (CSV)", &spa::app::run_umf},

@@ -592,6 +592,44 @@ std::vector<Plot> draw_plots(const analysis::Study& study, const std::string& ou
   return draw({{&study, ""}}, out_dir);
 }
 
+std::vector<Plot> draw_history_plots(const std::vector<HistorySet>& sets, const std::vector<Series>& series,
+                                     const std::string& out_dir) {
+  fs::create_directories(out_dir);
+  std::string xtics;  // "set xtics ('12-16 03:10' 0, ...)": the sets by the date they ran
+  for (std::size_t k = 0; k < sets.size(); ++k) xtics += (k ? ", " : "") + quote(set_label(sets[k])) + " " + std::to_string(k);
+  std::vector<std::string> bands;
+  for (const Series& s : series)
+    if (std::find(bands.begin(), bands.end(), s.band) == bands.end()) bands.push_back(s.band);
+  std::vector<Plot> plots;
+  for (const std::string& band : bands) {
+    Figure f{"history_" + band, band + ": measured value per nightly", ""};
+    f.svg = false;
+    std::vector<std::string> elements;
+    std::string edges, units;
+    for (const Series& s : series) {
+      if (s.band != band) continue;
+      units = s.units;
+      const int k = f.data.block(s.arm + " m = " + std::to_string(s.m) + ": set, value");
+      int shown = 0;
+      for (std::size_t p = 0; p < s.points.size(); ++p)
+        if (s.points[p] && std::isfinite(s.points[p]->value)) f.data.row({static_cast<double>(p), s.points[p]->value}), ++shown;
+      if (shown == 0) f.data.row({0.0, std::numeric_limits<double>::quiet_NaN()});
+      const std::string style = "with linespoints lc rgb '" + m_colour(s.m) + "' lw 2 pt 7 dt " + (s.arm == "spa" ? "1" : "2");
+      elements.push_back(element(k, "1:2", style, (s.arm == "spa" ? "" : s.arm + " ") + "m = " + std::to_string(s.m)));
+      edges.clear();
+      for (double e : {s.low, s.high})
+        if (std::isfinite(e)) edges += (edges.empty() ? "" : ", ") + num(e) + " with lines lc rgb 'black' dt 3 notitle";
+    }
+    if (!edges.empty()) elements.push_back(edges);
+    f.body = "set grid\nset key below\nset offsets 0, 0, graph 0.05, graph 0.05\nset xtics (" + xtics + ") rotate by -30\nset xrange [-0.5:" +
+             num(static_cast<double>(sets.size()) - 0.5) + "]\nset xlabel 'nightly (UTC date it finished)'\nset ylabel " +
+             quote("measured value" + (units == "-" || units.empty() ? std::string() : " (" + units + ")")) +
+             "\nset title " + quote(f.title + "; dotted: the band") + "\n" + plot_command(elements);
+    plots.push_back(render(f, out_dir));
+  }
+  return plots;
+}
+
 std::vector<Plot> draw_comparison_plots(const analysis::Study& a, const analysis::Study& b, const std::string& label_a,
                                         const std::string& label_b, const std::string& out_dir) {
   return draw({{&a, label_a}, {&b, label_b}}, out_dir);

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "analysis/study.hpp"
+#include "reports/history.hpp"
 
 namespace spa::reports {
 
@@ -31,6 +32,12 @@ struct Plot {
 
 // Every plot the study's data allows, into out_dir (created).
 std::vector<Plot> draw_plots(const analysis::Study& study, const std::string& out_dir);
+
+// The history page's trends (reports/history.hpp): one plot per band, its measured value in
+// each set (x: the sets, oldest first, labelled by date), a line per m and arm in the
+// colours of every other plot, the band's edges dashed.
+std::vector<Plot> draw_history_plots(const std::vector<HistorySet>& sets, const std::vector<Series>& series,
+                                     const std::string& out_dir);
 
 // Two result sets overlaid (compare DIR_A DIR_B): the same ids, curves of A solid (filled
 // points) and of B dashed (open points); beds and voidage maps get one row of panels each.

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "reports/findings.hpp"
+#include "reports/history.hpp"
 #include "reports/markup.hpp"
 #include "reports/mesh_effect.hpp"
 #include "reports/sensitivity.hpp"
@@ -399,6 +400,48 @@ ReportResult build_report(const ReportRequest& q) {
   const std::vector<Plot> plots = draw_plots(st, plot_dir.string());
   out.html = (dir / "index.html").string();
   io::write_file_atomically(out.html, report_html(st, out.verdicts, plots, analysis::study_metrics(st), plot_dir.string(), sections));
+  return out;
+}
+
+HistoryResult build_history(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  const std::vector<HistorySet> sets = load_history(dirs);
+  const std::vector<Series> series = history_series(sets);
+  const fs::path dir(out_dir), plot_dir = dir / "plots";
+  const std::vector<Plot> plots = draw_history_plots(sets, series, plot_dir.string());
+  std::set<std::string> ids;
+  for (const Plot& p : plots) ids.insert(p.id);
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>spa-validate history</title>\n" << kStyle
+    << "</head><body>\n<h1>spa-validate: the verdicts over time</h1>\n<p>Each column is one result set, oldest first, "
+       "as its own report judged it (report/verdicts.json). A regression is a cell that turns red and stays red; "
+       "click a band for its trend.</p>\n<table><tr><th>set</th><th>finished (UTC)</th><th>revision</th><th>folder</th></tr>\n";
+  for (std::size_t k = 0; k < sets.size(); ++k)
+    h << "<tr><td>" << k + 1 << "</td><td>" << escape_markup(sets[k].when) << "</td><td>" << escape_markup(sets[k].revision)
+      << "</td><td>" << escape_markup(sets[k].dir) << "</td></tr>\n";
+  h << "</table>\n<table class=\"grid\" id=\"grid\"><tr><th>band</th><th>arm</th><th>band range</th>";
+  for (const HistorySet& set : sets) h << "<th>" << escape_markup(set_label(set)) << "</th>";
+  h << "</tr>\n";
+  for (const Series& s : series) {
+    const std::string plot = "history_" + s.band;
+    h << "<tr><th>" << (ids.count(plot) ? "<a href=\"#" + escape_markup(plot) + "\">" + escape_markup(s.band) + "</a>" : escape_markup(s.band))
+      << "</th><th>" << (s.arm == "spa" ? "" : escape_markup(s.arm) + " ") << "m = " << s.m << "</th><th>"
+      << escape_markup(s.band_text) << "</th>";
+    for (const RecordedVerdict* v : s.points) {
+      if (!v) {
+        h << "<td class=\"none\">absent</td>";
+        continue;
+      }
+      h << "<td class=\"" << escape_markup(v->status) << "\"><b>" << escape_markup(v->status) << "</b> "
+        << escape_markup((v->lower_bound ? "> " : "") + format_value(v->value, v->units)) << "</td>";
+    }
+    h << "</tr>\n";
+  }
+  h << "</table>\n<h2>Trends</h2>\n" << figures(plots, plot_dir.string(), "plots/") << "</body></html>\n";
+  HistoryResult out;
+  out.html = (dir / "index.html").string();
+  out.sets = sets.size();
+  out.series = series.size();
+  io::write_file_atomically(out.html, h.str());
   return out;
 }
 

@@ -47,6 +47,14 @@ struct CompareResult {
 
 CompareResult build_comparison(const CompareRequest& request);
 
+// `history DIR…`: the trend page of several result sets (reports/history.hpp) in
+// out_dir/index.html, with a plot per band in out_dir/plots/.
+struct HistoryResult {
+  std::string html;
+  std::size_t sets = 0, series = 0;
+};
+HistoryResult build_history(const std::vector<std::string>& dirs, const std::string& out_dir);
+
 // "" when every run of the study was made by one build; otherwise a warning naming the
 // builds, which the page and `report` put first: such verdicts compare different code.
 std::string mixed_builds_warning(const analysis::Study& study);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -12,6 +13,9 @@
 #include "reports/quantities.hpp"
 #include "reports/sensitivity.hpp"
 #include "analysis/json.hpp"
+#include "solver/params.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace spa::reports {
 
@@ -218,6 +222,39 @@ std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::
        << sensitivity_name(rows[k].kind) << "\"}";
   js << "\n  ]\n}\n";
   return js.str();
+}
+
+std::vector<RecordedVerdict> read_verdicts_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ParameterError(path + ": cannot be read");
+  // Numbers the writer could not write as JSON (NaN, ±inf) are null or quoted.
+  const auto number = [](const nlohmann::json& j, double if_null) {
+    if (j.is_number()) return j.get<double>();
+    if (j.is_string()) return j.get<std::string>() == "-inf" ? -std::numeric_limits<double>::infinity()
+                                                             : std::numeric_limits<double>::infinity();
+    return if_null;
+  };
+  try {
+    const nlohmann::json doc = nlohmann::json::parse(in);
+    std::vector<RecordedVerdict> out;
+    for (const nlohmann::json& v : doc.at("verdicts")) {
+      RecordedVerdict r;
+      r.band = v.at("band").get<std::string>();
+      r.arm = v.at("arm").get<std::string>();
+      r.status = v.at("status").get<std::string>();
+      r.units = v.at("units").get<std::string>();
+      r.band_text = v.at("band_text").get<std::string>();
+      r.m = v.at("m").get<int>();
+      r.value = number(v.at("value"), std::numeric_limits<double>::quiet_NaN());
+      r.low = number(v.at("low"), -std::numeric_limits<double>::infinity());
+      r.high = number(v.at("high"), std::numeric_limits<double>::infinity());
+      r.lower_bound = v.at("lower_bound").get<bool>();
+      out.push_back(r);
+    }
+    return out;
+  } catch (const nlohmann::json::exception& e) {
+    throw ParameterError(path + ": not a verdicts.json of spa-validate (" + e.what() + ")");
+  }
 }
 
 bool fails(const Verdict& v, bool strict) {

@@ -78,6 +78,17 @@ std::string format_value(double v, const std::string& units);  // "0.0123", "+in
 std::string value_text(const Verdict& v);  // its value with units, "> 0.37" for a lower bound
 // FAIL, or INCONCLUSIVE when strict; never a control's verdict.
 bool fails(const Verdict& v, bool strict);
+
+// A verdict as verdicts.json recorded it (what `history` reads back): value NaN when not
+// measured; low, high ±inf for an open band.
+struct RecordedVerdict {
+  std::string band, arm, status, units, band_text;
+  int m = 1;
+  double value = 0.0, low = 0.0, high = 0.0;
+  bool lower_bound = false;
+};
+// Throws ParameterError naming the file when it cannot be read.
+std::vector<RecordedVerdict> read_verdicts_json(const std::string& path);
 int exit_status(const std::vector<Verdict>& verdicts, bool strict);
 
 }  // namespace spa::reports

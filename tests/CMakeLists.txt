@@ -63,6 +63,7 @@ spa_add_layer_tests(spa_reports_tests spa_reports
   reports/test_mesh_effect.cpp
   reports/test_controls.cpp
   reports/test_findings.cpp
+  reports/test_history.cpp
 )
 
 # The app: the commands called in-process, the executable spawned as a user would, and the
@@ -114,6 +115,10 @@ spa_add_cli_test(cli.all_refuses_a_magnification_off_the_ladder 2
                  "--magnifications: '2' is not a magnification of the ladder 1, 3, 6" all --preset smoke --magnifications 2 --out cli_unused)
 spa_add_cli_test(cli.list_shows_the_study_presets 0 "mesh-fine +the mesh study.*paper-width.*spring-2 .*wide +the width study" list)
 spa_add_cli_test(cli.findings_needs_a_results_folder 2 "give one or more results folders" findings)
+spa_add_cli_test(cli.history_needs_a_results_folder 2 "give one or more results folders" history)
+spa_add_cli_test(cli.history_refuses_a_folder_without_sets 2
+                 "cli_no_history: neither a results folder with report/verdicts.json nor a folder of them"
+                 history cli_no_history --out cli_history_unused)
 spa_add_cli_test(cli.plan_lists_the_smoke_matrix 0
                  "group_d_wet/naive_m6_seed1 +75 .*not started.*20 runs, 0 complete; .* left on 1 thread\\(s\\) per run"
                  plan --preset smoke --controls naive --threads 1 --out cli_plan_unused)
