@@ -130,7 +130,7 @@ Plot render(const Figure& f, const fs::path& dir) {
   }
   write_text(dir / gp, s.str());
   run_gnuplot((dir / gp).string());
-  return Plot{f.id, f.title, f.scenario, f.id + ".png", f.svg ? f.id + ".svg" : ""};
+  return Plot{f.id, f.title, f.scenario, f.id + ".png", f.svg ? f.id + ".svg" : "", plot_caption(f.id)};
 }
 
 // A result set; the label is empty when there is only one. A control arm's view of the
@@ -385,42 +385,41 @@ bool has_rise_velocity(const analysis::RunAnalysis& r) {
   return false;
 }
 
+// A panel per eps_bcl, as the histograms have, and each m in its own colour, as everywhere.
 std::optional<Figure> rise_velocity_plot(const std::vector<Source>& sources, const std::string& scenario) {
   const std::vector<Curve> cs = curves(sources, scenario, has_rise_velocity);
-  if (cs.empty()) return std::nullopt;
-  std::vector<int> ms;  // one panel per m; a comparison's two sources share it
+  std::vector<double> levels;
   for (const Curve& c : cs)
-    if (std::find(ms.begin(), ms.end(), c.m) == ms.end()) ms.push_back(c.m);
-  Figure f{"rise_velocity_" + scenario, scenario + ": bubble rise velocity" + title_suffix(sources), scenario};
-  f.width = 450 * static_cast<int>(ms.size()) + 100;
-  f.height = 600 + 25 * static_cast<int>(sources.size() * 2);
-  f.body = "g = " + num(kGravity) + "\n# Davidson & Harrison (1963), D_b in mm\ndavidson(D) = " + num(analysis::kDavidsonHarrison) + "*sqrt(g*D/1000.0)\n" +
-           multiplot(1, static_cast<int>(ms.size()), f.title);
-  for (int m : ms) {
+    for (const analysis::BubbleLevel& l : c.run->bubbles)
+      if (!analysis::rise_velocities(l).empty() &&
+          std::none_of(levels.begin(), levels.end(), [&](double e) { return std::abs(e - l.eps_bcl) < 1e-9; }))
+        levels.push_back(l.eps_bcl);
+  if (levels.empty()) return std::nullopt;
+  std::sort(levels.begin(), levels.end());
+  Figure f{"rise_velocity_" + scenario, scenario + ": bubble rise velocity per track" + title_suffix(sources), scenario};
+  f.width = 450 * grid_cols(levels.size()) + 100;
+  f.height = (450 + 25 * static_cast<int>(cs.size() + 1)) * grid_rows(levels.size()) + 60;
+  f.body = "g = " + num(kGravity) + "\n# Davidson & Harrison (1963), D_b in mm\ndavidson(D) = " + num(analysis::kDavidsonHarrison) +
+           "*sqrt(g*D/1000.0)\n" + multiplot(grid_rows(levels.size()), grid_cols(levels.size()), f.title);
+  for (double eps : levels) {
     std::vector<std::string> elements;
     double d_max = 0.0;
     for (const Curve& c : cs) {
-      if (c.m != m) continue;
-      for (std::size_t l = 0; l < c.run->bubbles.size(); ++l) {
-        const analysis::BubbleLevel& level = c.run->bubbles[l];
-        std::vector<const analysis::BubbleTrack*> tracked;
-        for (const analysis::BubbleTrack& t : level.tracks)
-          if (std::isfinite(t.u_b)) tracked.push_back(&t);
-        if (tracked.empty()) continue;
-        const int k = f.data.block(label(sources, c, m_text(c)) + ", eps_bcl = " + num(level.eps_bcl) +
-                                   ": per track, mean D_b (mm), u_b and its standard error (m/s)");
-        for (const analysis::BubbleTrack* t : tracked) {
-          f.data.row({t->D_b * 1e3, t->u_b, t->u_b_se});
-          d_max = std::max(d_max, t->D_b * 1e3);
+      const analysis::BubbleLevel* level = c.run->level(eps);
+      if (!level || analysis::rise_velocities(*level).empty()) continue;
+      const int k = f.data.block(label(sources, c, m_text(c)) + ", eps_bcl = " + num(eps) +
+                                 ": per track, mean D_b (mm), u_b and its standard error (m/s)");
+      for (const analysis::BubbleTrack& t : level->tracks)
+        if (std::isfinite(t.u_b)) {
+          f.data.row({t.D_b * 1e3, t.u_b, t.u_b_se});
+          d_max = std::max(d_max, t.D_b * 1e3);
         }
-        elements.push_back(element(k, "1:2:3", "with yerrorbars " + point_style(c, level_colour(l)),
-                                   label(sources, c, "ε_bcl = " + num(level.eps_bcl))));
-      }
+      elements.push_back(element(k, "1:2:3", "with yerrorbars " + point_style(c, m_colour(c.m)), label(sources, c, m_text(c))));
     }
-    elements.push_back("davidson(x) lc rgb 'black' lw 2 title '" + num(analysis::kDavidsonHarrison) + " sqrt(g D_b), Davidson & Harrison (1963)'");
-    f.body += "set grid\nset key below Left reverse\nset xlabel 'D_b (mm)'\nset ylabel 'u_b (m/s)'\nset title " +
-              quote("m = " + std::to_string(m)) + "\nset xrange [0:" + num(1.1 * d_max) + "]\n" +
-              plot_command(elements);
+    elements.push_back("davidson(x) lc rgb 'black' lw 2 title '" + num(analysis::kDavidsonHarrison) +
+                       " sqrt(g D_b), Davidson & Harrison (1963)'");
+    f.body += "set grid\nset key below Left reverse\nset xlabel 'mean D_b of the track (mm)'\nset ylabel 'u_b (m/s)'\nset title " +
+              quote("ε_bcl = " + num(eps)) + "\nset xrange [0:" + num(1.1 * d_max) + "]\n" + plot_command(elements);
   }
   f.body += "unset multiplot\n";
   return f;
@@ -590,6 +589,45 @@ std::vector<Plot> draw_plots(const analysis::Study& study, const std::string& ou
       return draw({{&study, "SPA"}, {&control, std::string(arm.name) + " control", true}}, out_dir);
   }
   return draw({{&study, ""}}, out_dir);
+}
+
+// One caption per plot kind, the kind being the id's prefix (the list in plots.hpp).
+struct Caption {
+  const char* prefix;
+  const char* text;
+};
+constexpr Caption kCaptions[] = {
+    {"defluidization_",
+     "dP against u0 as the gas is turned down: a plateau at the bed's weight while fluidized, Ergun's line below "
+     "u_mf, u_mf marked where they meet for each m (the paper's Fig 2). SPA reproduces the original when the m = 3 "
+     "and 6 curves and marks lie on m = 1's."},
+    {"H_L_",
+     "The mean height of the particles that started in the lower half, against time: flat until bubbles mix the "
+     "bed, then rising to the mixed level (Fig 4). SPA reproduces the mixing when the m = 3 and 6 curves follow "
+     "m = 1's."},
+    {"bubble_sizes_",
+     "How many bubbles of each equivalent diameter D_b over all snapshots, a panel per contour voidage ε_bcl "
+     "(Figs 6 and 7). SPA reproduces the bubbles when the m = 3 bars match m = 1's; the paper expects m = 6 to miss "
+     "the small ones."},
+    {"rise_velocity_",
+     "Each bubble track's rise velocity u_b (a least-squares fit over its snapshots; bars: its standard error) "
+     "against its mean D_b, a panel per ε_bcl, with Davidson and Harrison's isolated-bubble line (Fig 8). The m = 3 "
+     "cloud should overlie m = 1's."},
+    {"bed_",
+     "The particles to scale, coloured by the half of the bed they started in: mixing shows as the colours "
+     "interleaving (Figs 3, 5 and 9). Compare m = 3 and 6 with m = 1 at the same instant."},
+    {"voidage_",
+     "The gas fraction ε of the middle snapshot with the contours at each ε_bcl: the regions the bubble "
+     "histograms count."},
+    {"history_",
+     "The band's measured value in each result set, oldest first, a line per m and arm (control arms dashed); "
+     "dotted: the band's edges. A regression is a step that leaves the band and stays out."},
+};
+
+std::string plot_caption(const std::string& id) {
+  for (const Caption& c : kCaptions)
+    if (id.rfind(c.prefix, 0) == 0) return c.text;
+  return "";
 }
 
 std::vector<Plot> draw_history_plots(const std::vector<HistorySet>& sets, const std::vector<Series>& series,

@@ -9,7 +9,8 @@
 //                              plateau, u_mf of each m, Wen–Yu u_mf
 //   H_L_<scenario>             H_L(t), mean height of the lower-half particles
 //   bubble_sizes_<scenario>    histograms of D_b, one panel per eps_bcl
-//   rise_velocity_<scenario>   u_b against D_b, one panel per m, Davidson & Harrison line
+//   rise_velocity_<scenario>   u_b of each track against its mean D_b, one panel per eps_bcl,
+//                              Davidson & Harrison line
 //   bed_<scenario>_<k>         particles to scale coloured by half set, at the paper's k-th
 //                              instant (k = 0, 1, …; the last snapshot when the paper has none)
 //   voidage_<scenario>         voidage map of the middle snapshot with eps_bcl contours
@@ -28,7 +29,11 @@ namespace spa::reports {
 
 struct Plot {
   std::string id, title, scenario, png, svg;  // png, svg: file names relative to out_dir; svg "" when PNG only
+  std::string caption;                        // what a reader should see in it (plot_caption)
 };
+
+// The caption of a plot kind, by its id: what to look at and what agreement looks like.
+std::string plot_caption(const std::string& id);
 
 // Every plot the study's data allows, into out_dir (created).
 std::vector<Plot> draw_plots(const analysis::Study& study, const std::string& out_dir);

@@ -238,13 +238,23 @@ std::string control_section(const std::vector<Verdict>& verdicts, const std::set
   return h.str();
 }
 
-std::string figures(const std::vector<Plot>& plots, const std::string& plot_dir, const std::string& link_prefix) {
+// The plots with their captions; `verdicts`, when given, adds the bands each plot supports.
+std::string figures(const std::vector<Plot>& plots, const std::string& plot_dir, const std::string& link_prefix,
+                    const std::vector<Verdict>& verdicts = {}) {
   std::ostringstream h;
   for (const Plot& p : plots) {
+    std::set<std::string> bands;
+    for (const Verdict& v : verdicts)
+      if (v.plot == p.id) bands.insert(v.band.id);
     h << "<figure id=\"" << escape_markup(p.id) << "\"><img alt=\"" << escape_markup(p.title)
-      << "\" src=\"data:image/png;base64," << base64(read_bytes(fs::path(plot_dir) / p.png)) << "\"><figcaption>"
-      << escape_markup(p.title);
-    if (!p.svg.empty()) h << " — <a href=\"" << escape_markup(link_prefix + p.svg) << "\">SVG</a>";
+      << "\" src=\"data:image/png;base64," << base64(read_bytes(fs::path(plot_dir) / p.png)) << "\"><figcaption><b>"
+      << escape_markup(p.title) << "</b>. " << escape_markup(p.caption);
+    if (!bands.empty()) {
+      h << " Supports:";
+      for (const std::string& b : bands) h << " <code>" << escape_markup(b) << "</code>";
+      h << ".";
+    }
+    if (!p.svg.empty()) h << " <a href=\"" << escape_markup(link_prefix + p.svg) << "\">SVG</a>";
     h << "</figcaption></figure>\n";
   }
   return h.str();
@@ -358,7 +368,7 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
   }
   h << "<h2>Verdicts</h2>\n<table>" << kVerdictHeader << verdict_rows(spa, ids) << "</table>\n"
     << control_section(verdicts, ids) << sections.mesh;
-  h << "<h2>Plots</h2>\n" << figures(plots, plot_dir, "plots/");
+  h << "<h2>Plots</h2>\n" << figures(plots, plot_dir, "plots/", verdicts);
   h << "<h2>Metrics</h2>\n<p>SPA metrics are against the same seed's m = 1 run; n/a: not measurable, +inf: not "
        "reached within the run.</p>\n<table><tr><th>scenario</th><th>m</th><th>seed</th><th>metric</th><th>value</th></tr>\n";
   for (const analysis::MetricRow& r : metrics)

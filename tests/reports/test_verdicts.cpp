@@ -325,7 +325,7 @@ TEST(Verdicts, TheSummaryGridComesFirstWithACellPerVerdict) {
   const Study st = constructed_study(0.70, 0.90, 0.2, 0.1);
   const std::vector<Verdict> vs = evaluate(load_bands(default_bands_file()), st);
   // One plot on the page (its PNG need not exist here): the H_L cells link to it.
-  const std::vector<Plot> plots{{.id = "H_L_group_d_dry", .title = "H_L", .scenario = "group_d_dry", .png = "none.png", .svg = ""}};
+  const std::vector<Plot> plots{{.id = "H_L_group_d_dry", .title = "H_L", .scenario = "group_d_dry", .png = "none.png", .svg = "", .caption = "H_L against t."}};
   const std::string html = report_html(st, vs, plots, study_metrics(st), ".");
   const std::size_t grid = html.find("<table class=\"grid\" id=\"grid\">"), end = html.find("</table>", grid);
   ASSERT_NE(grid, std::string::npos);
@@ -342,6 +342,15 @@ TEST(Verdicts, TheSummaryGridComesFirstWithACellPerVerdict) {
   EXPECT_EQ(html.find("<a href=\"#H_L_group_d_dry\">", hl), html.find("</b> ", hl) + 5) << "its value links to its plot";
   EXPECT_EQ(html.find("<a href=\"#", grid), hl > grid ? html.find("<a href=\"#H_L_group_d_dry\">", grid) : 0)
       << "no link to a plot the page lacks";
+  // The figure's caption, and the bands it supports.
+  EXPECT_NE(html.find("<figcaption><b>H_L</b>. H_L against t. Supports: <code>H_L_group_d_dry</code>."), std::string::npos);
+}
+
+TEST(Plots, EveryKindHasACaption) {
+  for (const char* id : {"defluidization_group_d_dry", "H_L_group_d_dry", "bubble_sizes_group_a_bubbling",
+                         "rise_velocity_group_a_bubbling", "bed_group_d_dry_0", "voidage_group_d_dry", "history_H_L_group_d_dry"})
+    EXPECT_GT(plot_caption(id).size(), 40u) << id;
+  EXPECT_EQ(plot_caption("unknown"), "");
 }
 
 TEST(WenYu, MatchesThePapersTable2) {
