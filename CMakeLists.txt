@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SPA_NATIVE "Tune for this machine's CPU (-march=native)" ON)
 option(SPA_WERROR "Treat warnings as errors" OFF)
+option(SPA_WITH_VTK "Read VTK XML and unstructured voidage fields with VTK (libvtk9-dev); off: legacy STRUCTURED_POINTS only" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SPA_WERROR)
@@ -29,6 +30,9 @@ find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+if(SPA_WITH_VTK)
+  find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOLegacy IOXML FiltersCore)
+endif()
 
 # The layers, each linking only the one below: solver <- analysis <- studies <- reports <- app
 # (tests/layers/test_layers.cpp checks the #include lines against this order).

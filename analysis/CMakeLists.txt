@@ -19,3 +19,10 @@ target_include_directories(spa_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spa_analysis PUBLIC spa_solver PRIVATE Boost::program_options nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
 # OpenCV 4.6's headers trip -Wpedantic/-Wdeprecated-enum under C++20; they are not ours.
 target_include_directories(spa_analysis SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# Other solvers' fields through VTK's own readers, or legacy STRUCTURED_POINTS alone.
+if(SPA_WITH_VTK)
+  target_sources(spa_analysis PRIVATE vtk_foreign.cpp)
+  target_link_libraries(spa_analysis PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML VTK::FiltersCore)
+else()
+  target_sources(spa_analysis PRIVATE vtk_foreign_none.cpp)
+endif()

@@ -22,6 +22,8 @@
 // (Nz = 1) is read; a 3D file is an error, not a silent slice.
 //
 // Errors are std::runtime_error whose message starts with the file path.
+//
+// Other formats (VTK XML, unstructured grids) are read through VTK itself: vtk_foreign.hpp.
 
 #include <optional>
 #include <string>
@@ -39,6 +41,7 @@ struct ScalarField {
   std::string name;              // array name in the file, e.g. "EP_G"
   std::optional<double> time;    // from a FIELD array TIME, s
   Location location = Location::cells;  // where the samples sat in the file
+  bool resampled = false;        // true: interpolated onto this grid from another (vtk_foreign.hpp)
 
   double at(int i, int j) const { return values[static_cast<std::size_t>(j) * nx + i]; }
   double& at(int i, int j) { return values[static_cast<std::size_t>(j) * nx + i]; }

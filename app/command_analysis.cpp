@@ -18,6 +18,7 @@
 #include "analysis/mixing.hpp"
 #include "analysis/umf.hpp"
 #include "analysis/vtk.hpp"
+#include "analysis/vtk_foreign.hpp"
 #include "app/cli.hpp"
 #include "app/commands.hpp"
 #include "solver/io/atomic_file.hpp"
@@ -82,12 +83,14 @@ int run_umf(const std::vector<std::string>& args) {
 int run_bubbles(const std::vector<std::string>& args) {
   std::vector<std::string> files;
   std::string levels = "0.6,0.7,0.8", field, out = ".";
-  double dt = 0.0, bin_width = analysis::kDefaultBinWidthGroupD;
+  double dt = 0.0, bin_width = analysis::kDefaultBinWidthGroupD, cell_size = 0.0;
   analysis::BubbleOptions bopt;
   bool json = false;
   po::options_description opts(
       "spa-validate bubbles FILES...: bubble sizes and rise velocities from voidage snapshots\n"
-      "(VTK legacy STRUCTURED_POINTS, ASCII or BINARY, POINT_DATA or CELL_DATA, in time order).\n"
+      "in time order: VTK legacy STRUCTURED_POINTS (ASCII or BINARY, POINT_DATA or CELL_DATA), and, in a\n"
+      "build with VTK (SPA_WITH_VTK), VTK XML (.vti .vtr .vts .vtu .vtp) and legacy files of any dataset;\n"
+      "what is not a uniform 2D image is resampled onto a uniform grid (see --cell-size).\n"
       "u_b is a track's: the slope of a least-squares fit of its centroid height over 3 or more\n"
       "snapshots, with its standard error u_b_se; u_b_step is the velocity since the previous\n"
       "snapshot. Tracking rules: analysis/bubbles.hpp");
@@ -95,6 +98,8 @@ int run_bubbles(const std::vector<std::string>& args) {
       ("eps-bcl", po::value(&levels)->default_value(levels), "contour voidages eps_bcl, comma separated")
       ("field", po::value(&field), "scalar name (default: the first of voidage, EP_G, voidfraction)")
       ("dt", po::value(&dt), "time between snapshots, s (default: each file's TIME)")
+      ("cell-size", po::value(&cell_size), "cell of the grid a non-uniform field is resampled onto, m (default: the "
+                                           "finest rectilinear spacing, or sqrt(area / cells))")
       ("out", po::value(&out)->default_value(out), "folder for bubbles.csv and histogram.csv")
       ("bin-width", po::value(&bin_width)->default_value(bin_width, "0.01"), "histogram bin width of D_b, m")
       ("min-cells", po::value(&bopt.min_cells)->default_value(bopt.min_cells), "smallest bubble, cells")
@@ -103,13 +108,17 @@ int run_bubbles(const std::vector<std::string>& args) {
   if (!parse_command(args, opts, vm, "files", -1, po::value(&files))) return 0;
   if (files.empty()) throw ParameterError("give at least one snapshot file (see --help)");
   if (vm.count("dt")) require_in("--dt", dt, "s", positive());
+  if (vm.count("cell-size")) require_in("--cell-size", cell_size, "m", positive());
   require_in("--bin-width", bin_width, "m", positive());
   const std::vector<double> eps_bcl = parse_levels(levels);
 
   std::vector<analysis::ScalarField> fields;
   std::vector<double> times;
   for (std::size_t k = 0; k < files.size(); ++k) {
-    fields.push_back(analysis::read_vtk_scalar(files[k], field));
+    fields.push_back(analysis::read_any_vtk(files[k], field, cell_size));
+    if (fields.back().resampled && (k == 0 || !json))
+      std::fprintf(json ? stderr : stdout, "%s: resampled onto %d x %d cells of %.4g m x %.4g m\n", files[k].c_str(),
+                   fields.back().nx, fields.back().ny, fields.back().dx, fields.back().dy);
     if (vm.count("dt")) times.push_back(static_cast<double>(k) * dt);
     else if (fields.back().time) times.push_back(*fields.back().time);
     else throw ParameterError(files[k] + ": no TIME in the file; give the snapshot interval with --dt");

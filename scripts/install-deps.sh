@@ -15,6 +15,7 @@ packages=(
   nlohmann-json3-dev         # the run record (meta.json, study.json)
   slurm-wlm slurmctld slurmd slurm-client munge  # the Slurm test's private cluster (scripts/slurm-local.sh)
   chromium                   # the report test renders the page headless (tests/reports/test_report_in_browser.sh)
+  libvtk9-dev                # other solvers' voidage files: VTK XML, unstructured (SPA_WITH_VTK, analysis/vtk_foreign.hpp)
 )
 
 missing=()

@@ -45,6 +45,11 @@ spa_add_layer_tests(spa_analysis_tests spa_analysis
 # The bubble tests draw synthetic fields with OpenCV.
 target_include_directories(spa_analysis_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(spa_analysis_tests PRIVATE opencv_core opencv_imgproc)
+# Other solvers' formats, written by VTK's own writers (only in a build with VTK).
+if(SPA_WITH_VTK)
+  target_sources(spa_analysis_tests PRIVATE analysis/test_vtk_foreign.cpp)
+  target_link_libraries(spa_analysis_tests PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+endif()
 
 spa_add_layer_tests(spa_studies_tests spa_studies
   studies/test_settings.cpp
