@@ -3,7 +3,8 @@
 # decodes (naturalWidth > 0), the summary grid has a cell for every verdict of
 # verdicts.json, every in-page link has its target and every file link its file, and the
 # page stays under 10 MB. A checker script is appended to a copy of the page, runs on
-# load and writes its findings into the DOM, which chromium dumps.
+# load and writes its findings into the DOM, which chromium dumps. Flags for a root CI
+# container: no sandbox, no GPU, no /dev/shm (often 64 MB there).
 # Usage: test_report_in_browser.sh SPA_VALIDATE
 set -euo pipefail
 cli=$1
@@ -32,7 +33,7 @@ window.addEventListener("load", () => {\
 </script></body>|' "$report/index.html" >"$report/check.html"
 grep -q 'id = "browser-check"' "$report/check.html" || fail "the checker was not added to the page"
 
-chromium --headless --no-sandbox --disable-gpu --user-data-dir="$tmp/profile" --virtual-time-budget=20000 \
+chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --user-data-dir="$tmp/profile" --virtual-time-budget=20000 \
   --dump-dom "file://$report/check.html" >"$tmp/dom.html" 2>"$tmp/chromium.log" ||
   fail "chromium: $(tail -5 "$tmp/chromium.log")"
 line=$(grep -o 'CHECK images=[0-9]* cells=[0-9]* bad=.* END' "$tmp/dom.html") || fail "the checker did not run: $(tail -5 "$tmp/chromium.log")"
