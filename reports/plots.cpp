@@ -324,14 +324,15 @@ bool has_histogram(const analysis::BubbleLevel& l) {
   return h.edges.size() == h.counts.size() + 1 && std::any_of(h.counts.begin(), h.counts.end(), [](int n) { return n > 0; });
 }
 
-// The eps_bcl levels at which a shown run counted a bubble, in first-seen order. Levels
-// are matched by value, so one run's extra level does not shift the others.
-std::vector<double> levels_with_bubbles(const std::vector<Curve>& cs) {
+bool has_rise_velocities(const analysis::BubbleLevel& l) { return !analysis::rise_velocities(l).empty(); }
+
+// The eps_bcl levels at which a shown run has something to draw (`has`), in first-seen
+// order. Levels are matched by value, so one run's extra level does not shift the others.
+std::vector<double> levels_where(const std::vector<Curve>& cs, bool (*has)(const analysis::BubbleLevel&)) {
   std::vector<double> levels;
   for (const Curve& c : cs)
     for (const analysis::BubbleLevel& l : c.run->bubbles)
-      if (has_histogram(l) && std::find(levels.begin(), levels.end(), l.eps_bcl) == levels.end())
-        levels.push_back(l.eps_bcl);
+      if (has(l) && std::find(levels.begin(), levels.end(), l.eps_bcl) == levels.end()) levels.push_back(l.eps_bcl);
   return levels;
 }
 
@@ -340,7 +341,7 @@ int grid_rows(std::size_t panels) { return static_cast<int>((panels + 2) / 3); }
 
 std::optional<Figure> bubble_size_plot(const std::vector<Source>& sources, const std::string& scenario) {
   const std::vector<Curve> cs = curves(sources, scenario, [](const analysis::RunAnalysis& r) { return !r.bubbles.empty(); });
-  const std::vector<double> levels = levels_with_bubbles(cs);
+  const std::vector<double> levels = levels_where(cs, has_histogram);
   if (levels.empty()) return std::nullopt;
   Figure f{"bubble_sizes_" + scenario, scenario + ": bubble size distribution, all snapshots" + title_suffix(sources),
            scenario};
@@ -380,22 +381,14 @@ std::optional<Figure> bubble_size_plot(const std::vector<Source>& sources, const
 }
 
 bool has_rise_velocity(const analysis::RunAnalysis& r) {
-  for (const analysis::BubbleLevel& l : r.bubbles)
-    if (!analysis::rise_velocities(l).empty()) return true;
-  return false;
+  return std::any_of(r.bubbles.begin(), r.bubbles.end(), has_rise_velocities);
 }
 
 // A panel per eps_bcl, as the histograms have, and each m in its own colour, as everywhere.
 std::optional<Figure> rise_velocity_plot(const std::vector<Source>& sources, const std::string& scenario) {
   const std::vector<Curve> cs = curves(sources, scenario, has_rise_velocity);
-  std::vector<double> levels;
-  for (const Curve& c : cs)
-    for (const analysis::BubbleLevel& l : c.run->bubbles)
-      if (!analysis::rise_velocities(l).empty() &&
-          std::none_of(levels.begin(), levels.end(), [&](double e) { return std::abs(e - l.eps_bcl) < 1e-9; }))
-        levels.push_back(l.eps_bcl);
+  const std::vector<double> levels = levels_where(cs, has_rise_velocities);
   if (levels.empty()) return std::nullopt;
-  std::sort(levels.begin(), levels.end());
   Figure f{"rise_velocity_" + scenario, scenario + ": bubble rise velocity per track" + title_suffix(sources), scenario};
   f.width = 450 * grid_cols(levels.size()) + 100;
   f.height = (450 + 25 * static_cast<int>(cs.size() + 1)) * grid_rows(levels.size()) + 60;
@@ -406,7 +399,7 @@ std::optional<Figure> rise_velocity_plot(const std::vector<Source>& sources, con
     double d_max = 0.0;
     for (const Curve& c : cs) {
       const analysis::BubbleLevel* level = c.run->level(eps);
-      if (!level || analysis::rise_velocities(*level).empty()) continue;
+      if (!level || !has_rise_velocities(*level)) continue;
       const int k = f.data.block(label(sources, c, m_text(c)) + ", eps_bcl = " + num(eps) +
                                  ": per track, mean D_b (mm), u_b and its standard error (m/s)");
       for (const analysis::BubbleTrack& t : level->tracks)

@@ -154,7 +154,7 @@ std::string verdict_rows(const std::vector<Verdict>& verdicts, const std::set<st
   return h.str();
 }
 
-// A verdict's place in the summary grid, which the browser test looks up.
+// A verdict's place in the summary grid (the tests find a verdict's cell by it).
 std::string cell_id(const Verdict& v) {
   std::string arm = arm_label(v);
   std::replace(arm.begin(), arm.end(), ' ', '_');
@@ -165,11 +165,11 @@ std::string cell_id(const Verdict& v) {
 // (SPA's first, then each control's). A cell is the verdict and its value, the value links
 // to the band's plot and the note opens with a click; the band's own words open from its name.
 std::string summary_grid(const std::vector<Verdict>& verdicts, const std::set<std::string>& plot_ids) {
-  std::vector<std::string> bands;
+  std::vector<const Band*> bands;  // in the verdicts' order
   std::set<std::tuple<bool, std::string, int>> columns;  // (control, arm, m)
   std::map<std::pair<std::string, std::tuple<bool, std::string, int>>, const Verdict*> cells;
   for (const Verdict& v : verdicts) {
-    if (std::find(bands.begin(), bands.end(), v.band.id) == bands.end()) bands.push_back(v.band.id);
+    if (std::none_of(bands.begin(), bands.end(), [&](const Band* b) { return b->id == v.band.id; })) bands.push_back(&v.band);
     const auto column = std::make_tuple(v.control(), std::string(mode_name(v.arm)), v.m);
     columns.insert(column);
     cells[{v.band.id, column}] = &v;
@@ -178,17 +178,14 @@ std::string summary_grid(const std::vector<Verdict>& verdicts, const std::set<st
   h << "<table class=\"grid\" id=\"grid\"><tr><th>band</th>";
   for (const auto& [control, arm, m] : columns) h << "<th>" << (control ? escape_markup(arm) + " " : "") << "m = " << m << "</th>";
   h << "</tr>\n";
-  for (const std::string& band : bands) {
-    const Verdict* any = nullptr;
-    for (const auto& column : columns)
-      if (const auto it = cells.find({band, column}); it != cells.end()) any = any ? any : it->second;
-    const Band& b = any->band;
-    h << "<tr><th><details><summary>" << escape_markup(band) << "</summary>" << escape_markup(b.quantity)
+  for (const Band* band : bands) {
+    const Band& b = *band;
+    h << "<tr><th><details><summary>" << escape_markup(b.id) << "</summary>" << escape_markup(b.quantity)
       << (b.eps_bcl ? " at ε_bcl = " + format_value(*b.eps_bcl, "-") : "") << "; band " << escape_markup(b.describe())
       << (b.units == "-" ? "" : " " + escape_markup(b.units)) << "; paper: " << escape_markup(b.paper) << " ("
       << escape_markup(b.source) << ")</details></th>";
     for (const auto& column : columns) {
-      const auto it = cells.find({band, column});
+      const auto it = cells.find({b.id, column});
       if (it == cells.end()) {
         h << "<td class=\"none\"></td>";
         continue;

@@ -340,8 +340,8 @@ TEST(Verdicts, TheSummaryGridComesFirstWithACellPerVerdict) {
   const std::size_t hl = html.find("id=\"cell-H_L_group_d_dry-m_=_3\"", grid);
   ASSERT_LT(hl, end);
   EXPECT_EQ(html.find("<a href=\"#H_L_group_d_dry\">", hl), html.find("</b> ", hl) + 5) << "its value links to its plot";
-  EXPECT_EQ(html.find("<a href=\"#", grid), hl > grid ? html.find("<a href=\"#H_L_group_d_dry\">", grid) : 0)
-      << "no link to a plot the page lacks";
+  for (std::size_t a = html.find("<a href=\"#", grid); a < end; a = html.find("<a href=\"#", a + 1))
+    EXPECT_EQ(html.compare(a, 27, "<a href=\"#H_L_group_d_dry\">"), 0) << "no link to a plot the page lacks: " << html.substr(a, 60);
   // The figure's caption, and the bands it supports.
   EXPECT_NE(html.find("<figcaption><b>H_L</b>. H_L against t. Supports: <code>H_L_group_d_dry</code>."), std::string::npos);
 }
