@@ -6,6 +6,8 @@
 #include <numeric>
 #include <sstream>
 
+#include "solver/constants.hpp"
+#include "solver/drag/drag_model.hpp"
 #include "studies/scenario.hpp"
 #include "studies/settings.hpp"
 #include "verdicts.hpp"
@@ -29,12 +31,23 @@ std::string cell(const SeedMean& v, const char* format, const char* half_format)
   return out;
 }
 
+studies::Settings recorded_inputs(const analysis::RunAnalysis& r) {
+  studies::Settings s(studies::scenario_schema());
+  s.load_text(r.inputs, r.dir + "/meta.json inputs");
+  return s;
+}
+
+double tau_over_tg(const analysis::RunAnalysis& r) {
+  if (!(r.packing.voidage > 0.0)) return kNaN;
+  const drag::DragModel& law = drag::find_drag_model(recorded_inputs(r).text("coupling.drag"));
+  const double tau = drag::relaxation_time(law, r.packing.voidage, r.d, r.rho_p, r.mu_f, r.rho_f);
+  return tau / std::sqrt(r.m * r.d / kGravity);
+}
+
 }  // namespace
 
 int gas_cells_across(const analysis::RunAnalysis& r) {
-  studies::Settings s(studies::scenario_schema());
-  s.load_text(r.inputs, r.dir + "/meta.json inputs");
-  return studies::make_run_setup(s, SpaScaling{.m = r.m}, static_cast<std::uint64_t>(r.seed), r.m).gas.nx;
+  return studies::make_run_setup(recorded_inputs(r), SpaScaling{.m = r.m}, static_cast<std::uint64_t>(r.seed), r.m).gas.nx;
 }
 
 std::string percent(const SeedMean& v) {
@@ -65,7 +78,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       UmfFinding f;
       f.scenario = scenario;
       f.m = m;
-      std::vector<double> fit, weight, err_fit, err_weight, eps_0, eps_mf, eps_end;
+      std::vector<double> fit, weight, a, err_fit, err_weight, eps_0, eps_mf, eps_end, tau;
       const auto u = [](const std::optional<analysis::UmfFit>& x) { return x ? x->u_mf : kNaN; };
       bool has_branch = false;
       for (int seed : study.seeds_of(scenario, m)) {
@@ -77,9 +90,11 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
         f.gas_cells = gas_cells_across(*r);
         fit.push_back(u(r->umf));
         weight.push_back(u(r->umf_weight_line));
+        a.push_back(r->umf ? r->umf->a : kNaN);
         eps_0.push_back(r->packing.voidage > 0.0 ? r->packing.voidage : kNaN);
         eps_mf.push_back(r->eps_mf);
         eps_end.push_back(r->eps_end);
+        tau.push_back(tau_over_tg(*r));
         const analysis::RunAnalysis* ref = m == 1 ? nullptr : study.find(scenario, 1, seed);
         err_fit.push_back(ref ? (u(r->umf) - u(ref->umf)) / u(ref->umf) : kNaN);
         err_weight.push_back(ref ? (u(r->umf_weight_line) - u(ref->umf_weight_line)) / u(ref->umf_weight_line) : kNaN);
@@ -87,11 +102,13 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       if (f.seeds == 0 || !has_branch) continue;
       f.umf_fit = seed_mean(fit);
       f.umf_weight = seed_mean(weight);
+      f.fixed_bed_a = seed_mean(a);
       f.error_fit = seed_mean(err_fit);
       f.error_weight = seed_mean(err_weight);
       f.eps_0 = seed_mean(eps_0);
       f.eps_mf = seed_mean(eps_mf);
       f.eps_end = seed_mean(eps_end);
+      f.tau_over_tg = seed_mean(tau);
       rows.push_back(f);
     }
   return rows;
@@ -102,16 +119,18 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
   s << "### " << study.dir << " (preset " << study.record.preset << ", revision " << study.record.revision << ")\n\n"
     << "Means over the seeds ± the half-width of their 95% interval; errors against the same seed's m = 1.\n\n"
     << "| scenario | m | seeds | W/d' | gas cells across | u_mf fit (m/s) | SPA error (fit) | u_mf weight line (m/s) "
-       "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | eps_0 | eps_mf | eps_end |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | fixed-bed a (Pa s/m) | eps_0 | eps_mf | eps_end "
+       "| tau/t_g' |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const UmfFinding& f : rows) {
     char sd[64];
     std::snprintf(sd, sizeof sd, "%.3g / %.3g", f.umf_fit.sd, f.umf_weight.sd);
     s << "| " << f.scenario << " | " << f.m << " | " << f.seeds << " | " << static_cast<int>(std::lround(f.W_over_d))
       << " | " << f.gas_cells << " | " << cell(f.umf_fit, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_fit))
       << " | " << cell(f.umf_weight, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_weight)) << " | "
-      << (f.seeds > 1 ? sd : "-") << " | " << cell(f.eps_0, "%.4f", "%.4f") << " | " << cell(f.eps_mf, "%.3f", "%.3f") << " | "
-      << cell(f.eps_end, "%.4f", "%.4f") << " |\n";
+      << (f.seeds > 1 ? sd : "-") << " | " << cell(f.fixed_bed_a, "%.0f", "%.0f") << " | " << cell(f.eps_0, "%.4f", "%.4f")
+      << " | " << cell(f.eps_mf, "%.3f", "%.3f") << " | " << cell(f.eps_end, "%.4f", "%.4f") << " | "
+      << cell(f.tau_over_tg, "%.2f", "%.2f") << " |\n";
   }
   return s.str();
 }

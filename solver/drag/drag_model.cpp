@@ -34,4 +34,11 @@ std::span<const DragModel> drag_models() { return kModels; }
 
 const DragModel& find_drag_model(std::string_view name) { return find_by_name(kModels, name, "drag"); }
 
+double relaxation_time(const DragModel& law, double eps, double d_p, double rho_p, double mu_f, double rho_f) {
+  const DragInput in{.eps = eps, .d_p = d_p, .mu_f = mu_f, .rho_f = rho_f, .slip = 0.0};
+  validate(in);
+  require_in("rho_p (particle density)", rho_p, "kg/m^3", positive());
+  return rho_p * (1.0 - eps) / law.beta(in);
+}
+
 }  // namespace spa::drag

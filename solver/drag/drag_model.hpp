@@ -52,4 +52,11 @@ std::span<const DragModel> drag_models();
 // Throws spa::ParameterError "unknown drag '<name>'; known: <name>, <name>, ...".
 const DragModel& find_drag_model(std::string_view name);
 
+// The drag relaxation time of a particle in a bed of voidage eps, at zero slip, s:
+// tau = rho_p (1 − ε) / β, since F_fp = β V_p (u − v) / (1 − ε) acts on the mass rho_p V_p.
+// Under SPA β sees the original d and the mass scales with the drag, so tau is the same at
+// every m, while the representative's free-fall time over its own size, sqrt(d'/g), grows
+// as sqrt(m): their ratio is one thing SPA does not keep (studies/findings.md, section 7).
+double relaxation_time(const DragModel& law, double eps, double d_p, double rho_p, double mu_f, double rho_f);
+
 }  // namespace spa::drag

@@ -1,7 +1,7 @@
 // The u_mf findings table (reports/findings.hpp) on a constructed study with known
 // answers: SPA errors of +8, +10 and +12% over three seeds give +10.0% ± 5.0% (Student t,
 // 2 degrees of freedom: 4.30 · 0.02 / √3), the seeds' spread, the packing, W/d' and the
-// gas cells the recorded inputs set up; a scenario without a defluidization branch has no row.
+// gas cells the recorded inputs set up, tau/t_g' from the drag law; a scenario without a defluidization branch has no row.
 
 #include <gtest/gtest.h>
 
@@ -32,10 +32,13 @@ RunAnalysis run(const std::string& scenario, int m, int seed, double umf_fit, do
   r.m = m;
   r.seed = seed;
   r.d = 1e-3;
+  r.rho_p = 2500.0;
+  r.mu_f = 1.75e-5;
+  r.rho_f = 1.15;
   r.bed_width = 0.14;
   r.inputs = nightly_inputs(scenario);
   r.defluidization = {{0.0, 0.1, 1.0}};
-  r.umf = analysis::UmfFit{.u_mf = umf_fit};
+  r.umf = analysis::UmfFit{.u_mf = umf_fit, .a = 1000.0 * (m + seed)};
   r.umf_weight_line = analysis::UmfFit{.u_mf = umf_weight};
   r.packing.voidage = m == 1 ? 0.445 : 0.451;
   r.eps_mf = 0.44;
@@ -77,10 +80,15 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
   EXPECT_EQ(m1.gas_cells, 20) << "0.14 m in the scenario's 7 mm cells";
   EXPECT_EQ(m3.gas_cells, 20) << "the same mesh at every m";
   EXPECT_NEAR(m3.eps_0.mean, 0.451, 1e-12);
+  EXPECT_NEAR(m3.fixed_bed_a.mean, 5000.0, 1e-9) << "a = 4000, 5000, 6000 over the seeds";
+  // Ergun at zero slip: rho_p eps d² / (150 (1 − eps) μ_f) = 0.78238 s at eps_0 = 0.451, over
+  // sqrt(d'/g) = 17.487 ms at m = 3; at m = 1 (eps_0 = 0.445), 0.76362 s over 10.096 ms.
+  EXPECT_NEAR(m3.tau_over_tg.mean, 44.739, 1e-3);
+  EXPECT_NEAR(m1.tau_over_tg.mean, 75.633, 1e-3);
 
   const std::string md = umf_findings_markdown(st, rows);
   for (const char* piece : {"| group_d_dry | 3 | 3 | 47 | 20 | 0.7699 ± 0.04813 | +10.0 ± 5.0% | ", " | +10.0 ± 2.5% | ",
-                            "| group_d_dry | 1 | 3 | 140 | 20 | 0.7 ± 0.04969 | - | ", " | 0.02 / 0.01 | 0.4450"})
+                            "| group_d_dry | 1 | 3 | 140 | 20 | 0.7 ± 0.04969 | - | ", " | 0.02 / 0.01 | 3000 ± 2484 | 0.4450", "| 5000 ± 2484 | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | 44.74 ± 0.00 |"})
     EXPECT_NE(md.find(piece), std::string::npos) << piece << "\n" << md;
 }
 

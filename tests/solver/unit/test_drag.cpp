@@ -133,6 +133,17 @@ TEST(ErgunWenYu, StokesLimitAtZeroSlip) {
   expect_rel(ErgunWenYu::beta(air(0.9, d, 1e-12)), b0, 1e-6);
 }
 
+TEST(RelaxationTime, DenseBedIsErgunsViscousTermAndDiluteIsStokes) {
+  const DragModel& law = find_drag_model("ergun_wen_yu");
+  // Group A (Table 1 of the paper): d = 0.1 mm, rho_p = 800 kg/m^3, in a bed at eps = 0.45:
+  // rho_p eps d² / (150 (1 − eps) μ_f) = 800 · 0.45 · 1e-8 / (150 · 0.55 · 1.75e-5) = 2.4935 ms.
+  expect_rel(relaxation_time(law, 0.45, 1e-4, 800.0, kMu, kRho), 2.4935e-3, 1e-4);
+  // Alone (eps → 1, Wen & Yu at Re = 0): Stokes' rho_p d² / (18 μ_f) = 25.397 ms.
+  expect_rel(relaxation_time(law, 1.0 - 1e-9, 1e-4, 800.0, kMu, kRho), 2.5397e-2, 1e-4);
+  EXPECT_THROW(relaxation_time(law, 0.45, 1e-4, 0.0, kMu, kRho), ParameterError);
+  EXPECT_THROW(relaxation_time(law, 0.0, 1e-4, 800.0, kMu, kRho), ParameterError);
+}
+
 TEST(DiFelice, MatchesHandValue) {
   // ε = 0.6, d = 1 mm, w = 0.5 m/s:
   //   Re = 0.6 · 1.15 · 0.5 · 1e-3 / 1.75e-5 = 19.714286;  √Re = 4.4400772
