@@ -121,21 +121,26 @@ Split best_split(const std::vector<UmfSample>& pts, std::size_t m, bool inertial
   return best;
 }
 
-// Least-squares slope of dP over pts[k, end), for the plateau check; 0 when all those
-// points share one u0.
-double plateau_slope(const std::vector<UmfSample>& pts, std::size_t k) {
-  const std::size_t n = pts.size();
-  const auto count = static_cast<double>(n - k);
+// Least-squares line dP = slope u0 + intercept over pts; slope 0 (and the mean as the
+// intercept) when all the points share one u0.
+FixedBedLine least_squares_line(std::span<const UmfSample> pts) {
+  const auto count = static_cast<double>(pts.size());
   double mu = 0.0, my = 0.0;
-  for (std::size_t i = k; i < n; ++i) mu += pts[i].u0, my += pts[i].dP;
+  for (const UmfSample& p : pts) mu += p.u0, my += p.dP;
   mu /= count;
   my /= count;
   double suu = 0.0, suy = 0.0;
-  for (std::size_t i = k; i < n; ++i) {
-    suu += (pts[i].u0 - mu) * (pts[i].u0 - mu);
-    suy += (pts[i].u0 - mu) * (pts[i].dP - my);
+  for (const UmfSample& p : pts) {
+    suu += (p.u0 - mu) * (p.u0 - mu);
+    suy += (p.u0 - mu) * (p.dP - my);
   }
-  return suu > 0.0 ? suy / suu : 0.0;
+  const double slope = suu > 0.0 ? suy / suu : 0.0;
+  return {slope, my - slope * mu, pts.size()};
+}
+
+// Least-squares slope of dP over pts[k, end), for the plateau check.
+double plateau_slope(const std::vector<UmfSample>& pts, std::size_t k) {
+  return least_squares_line(std::span(pts).subspan(k)).slope;
 }
 
 // The split's fits in physical units (it holds A, B in x = u0 / max u0); u_mf still 0.
@@ -259,6 +264,25 @@ UmfFit fit_umf_weight_line(std::span<const UmfSample> points, double dP_weight, 
   UmfFit f = split_fit(best_split(pts, opt.min_branch_points, opt.inertial_term, dP_weight), pts);
   f.u_mf = checked_umf(f, pts.back().u0, opt.max_plateau_slope_ratio);
   return f;
+}
+
+FixedBedLine fixed_bed_line(std::span<const UmfSample> branch, double u_max) {
+  check_values(branch, "fixed_bed_line");
+  std::vector<UmfSample> pts;
+  for (const UmfSample& p : branch)
+    if (p.u0 > 0.0 && p.u0 <= u_max) pts.push_back(p);
+  const auto distinct = [&] {
+    for (const UmfSample& p : pts)
+      if (p.u0 != pts.front().u0) return true;
+    return false;
+  };
+  if (pts.size() < 3 || !distinct()) {
+    std::ostringstream s;
+    s << "fixed_bed_line: " << pts.size() << " point(s) with 0 < u0 <= " << u_max
+      << " m/s; a line needs at least three, at two or more u0";
+    fail(s.str());
+  }
+  return least_squares_line(pts);
 }
 
 std::vector<UmfSample> read_umf_csv(const std::string& path) {

@@ -104,6 +104,21 @@ UmfFit fit_umf_curve(std::span<const UmfSample> points, const UmfOptions& opt = 
 // 0.707 m/s).
 UmfFit fit_umf_weight_line(std::span<const UmfSample> points, double dP_weight, const UmfOptions& opt = {});
 
+// The static bed's line, dP = slope u0 + intercept, least squares over the branch points
+// with 0 < u0 <= u_max (take u_max well below u_mf, where the bed is at rest). In the
+// viscous regime (Ergun's inertial term negligible) a bed at rest reads a line through the
+// origin whose slope is its permeability, free of the kink where the fit reads u_mf. An
+// intercept is gas the bed pushes out while it compacts: a soft bed taking its weight back
+// from the gas settles as u0 falls, which adds the same dP at every u0 and pulls a fit
+// through the origin towards a concave curve. Throws spa::ParameterError with fewer than
+// three such points or one u0 among them.
+struct FixedBedLine {
+  double slope = 0.0;      // Pa s/m
+  double intercept = 0.0;  // Pa
+  std::size_t n = 0;       // points used
+};
+FixedBedLine fixed_bed_line(std::span<const UmfSample> branch, double u_max);
+
 // Comma-separated file: '#' lines and blank lines skipped; the first other line is a header
 // naming at least u0 (m/s) and dP (Pa), optionally t (s), in any order; other columns are
 // ignored. Without a t column, t is the data-row index. Throws std::runtime_error naming

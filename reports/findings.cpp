@@ -4,10 +4,12 @@
 #include <cstdio>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "solver/constants.hpp"
 #include "solver/drag/drag_model.hpp"
+#include "solver/params.hpp"
 #include "studies/scenario.hpp"
 #include "studies/settings.hpp"
 #include "verdicts.hpp"
@@ -44,6 +46,23 @@ double tau_over_tg(const analysis::RunAnalysis& r) {
   return tau / std::sqrt(r.m * r.d / kGravity);
 }
 
+// Below this share of Ergun's inertial term in β at u_mf, a bed at rest reads a line.
+constexpr double kViscousShare = 0.05;
+
+std::optional<analysis::FixedBedLine> static_line(const analysis::RunAnalysis& r) {
+  if (!r.umf || !(r.packing.voidage > 0.0)) return std::nullopt;
+  const drag::DragModel& law = drag::find_drag_model(recorded_inputs(r).text("coupling.drag"));
+  drag::DragInput in{.eps = r.packing.voidage, .d_p = r.d, .mu_f = r.mu_f, .rho_f = r.rho_f, .slip = 0.0};
+  const double beta_0 = law.beta(in);
+  in.slip = r.umf->u_mf / r.packing.voidage;  // interstitial, at the superficial u_mf
+  if (law.beta(in) > (1.0 + kViscousShare) * beta_0) return std::nullopt;
+  try {
+    return analysis::fixed_bed_line(r.defluidization, 0.5 * r.umf->u_mf);
+  } catch (const ParameterError&) {
+    return std::nullopt;
+  }
+}
+
 }  // namespace
 
 int gas_cells_across(const analysis::RunAnalysis& r) {
@@ -78,7 +97,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       UmfFinding f;
       f.scenario = scenario;
       f.m = m;
-      std::vector<double> fit, weight, a, err_fit, err_weight, eps_0, eps_mf, eps_end, tau;
+      std::vector<double> fit, weight, slope, intercept, err_fit, err_weight, eps_0, eps_mf, eps_end, tau;
       const auto u = [](const std::optional<analysis::UmfFit>& x) { return x ? x->u_mf : kNaN; };
       bool has_branch = false;
       for (int seed : study.seeds_of(scenario, m)) {
@@ -90,7 +109,9 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
         f.gas_cells = gas_cells_across(*r);
         fit.push_back(u(r->umf));
         weight.push_back(u(r->umf_weight_line));
-        a.push_back(r->umf ? r->umf->a : kNaN);
+        const std::optional<analysis::FixedBedLine> line = static_line(*r);
+        slope.push_back(line ? line->slope : kNaN);
+        intercept.push_back(line ? line->intercept : kNaN);
         eps_0.push_back(r->packing.voidage > 0.0 ? r->packing.voidage : kNaN);
         eps_mf.push_back(r->eps_mf);
         eps_end.push_back(r->eps_end);
@@ -102,7 +123,8 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       if (f.seeds == 0 || !has_branch) continue;
       f.umf_fit = seed_mean(fit);
       f.umf_weight = seed_mean(weight);
-      f.fixed_bed_a = seed_mean(a);
+      f.static_slope = seed_mean(slope);
+      f.static_intercept = seed_mean(intercept);
       f.error_fit = seed_mean(err_fit);
       f.error_weight = seed_mean(err_weight);
       f.eps_0 = seed_mean(eps_0);
@@ -119,16 +141,17 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
   s << "### " << study.dir << " (preset " << study.record.preset << ", revision " << study.record.revision << ")\n\n"
     << "Means over the seeds ± the half-width of their 95% interval; errors against the same seed's m = 1.\n\n"
     << "| scenario | m | seeds | W/d' | gas cells across | u_mf fit (m/s) | SPA error (fit) | u_mf weight line (m/s) "
-       "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | fixed-bed a (Pa s/m) | eps_0 | eps_mf | eps_end "
+       "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | static slope (Pa s/m) | static intercept (Pa) | eps_0 | eps_mf | eps_end "
        "| tau/t_g' |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const UmfFinding& f : rows) {
     char sd[64];
     std::snprintf(sd, sizeof sd, "%.3g / %.3g", f.umf_fit.sd, f.umf_weight.sd);
     s << "| " << f.scenario << " | " << f.m << " | " << f.seeds << " | " << static_cast<int>(std::lround(f.W_over_d))
       << " | " << f.gas_cells << " | " << cell(f.umf_fit, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_fit))
       << " | " << cell(f.umf_weight, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_weight)) << " | "
-      << (f.seeds > 1 ? sd : "-") << " | " << cell(f.fixed_bed_a, "%.0f", "%.0f") << " | " << cell(f.eps_0, "%.4f", "%.4f")
+      << (f.seeds > 1 ? sd : "-") << " | " << cell(f.static_slope, "%.0f", "%.0f") << " | "
+      << cell(f.static_intercept, "%.2f", "%.2f") << " | " << cell(f.eps_0, "%.4f", "%.4f")
       << " | " << cell(f.eps_mf, "%.3f", "%.3f") << " | " << cell(f.eps_end, "%.4f", "%.4f") << " | "
       << cell(f.tau_over_tg, "%.2f", "%.2f") << " |\n";
   }

@@ -3,8 +3,8 @@
 // scenario with a defluidization branch and each m of the ladder, over the seeds, u_mf by
 // both estimators (analysis/umf.hpp: the fitted plateau and the weight line), SPA's error
 // against the same seed's m = 1 with its 95% interval, the packing (eps_0 of the poured bed,
-// eps_mf at u_mf from the bed height, eps_end of the defluidized bed's bulk), the fitted
-// fixed-bed slope, the drag relaxation time over the representative's free-fall time, and
+// eps_mf at u_mf from the bed height, eps_end of the defluidized bed's bulk), the static
+// bed's line below u_mf, the drag relaxation time over the representative's free-fall time, and
 // what sets the harness's resolution: W/d' and gas cells across.
 // `spa-validate findings DIR...` prints it; comparing the tables of results folders that
 // differ in one confounder (mesh, width, spring, bridge gap) shows what that one does.
@@ -36,9 +36,10 @@ struct UmfFinding {
   double W_over_d = 0.0;    // bed width over d'
   int gas_cells = 0;        // across the width
   SeedMean umf_fit, umf_weight;  // m/s
-  // The fitted fixed-bed slope a (analysis/umf.hpp), Pa s/m: u_mf ≈ dP_plateau / a for a
-  // Group A bed, so with equal plateaus an SPA error is the defluidized bed's permeability.
-  SeedMean fixed_bed_a;
+  // The static bed's line below u_mf / 2 (analysis/umf.hpp fixed_bed_line), where the drag
+  // law is viscous at u_mf: its slope is the defluidized bed's permeability (Pa s/m), its
+  // intercept the gas a compacting bed pushes out (Pa). NaN for an inertial bed.
+  SeedMean static_slope, static_intercept;
   SeedMean error_fit, error_weight;  // (u_mf(m) − u_mf(1)) / u_mf(1), same seed; none at m = 1
   SeedMean eps_0, eps_mf, eps_end;
   // The drag relaxation time in the poured bed (at eps_0, the run's drag law) over the

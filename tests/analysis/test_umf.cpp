@@ -243,6 +243,37 @@ TEST(Umf, SamplesOutOfTimeOrder) {
   EXPECT_THROW(fit_umf(s), ParameterError);
 }
 
+TEST(FixedBedLine, SlopeIsThePermeabilityAndInterceptTheCompactionFlow) {
+  // The soft original Group A bed of the nightly (studies/findings.md, section 7): a bed at
+  // rest of slope 14000 Pa s/m through which its own compaction pushes 0.3 mm/s of gas,
+  // dP = min(62 Pa, 14000 (u0 + 0.0003)): u_mf = 62 / 14000 − 0.0003 = 4.129 mm/s.
+  const double a = 14000.0, u_c = 3e-4, plateau = 62.0, u_mf = plateau / a - u_c;
+  std::vector<UmfSample> branch;
+  for (int i = 0; i <= 50; ++i) {
+    const double u = 0.006 * (1.0 - i / 50.0);
+    branch.push_back({double(i), u, std::min(plateau, a * (u + u_c))});
+  }
+  const FixedBedLine line = fixed_bed_line(branch, 0.5 * u_mf);
+  expect_rel(line.slope, a, 1e-9);
+  expect_rel(line.intercept, a * u_c, 1e-9);
+  EXPECT_EQ(line.n, 17u) << "u0 = 0.12 ... 2.04 mm/s: the points at rest, none of the kink, not u0 = 0";
+  // A bed at rest without compaction reads a line through the origin.
+  for (UmfSample& p : branch) p.dP = std::min(plateau, a * p.u0);
+  EXPECT_NEAR(fixed_bed_line(branch, 0.5 * u_mf).intercept, 0.0, 1e-9 * plateau);
+}
+
+TEST(FixedBedLine, NeedsThreePointsAtTwoU0) {
+  const std::vector<UmfSample> two = {{0.0, 2e-3, 28.0}, {1.0, 1e-3, 14.0}, {2.0, 0.0, 0.0}};
+  try {
+    fixed_bed_line(two, 0.01);
+    FAIL() << "no throw";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("2 point(s) with 0 < u0"), std::string::npos) << e.what();
+  }
+  const std::vector<UmfSample> one_u0 = {{0.0, 1e-3, 14.0}, {1.0, 1e-3, 15.0}, {2.0, 1e-3, 13.0}};
+  EXPECT_THROW(fixed_bed_line(one_u0, 0.01), ParameterError);
+}
+
 TEST(BinByU0, AveragesWithinEqualWidthBins) {
   // u0 in [0, 1], 2 bins: [0, 0.5) and [0.5, 1].
   const std::vector<UmfSample> s{{0, 0.0, 0}, {1, 0.2, 10}, {2, 0.5, 20}, {3, 1.0, 40}};

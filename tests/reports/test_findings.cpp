@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -38,7 +39,7 @@ RunAnalysis run(const std::string& scenario, int m, int seed, double umf_fit, do
   r.bed_width = 0.14;
   r.inputs = nightly_inputs(scenario);
   r.defluidization = {{0.0, 0.1, 1.0}};
-  r.umf = analysis::UmfFit{.u_mf = umf_fit, .a = 1000.0 * (m + seed)};
+  r.umf = analysis::UmfFit{.u_mf = umf_fit};
   r.umf_weight_line = analysis::UmfFit{.u_mf = umf_weight};
   r.packing.voidage = m == 1 ? 0.445 : 0.451;
   r.eps_mf = 0.44;
@@ -80,7 +81,6 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
   EXPECT_EQ(m1.gas_cells, 20) << "0.14 m in the scenario's 7 mm cells";
   EXPECT_EQ(m3.gas_cells, 20) << "the same mesh at every m";
   EXPECT_NEAR(m3.eps_0.mean, 0.451, 1e-12);
-  EXPECT_NEAR(m3.fixed_bed_a.mean, 5000.0, 1e-9) << "a = 4000, 5000, 6000 over the seeds";
   // Ergun at zero slip: rho_p eps d² / (150 (1 − eps) μ_f) = 0.78238 s at eps_0 = 0.451, over
   // sqrt(d'/g) = 17.487 ms at m = 3; at m = 1 (eps_0 = 0.445), 0.76362 s over 10.096 ms.
   EXPECT_NEAR(m3.tau_over_tg.mean, 44.739, 1e-3);
@@ -88,8 +88,37 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
 
   const std::string md = umf_findings_markdown(st, rows);
   for (const char* piece : {"| group_d_dry | 3 | 3 | 47 | 20 | 0.7699 ± 0.04813 | +10.0 ± 5.0% | ", " | +10.0 ± 2.5% | ",
-                            "| group_d_dry | 1 | 3 | 140 | 20 | 0.7 ± 0.04969 | - | ", " | 0.02 / 0.01 | 3000 ± 2484 | 0.4450", "| 5000 ± 2484 | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | 44.74 ± 0.00 |"})
+                            "| group_d_dry | 1 | 3 | 140 | 20 | 0.7 ± 0.04969 | - | ", " | 0.02 / 0.01 | n/a | n/a | 0.4450", "| n/a | n/a | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | 44.74 ± 0.00 |"})
     EXPECT_NE(md.find(piece), std::string::npos) << piece << "\n" << md;
+}
+
+// A linear branch dP = min(plateau, a (u0 + u_c)) from 2 u_mf down to 0, binned as the fit saw it.
+std::vector<analysis::UmfSample> linear_branch(double a, double u_c, double plateau) {
+  const double u_mf = plateau / a - u_c;
+  std::vector<analysis::UmfSample> b;
+  for (int i = 50; i >= 0; --i) b.push_back({50.0 - i, 2.0 * u_mf * i / 50.0, std::min(plateau, a * (2.0 * u_mf * i / 50.0 + u_c))});
+  return b;
+}
+
+TEST(Findings, TheStaticBedsLineWhereTheDragIsViscousOnly) {
+  Study st;
+  // Group A (d = 0.1 mm, rho_p = 800): Ergun's inertial term is 0.05% of β at u_mf = 4 mm/s.
+  RunAnalysis a = run("group_a_bubbling", 1, 1, 62.0 / 14000.0 - 3e-4, 0.0);
+  a.d = 1e-4;
+  a.rho_p = 800.0;
+  a.defluidization = linear_branch(14000.0, 3e-4, 62.0);
+  // Group D (d = 1 mm) at u_mf = 0.7 m/s: 97%. The same straight branch gets no line.
+  RunAnalysis d = run("group_d_dry", 1, 1, 0.7, 0.0);
+  d.defluidization = linear_branch(7800.0 / 0.7, 0.0, 7800.0);
+  st.runs = {a, d};
+  const std::vector<UmfFinding> rows = umf_findings(st);
+  ASSERT_EQ(rows.size(), 2u);
+  const UmfFinding& ga = rows[0].scenario == "group_a_bubbling" ? rows[0] : rows[1];
+  const UmfFinding& gd = rows[0].scenario == "group_a_bubbling" ? rows[1] : rows[0];
+  EXPECT_NEAR(ga.static_slope.mean, 14000.0, 1e-6);
+  EXPECT_NEAR(ga.static_intercept.mean, 4.2, 1e-9);
+  EXPECT_TRUE(std::isnan(gd.static_slope.mean)) << gd.static_slope.mean;
+  EXPECT_TRUE(std::isnan(gd.static_intercept.mean));
 }
 
 TEST(Findings, OneSeedHasNoInterval) {
