@@ -39,9 +39,13 @@ studies::Settings recorded_inputs(const analysis::RunAnalysis& r) {
   return s;
 }
 
+const drag::DragModel& drag_law(const analysis::RunAnalysis& r) {
+  return drag::find_drag_model(recorded_inputs(r).text("coupling.drag"));
+}
+
 double tau_over_tg(const analysis::RunAnalysis& r) {
   if (!(r.packing.voidage > 0.0)) return kNaN;
-  const drag::DragModel& law = drag::find_drag_model(recorded_inputs(r).text("coupling.drag"));
+  const drag::DragModel& law = drag_law(r);
   const double tau = drag::relaxation_time(law, r.packing.voidage, r.d, r.rho_p, r.mu_f, r.rho_f);
   return tau / std::sqrt(r.m * r.d / kGravity);
 }
@@ -51,7 +55,7 @@ constexpr double kViscousShare = 0.05;
 
 std::optional<analysis::FixedBedLine> static_line(const analysis::RunAnalysis& r) {
   if (!r.umf || !(r.packing.voidage > 0.0)) return std::nullopt;
-  const drag::DragModel& law = drag::find_drag_model(recorded_inputs(r).text("coupling.drag"));
+  const drag::DragModel& law = drag_law(r);
   drag::DragInput in{.eps = r.packing.voidage, .d_p = r.d, .mu_f = r.mu_f, .rho_f = r.rho_f, .slip = 0.0};
   const double beta_0 = law.beta(in);
   in.slip = r.umf->u_mf / r.packing.voidage;  // interstitial, at the superficial u_mf
