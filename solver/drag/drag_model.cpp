@@ -37,6 +37,8 @@ const DragModel& find_drag_model(std::string_view name) { return find_by_name(kM
 double relaxation_time(const DragModel& law, double eps, double d_p, double rho_p, double mu_f, double rho_f) {
   const DragInput in{.eps = eps, .d_p = d_p, .mu_f = mu_f, .rho_f = rho_f, .slip = 0.0};
   validate(in);
+  // At eps = 1 there is no solid to relax: (1 − ε)/β is 0/0 for laws whose β carries (1 − ε).
+  require_in("eps (bed voidage)", eps, "", Interval{0.0, 1.0, false, false});
   require_in("rho_p (particle density)", rho_p, "kg/m^3", positive());
   return rho_p * (1.0 - eps) / law.beta(in);
 }

@@ -142,6 +142,7 @@ TEST(RelaxationTime, DenseBedIsErgunsViscousTermAndDiluteIsStokes) {
   expect_rel(relaxation_time(law, 1.0 - 1e-9, 1e-4, 800.0, kMu, kRho), 2.5397e-2, 1e-4);
   EXPECT_THROW(relaxation_time(law, 0.45, 1e-4, 0.0, kMu, kRho), ParameterError);
   EXPECT_THROW(relaxation_time(law, 0.0, 1e-4, 800.0, kMu, kRho), ParameterError);
+  EXPECT_THROW(relaxation_time(law, 1.0, 1e-4, 800.0, kMu, kRho), ParameterError);
 }
 
 TEST(DiFelice, MatchesHandValue) {
