@@ -87,8 +87,11 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
   EXPECT_NEAR(m1.tau_over_tg.mean, 75.633, 1e-3);
 
   const std::string md = umf_findings_markdown(st, rows);
-  for (const char* piece : {"| group_d_dry | 3 | 3 | 47 | 20 | 0.7699 ± 0.04813 | +10.0 ± 5.0% | ", " | +10.0 ± 2.5% | ",
-                            "| group_d_dry | 1 | 3 | 140 | 20 | 0.7 ± 0.04969 | - | ", " | 0.02 / 0.01 | n/a | n/a | 0.4450", "| n/a | n/a | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | 44.74 ± 0.00 |"})
+  for (const char* piece : {"| group_d_dry | 3 | 3 | 47 | 20 | 0.7699 ± 0.04813 | +10.0 ± 5.0% | ",
+                            " | +10.0 ± 2.5% | ",
+                            "| group_d_dry | 1 | 3 | 140 | 20 | 0.7 ± 0.04969 | - | ",
+                            " | 0.02 / 0.01 | n/a | n/a | 0.4450",
+                            "| n/a | n/a | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | 44.74 ± 0.00 |"})
     EXPECT_NE(md.find(piece), std::string::npos) << piece << "\n" << md;
 }
 
@@ -96,7 +99,10 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
 std::vector<analysis::UmfSample> linear_branch(double a, double u_c, double plateau) {
   const double u_mf = plateau / a - u_c;
   std::vector<analysis::UmfSample> b;
-  for (int i = 50; i >= 0; --i) b.push_back({50.0 - i, 2.0 * u_mf * i / 50.0, std::min(plateau, a * (2.0 * u_mf * i / 50.0 + u_c))});
+  for (int i = 50; i >= 0; --i) {
+    const double u0 = 2.0 * u_mf * i / 50.0;
+    b.push_back({50.0 - i, u0, std::min(plateau, a * (u0 + u_c))});
+  }
   return b;
 }
 
