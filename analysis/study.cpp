@@ -15,7 +15,6 @@
 #include "ini.hpp"
 #include "metrics.hpp"
 #include "run_record.hpp"
-#include "solver/bed.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/params.hpp"
 #include "vtk.hpp"
@@ -146,11 +145,7 @@ void voidage_at_umf(RunAnalysis& r) {
   if (!k || !(r.packing.height > 0.0)) return;
   r.eps_mf = 1.0 - (1.0 - r.packing.voidage) * r.packing.height / r.bed_height[*k];
   if (r.particle_snapshots.empty() || r.particle_snapshots.back().t < r.t[*k]) return;
-  const ParticleSnapshot last = read_particles_vtk(r.particle_snapshots.back().file);
-  std::vector<double> radius(last.d.size());
-  for (std::size_t i = 0; i < radius.size(); ++i) radius[i] = 0.5 * last.d[i];
-  const BedShape shape = measure_bed_shape(last.x, last.y, radius, r.bed_width);
-  if (shape.packing_fraction > 0.0) r.eps_end = pseudo_2d_voidage(shape.packing_fraction);
+  r.eps_end = bulk_voidage(read_particles_vtk(r.particle_snapshots.back().file), r.bed_width);
 }
 
 // u_mf only where u0 falls after its maximum: a run that never defluidizes has no branch.

@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "solver/bed.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/params.hpp"
 
@@ -36,6 +37,14 @@ double particles_vtk_time(const std::string& path) {
   for (int k = 0; k < 10 && std::getline(in, line); ++k)
     if (line.rfind("TIME ", 0) == 0 && std::getline(in, line)) return std::stod(line);
   throw ParameterError(path + ": no TIME field in the first lines");
+}
+
+double bulk_voidage(const ParticleSnapshot& s, double bed_width) {
+  std::vector<double> radius(s.d.size());
+  for (std::size_t i = 0; i < radius.size(); ++i) radius[i] = 0.5 * s.d[i];
+  const BedShape shape = measure_bed_shape(s.x, s.y, radius, bed_width);
+  return shape.packing_fraction > 0.0 ? pseudo_2d_voidage(shape.packing_fraction)
+                                      : std::numeric_limits<double>::quiet_NaN();
 }
 
 namespace {

@@ -31,4 +31,9 @@ ParticleSnapshot read_particles_vtk(const std::string& path);
 // TIME of a snapshot from its first lines, without reading the particles.
 double particles_vtk_time(const std::string& path);
 
+// The bulk voidage of a snapshot's bed in a box bed_width wide, measured as the pour's bed
+// is (solver/bed.hpp measure_bed_shape: 3 d' from walls, bottom and surface; pseudo-2D),
+// NaN when the bed is too thin for that window.
+double bulk_voidage(const ParticleSnapshot& s, double bed_width);
+
 }  // namespace spa::analysis

@@ -121,13 +121,18 @@ int run_findings(const std::vector<std::string>& args) {
       "tau/t_g' (drag relaxation time over the representative's free-fall time), W/d' and gas cells across.\n"
       "Folders that differ in one confounder (mesh, width, spring, bridge gap) side by side show\n"
       "what it does (studies/findings.md)");
-  opts.add_options()("help,h", "show this help")("preset", po::value(&preset), "preset of folders without study.json");
+  bool collapse = false;
+  opts.add_options()("help,h", "show this help")("preset", po::value(&preset), "preset of folders without study.json")(
+      "collapse", po::bool_switch(&collapse),
+      "also the bulk voidage (eps_0's window) at every particle snapshot from the end of the hold on, per m: "
+      "when on the way down the packings part, and whether a bed still settles at u0 = 0");
   po::variables_map vm;
   if (!parse_command(args, opts, vm, "dirs", -1, po::value(&dirs))) return 0;
   if (dirs.empty()) throw ParameterError("give one or more results folders (see --help)");
   for (const std::string& dir : dirs) {
     const analysis::Study st = analysis::analyse_study(dir, preset);
     std::printf("%s\n", reports::umf_findings_markdown(st, reports::umf_findings(st)).c_str());
+    if (collapse) std::printf("%s\n", reports::collapse_markdown(st, reports::collapse_findings(st)).c_str());
   }
   return 0;
 }

@@ -2,11 +2,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <sstream>
 
+#include "analysis/vtk_particles.hpp"
 #include "solver/constants.hpp"
 #include "solver/drag/drag_model.hpp"
 #include "solver/params.hpp"
@@ -65,6 +68,23 @@ std::optional<analysis::FixedBedLine> static_line(const analysis::RunAnalysis& r
   } catch (const ParameterError&) {
     return std::nullopt;
   }
+}
+
+// The time the inlet starts to fall for good: the last sample at the run's largest u0.
+double hold_end(const analysis::RunAnalysis& r) {
+  double t = r.t.front();
+  for (std::size_t k = 0; k < r.t.size(); ++k)
+    if (r.u0[k] >= r.u0_max) t = r.t[k];
+  return t;
+}
+
+// u0 at time t, linear between the series' samples.
+double inlet_at(const analysis::RunAnalysis& r, double t) {
+  const auto k = static_cast<std::size_t>(std::lower_bound(r.t.begin(), r.t.end(), t) - r.t.begin());
+  if (k == 0) return r.u0.front();
+  if (k == r.t.size()) return r.u0.back();
+  const double w = (t - r.t[k - 1]) / (r.t[k] - r.t[k - 1]);
+  return r.u0[k - 1] + w * (r.u0[k] - r.u0[k - 1]);
 }
 
 }  // namespace
@@ -138,6 +158,55 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       rows.push_back(f);
     }
   return rows;
+}
+
+std::vector<CollapsePoint> collapse_findings(const analysis::Study& study) {
+  constexpr std::size_t n_m = std::size(kPaperMagnifications);
+  std::vector<CollapsePoint> rows;
+  for (const std::string& scenario : study.scenarios()) {
+    struct Seeds {
+      double u0 = 0.0;
+      std::vector<std::vector<double>> eps = std::vector<std::vector<double>>(n_m);
+    };
+    std::map<long, Seeds> at;  // by the snapshot's time in ms
+    for (std::size_t j = 0; j < n_m; ++j)
+      for (int seed : study.seeds_of(scenario, kPaperMagnifications[j])) {
+        const analysis::RunAnalysis* r = study.find(scenario, kPaperMagnifications[j], seed);
+        if (!r || r->defluidization.empty()) continue;
+        const double t_fall = hold_end(*r);
+        for (const analysis::Snapshot& snap : r->particle_snapshots) {
+          if (snap.t < t_fall) continue;
+          Seeds& point = at[std::lround(snap.t * 1e3)];
+          point.u0 = inlet_at(*r, snap.t);
+          point.eps[j].push_back(analysis::bulk_voidage(analysis::read_particles_vtk(snap.file), r->bed_width));
+        }
+      }
+    for (const auto& [ms, point] : at) {
+      CollapsePoint p{scenario, 1e-3 * static_cast<double>(ms), point.u0, {}};
+      for (const std::vector<double>& eps : point.eps) p.eps.push_back(seed_mean(eps));
+      rows.push_back(p);
+    }
+  }
+  return rows;
+}
+
+std::string collapse_markdown(const analysis::Study& study, const std::vector<CollapsePoint>& rows) {
+  std::ostringstream s;
+  s << "### " << study.dir << ": the bulk on the way down\n\n"
+    << "Bulk voidage in eps_0's window at each particle snapshot from the end of the hold on; means over the seeds "
+       "± the half-width of their 95% interval.\n\n| scenario | t (s) | u0 (m/s) |";
+  for (int m : kPaperMagnifications) s << " eps m = " << m << " |";
+  s << "\n|---|---|---|";
+  for (std::size_t j = 0; j < std::size(kPaperMagnifications); ++j) s << "---|";
+  s << "\n";
+  for (const CollapsePoint& p : rows) {
+    char head[96];
+    std::snprintf(head, sizeof head, "| %s | %.2f | %.4g |", p.scenario.c_str(), p.t, p.u0);
+    s << head;
+    for (const SeedMean& e : p.eps) s << " " << cell(e, "%.4f", "%.4f") << " |";
+    s << "\n";
+  }
+  return s.str();
 }
 
 std::string umf_findings_markdown(const analysis::Study& study, const std::vector<UmfFinding>& rows) {

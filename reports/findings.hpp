@@ -51,4 +51,18 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study);
 // A Markdown table of the findings under a heading naming the folder.
 std::string umf_findings_markdown(const analysis::Study& study, const std::vector<UmfFinding>& rows);
 
+// The defluidizing bed's bulk voidage (analysis/vtk_particles.hpp bulk_voidage, eps_0's
+// window) at every particle snapshot from the end of the hold on, over the seeds, per m:
+// when on the way down the m part, and whether a bed still settles at u0 = 0. The fit
+// reads u_mf from a bed that is still collapsing, so eps_end alone cannot say when the
+// packing it shows was made.
+struct CollapsePoint {
+  std::string scenario;
+  double t = 0.0;             // s, the snapshot's, the same in every run to 1 ms
+  double u0 = 0.0;            // m/s, the inlet then
+  std::vector<SeedMean> eps;  // one per m of kPaperMagnifications
+};
+std::vector<CollapsePoint> collapse_findings(const analysis::Study& study);
+std::string collapse_markdown(const analysis::Study& study, const std::vector<CollapsePoint>& rows);
+
 }  // namespace spa::reports

@@ -5,10 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <numbers>
 #include <string>
 
+#include "analysis/vtk_particles.hpp"
 #include "reports/findings.hpp"
 #include "reports/verdicts.hpp"
 #include "studies/settings.hpp"
@@ -125,6 +130,63 @@ TEST(Findings, TheStaticBedsLineWhereTheDragIsViscousOnly) {
   EXPECT_NEAR(ga.static_intercept.mean, 4.2, 1e-9);
   EXPECT_TRUE(std::isnan(gd.static_slope.mean)) << gd.static_slope.mean;
   EXPECT_TRUE(std::isnan(gd.static_intercept.mean));
+}
+
+// Discs of d' = 10 mm on a square lattice, 50 columns of which every `keep`-th is kept, 20
+// rows, in a 0.5 m wide bed: the bulk window (30 mm in from walls, bottom and surface) holds
+// 44 whole columns, so its area fraction is π / (4 keep).
+analysis::Snapshot lattice(const std::filesystem::path& file, double t, int keep) {
+  constexpr double d = 0.01;
+  Particles p;
+  for (int row = 0; row < 20; ++row)
+    for (int col = 0; col < 50; col += keep) p.push_back({.x = (col + 0.5) * d, .y = (row + 0.5) * d, .d = d, .mass = 1.0});
+  analysis::write_particles_vtk(file.string(), p, 1, t);
+  return {file.string(), t};
+}
+
+TEST(Findings, TheBulkOnTheWayDownIsReadFromEverySnapshotAfterTheHold) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("spa_collapse_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const double loose = 1.0 - 2.0 / 3.0 * std::numbers::pi / 8.0, dense = 1.0 - 2.0 / 3.0 * std::numbers::pi / 4.0;
+  // Held at 0.03 m/s to 1 s, then down to 0 at 2 s; the snapshot at 0.5 s is the hold's.
+  const auto bed = [&](int m, int seed) {
+    RunAnalysis r = run("group_a_bubbling", m, seed, 0.004, 0.004);
+    r.bed_width = 0.5;
+    r.t = {0.0, 0.5, 1.0, 1.5, 2.0};
+    r.u0 = {0.03, 0.03, 0.03, 0.015, 0.0};
+    r.u0_max = 0.03;
+    const std::string name = std::to_string(m) + "_" + std::to_string(seed) + "_";
+    r.particle_snapshots = {lattice(dir / (name + "0.vtk"), 0.5, 1), lattice(dir / (name + "1.vtk"), 1.0, 2),
+                            lattice(dir / (name + "2.vtk"), 2.0, m == 1 ? 1 : 2)};
+    return r;
+  };
+  Study st;
+  st.dir = "constructed";
+  st.runs = {bed(1, 1), bed(1, 2), bed(3, 1)};
+  st.runs[0].particle_snapshots.insert(st.runs[0].particle_snapshots.begin() + 2, lattice(dir / "1_1_x.vtk", 1.75, 1));
+  RunAnalysis held = bed(1, 1);  // a scenario that never defluidizes has no rows
+  held.scenario = "group_a_homogeneous";
+  held.id.scenario = held.scenario;
+  held.defluidization.clear();
+  st.runs.push_back(held);
+
+  const std::vector<CollapsePoint> rows = collapse_findings(st);
+  ASSERT_EQ(rows.size(), 3u);
+  for (const CollapsePoint& p : rows) EXPECT_EQ(p.scenario, "group_a_bubbling");
+  EXPECT_DOUBLE_EQ(rows[0].t, 1.0);
+  EXPECT_DOUBLE_EQ(rows[0].u0, 0.03);
+  EXPECT_NEAR(rows[0].eps[0].mean, loose, 1e-12);
+  EXPECT_EQ(rows[0].eps[0].n, 2);
+  EXPECT_NEAR(rows[0].eps[1].mean, loose, 1e-12);
+  EXPECT_EQ(rows[0].eps[2].n, 0) << "no m = 6 run";
+  EXPECT_NEAR(rows[1].u0, 0.0075, 1e-15) << "between the samples at 1.5 and 2 s";
+  EXPECT_EQ(rows[1].eps[0].n, 1);
+  EXPECT_NEAR(rows[2].eps[0].mean, dense, 1e-12);
+  EXPECT_NEAR(rows[2].eps[1].mean, loose, 1e-12);
+  const std::string md = collapse_markdown(st, rows);
+  EXPECT_NE(md.find("| group_a_bubbling | 2.00 | 0 | 0.4764 ± 0.0000 | 0.7382 | n/a |"), std::string::npos) << md;
+  fs::remove_all(dir);
 }
 
 TEST(Findings, OneSeedHasNoInterval) {
