@@ -201,7 +201,7 @@ std::string collapse_markdown(const analysis::Study& study, const std::vector<Co
   s << "\n";
   for (const CollapsePoint& p : rows) {
     char head[96];
-    std::snprintf(head, sizeof head, "| %s | %.2f | %.4g |", p.scenario.c_str(), p.t, p.u0);
+    std::snprintf(head, sizeof head, "| %s | %.2f | %.4f |", p.scenario.c_str(), p.t, p.u0);
     s << head;
     for (const SeedMean& e : p.eps) s << " " << cell(e, "%.4f", "%.4f") << " |";
     s << "\n";

@@ -185,7 +185,7 @@ TEST(Findings, TheBulkOnTheWayDownIsReadFromEverySnapshotAfterTheHold) {
   EXPECT_NEAR(rows[2].eps[0].mean, dense, 1e-12);
   EXPECT_NEAR(rows[2].eps[1].mean, loose, 1e-12);
   const std::string md = collapse_markdown(st, rows);
-  EXPECT_NE(md.find("| group_a_bubbling | 2.00 | 0 | 0.4764 ± 0.0000 | 0.7382 | n/a |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| group_a_bubbling | 2.00 | 0.0000 | 0.4764 ± 0.0000 | 0.7382 | n/a |"), std::string::npos) << md;
   fs::remove_all(dir);
 }
 
