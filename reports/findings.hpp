@@ -53,9 +53,9 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
 
 // The defluidizing bed's bulk voidage (analysis/vtk_particles.hpp bulk_voidage, eps_0's
 // window) at every particle snapshot from the end of the hold on, over the seeds, per m:
-// when on the way down the m part, and whether a bed still settles at u0 = 0. The fit
-// reads u_mf from a bed that is still collapsing, so eps_end alone cannot say when the
-// packing it shows was made.
+// when on the way down the packings of the m part, and whether a bed still settles at
+// u0 = 0. The fit reads u_mf from a bed that is still collapsing, so eps_end alone cannot
+// say when the packing it shows was made.
 struct CollapsePoint {
   std::string scenario;
   double t = 0.0;             // s, the snapshot's, the same in every run to 1 ms
