@@ -1,10 +1,13 @@
 #include "vtk_particles.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "solver/bed.hpp"
 #include "solver/io/atomic_file.hpp"
@@ -39,12 +42,48 @@ double particles_vtk_time(const std::string& path) {
   throw ParameterError(path + ": no TIME field in the first lines");
 }
 
-double bulk_voidage(const ParticleSnapshot& s, double bed_width) {
+namespace {
+
+std::vector<double> radii(const ParticleSnapshot& s) {
   std::vector<double> radius(s.d.size());
   for (std::size_t i = 0; i < radius.size(); ++i) radius[i] = 0.5 * s.d[i];
-  const BedShape shape = measure_bed_shape(s.x, s.y, radius, bed_width);
+  return radius;
+}
+
+}  // namespace
+
+double bulk_voidage(const ParticleSnapshot& s, double bed_width) {
+  const BedShape shape = measure_bed_shape(s.x, s.y, radii(s), bed_width);
   return shape.packing_fraction > 0.0 ? pseudo_2d_voidage(shape.packing_fraction)
                                       : std::numeric_limits<double>::quiet_NaN();
+}
+
+double bulk_coordination(const ParticleSnapshot& s, double bed_width) {
+  const std::vector<double> radius = radii(s);
+  const BedShape shape = measure_bed_shape(s.x, s.y, radius, bed_width);
+  if (shape.packing_fraction <= 0.0) return std::numeric_limits<double>::quiet_NaN();
+  // Cells one largest d' wide: a partner of a particle lies in its cell or the eight around.
+  const double cell = *std::max_element(s.d.begin(), s.d.end());
+  const auto key = [cell](double x, double y) {
+    return std::pair{static_cast<long>(std::floor(x / cell)), static_cast<long>(std::floor(y / cell))};
+  };
+  std::map<std::pair<long, long>, std::vector<std::size_t>> grid;
+  for (std::size_t i = 0; i < s.x.size(); ++i) grid[key(s.x[i], s.y[i])].push_back(i);
+  long contacts = 0, inside = 0;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (!shape.in_window(s.x[i], s.y[i])) continue;
+    ++inside;
+    const auto [cx, cy] = key(s.x[i], s.y[i]);
+    for (long gx = cx - 1; gx <= cx + 1; ++gx)
+      for (long gy = cy - 1; gy <= cy + 1; ++gy) {
+        const auto found = grid.find({gx, gy});
+        if (found == grid.end()) continue;
+        for (std::size_t j : found->second)
+          if (j != i && std::hypot(s.x[j] - s.x[i], s.y[j] - s.y[i]) < (radius[i] + radius[j]) * (1.0 + 1e-6)) ++contacts;
+      }
+  }
+  return inside > 0 ? static_cast<double>(contacts) / static_cast<double>(inside)
+                    : std::numeric_limits<double>::quiet_NaN();
 }
 
 namespace {

@@ -36,4 +36,10 @@ double particles_vtk_time(const std::string& path);
 // NaN when the bed is too thin for that window.
 double bulk_voidage(const ParticleSnapshot& s, double bed_width);
 
+// Contacts per particle in that window (partners anywhere), NaN where bulk_voidage is: when
+// on the way down a bed's contact network forms, which its voidage alone does not tell.
+// Touching: centres closer than the sum of the radii, to 1e-6 of it, so a lattice of
+// touching discs counts (a bed's overlaps are 1e-5 d' and more).
+double bulk_coordination(const ParticleSnapshot& s, double bed_width);
+
 }  // namespace spa::analysis

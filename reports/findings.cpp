@@ -168,6 +168,7 @@ std::vector<CollapsePoint> collapse_findings(const analysis::Study& study) {
     struct Seeds {
       double u0 = 0.0;
       std::vector<std::vector<double>> eps = std::vector<std::vector<double>>(n_m);
+      std::vector<std::vector<double>> Z = std::vector<std::vector<double>>(n_m);
     };
     std::map<long, Seeds> at;  // by the snapshot's time in ms
     for (std::size_t j = 0; j < n_m; ++j)
@@ -179,12 +180,15 @@ std::vector<CollapsePoint> collapse_findings(const analysis::Study& study) {
           if (snap.t < t_fall) continue;
           Seeds& point = at[std::lround(snap.t * 1e3)];
           point.u0 = inlet_at(*r, snap.t);
-          point.eps[j].push_back(analysis::bulk_voidage(analysis::read_particles_vtk(snap.file), r->bed_width));
+          const analysis::ParticleSnapshot bed = analysis::read_particles_vtk(snap.file);
+          point.eps[j].push_back(analysis::bulk_voidage(bed, r->bed_width));
+          point.Z[j].push_back(analysis::bulk_coordination(bed, r->bed_width));
         }
       }
     for (const auto& [ms, point] : at) {
-      CollapsePoint p{scenario, 1e-3 * static_cast<double>(ms), point.u0, {}};
+      CollapsePoint p{scenario, 1e-3 * static_cast<double>(ms), point.u0, {}, {}};
       for (const std::vector<double>& eps : point.eps) p.eps.push_back(seed_mean(eps));
+      for (const std::vector<double>& Z : point.Z) p.Z.push_back(seed_mean(Z));
       rows.push_back(p);
     }
   }
@@ -194,17 +198,19 @@ std::vector<CollapsePoint> collapse_findings(const analysis::Study& study) {
 std::string collapse_markdown(const analysis::Study& study, const std::vector<CollapsePoint>& rows) {
   std::ostringstream s;
   s << "### " << study.dir << ": the bulk on the way down\n\n"
-    << "Bulk voidage in eps_0's window at each particle snapshot from the end of the hold on; means over the seeds "
-       "± the half-width of their 95% interval.\n\n| scenario | t (s) | u0 (m/s) |";
+    << "Bulk voidage and contacts per particle (Z) in eps_0's window at each particle snapshot from the end of the "
+       "hold on; means over the seeds ± the half-width of their 95% interval.\n\n| scenario | t (s) | u0 (m/s) |";
   for (int m : kPaperMagnifications) s << " eps m = " << m << " |";
+  for (int m : kPaperMagnifications) s << " Z m = " << m << " |";
   s << "\n|---|---|---|";
-  for (std::size_t j = 0; j < std::size(kPaperMagnifications); ++j) s << "---|";
+  for (std::size_t j = 0; j < 2 * std::size(kPaperMagnifications); ++j) s << "---|";
   s << "\n";
   for (const CollapsePoint& p : rows) {
     char head[96];
     std::snprintf(head, sizeof head, "| %s | %.2f | %.4f |", p.scenario.c_str(), p.t, p.u0);
     s << head;
     for (const SeedMean& e : p.eps) s << " " << cell(e, "%.4f", "%.4f") << " |";
+    for (const SeedMean& z : p.Z) s << " " << cell(z, "%.2f", "%.2f") << " |";
     s << "\n";
   }
   return s.str();

@@ -61,6 +61,7 @@ struct CollapsePoint {
   double t = 0.0;             // s, the snapshot's, the same in every run to 1 ms
   double u0 = 0.0;            // m/s, the inlet then
   std::vector<SeedMean> eps;  // one per m of kPaperMagnifications
+  std::vector<SeedMean> Z;    // contacts per particle in that window, one per m
 };
 std::vector<CollapsePoint> collapse_findings(const analysis::Study& study);
 std::string collapse_markdown(const analysis::Study& study, const std::vector<CollapsePoint>& rows);

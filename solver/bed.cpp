@@ -288,12 +288,15 @@ BedShape measure_bed_shape(std::span<const double> x, std::span<const double> y,
   }
   shape.height = std::accumulate(col_top.begin(), col_top.end(), 0.0) / n_cols;
 
-  const double x_lo = 3 * d, x_hi = width - 3 * d, y_lo = 3 * d, y_hi = shape.height - 3 * d;
-  if (x_hi > x_lo && y_hi > y_lo) {
+  shape.x_lo = 3 * d;
+  shape.x_hi = width - 3 * d;
+  shape.y_lo = 3 * d;
+  shape.y_hi = shape.height - 3 * d;
+  if (shape.x_hi > shape.x_lo && shape.y_hi > shape.y_lo) {
     double area = 0.0;
     for (std::size_t i = 0; i < n; ++i)
-      if (x[i] >= x_lo && x[i] < x_hi && y[i] >= y_lo && y[i] < y_hi) area += std::numbers::pi * radius[i] * radius[i];
-    shape.packing_fraction = area / ((x_hi - x_lo) * (y_hi - y_lo));
+      if (shape.in_window(x[i], y[i])) area += std::numbers::pi * radius[i] * radius[i];
+    shape.packing_fraction = area / ((shape.x_hi - shape.x_lo) * (shape.y_hi - shape.y_lo));
   }
   return shape;
 }

@@ -90,6 +90,8 @@ BedStats measure_bed(const DemSystem& s);
 struct BedShape {
   double height = 0.0;            // m
   double packing_fraction = 0.0;  // 0 when the bed is too thin for the window
+  double x_lo = 0.0, x_hi = 0.0, y_lo = 0.0, y_hi = 0.0;  // that window, m
+  bool in_window(double x, double y) const { return x >= x_lo && x < x_hi && y >= y_lo && y < y_hi; }
 };
 BedShape measure_bed_shape(std::span<const double> x, std::span<const double> y, std::span<const double> radius,
                            double width);

@@ -184,8 +184,16 @@ TEST(Findings, TheBulkOnTheWayDownIsReadFromEverySnapshotAfterTheHold) {
   EXPECT_EQ(rows[1].eps[0].n, 1);
   EXPECT_NEAR(rows[2].eps[0].mean, dense, 1e-12);
   EXPECT_NEAR(rows[2].eps[1].mean, loose, 1e-12);
+  // Touching discs on a square lattice have four contacts; with every other column gone, two.
+  EXPECT_DOUBLE_EQ(rows[0].Z[0].mean, 2.0);
+  EXPECT_EQ(rows[0].Z[0].n, 2);
+  EXPECT_DOUBLE_EQ(rows[2].Z[0].mean, 4.0);
+  EXPECT_DOUBLE_EQ(rows[2].Z[1].mean, 2.0);
+  EXPECT_EQ(rows[2].Z[2].n, 0);
   const std::string md = collapse_markdown(st, rows);
-  EXPECT_NE(md.find("| group_a_bubbling | 2.00 | 0.0000 | 0.4764 ± 0.0000 | 0.7382 | n/a |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| group_a_bubbling | 2.00 | 0.0000 | 0.4764 ± 0.0000 | 0.7382 | n/a | 4.00 ± 0.00 | 2.00 | n/a |"),
+            std::string::npos)
+      << md;
   fs::remove_all(dir);
 }
 
