@@ -86,6 +86,24 @@ double bulk_coordination(const ParticleSnapshot& s, double bed_width) {
                     : std::numeric_limits<double>::quiet_NaN();
 }
 
+double bulk_velocity_fluctuation(const ParticleSnapshot& s, double bed_width) {
+  const BedShape shape = measure_bed_shape(s.x, s.y, radii(s), bed_width);
+  if (shape.packing_fraction <= 0.0) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::size_t> inside;
+  for (std::size_t i = 0; i < s.x.size(); ++i)
+    if (shape.in_window(s.x[i], s.y[i])) inside.push_back(i);
+  if (inside.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double n = static_cast<double>(inside.size());
+  double mean_x = 0.0, mean_y = 0.0;
+  for (std::size_t i : inside) {
+    mean_x += s.vx[i] / n;
+    mean_y += s.vy[i] / n;
+  }
+  double sq = 0.0;
+  for (std::size_t i : inside) sq += (s.vx[i] - mean_x) * (s.vx[i] - mean_x) + (s.vy[i] - mean_y) * (s.vy[i] - mean_y);
+  return std::sqrt(sq / n);
+}
+
 namespace {
 
 // Whitespace-separated tokens of the file after its two header lines, with errors that
@@ -139,7 +157,7 @@ struct Reader {
   Tokens& tok;
   ParticleSnapshot s;
   std::optional<long> n;
-  bool have_time = false, have_m = false, have_d = false, have_half = false;
+  bool have_time = false, have_m = false, have_d = false, have_half = false, have_v = false;
 
   void count(const std::string& section) {
     const long c = tok.integer(section + " count");
@@ -189,7 +207,18 @@ struct Reader {
     const std::string name = tok.word("VECTORS name");
     tok.word(name + " type");
     if (!n) tok.fail("VECTORS " + name + " before POINTS");
-    for (long i = 0; i < 3 * *n; ++i) tok.real(name + " component");
+    if (name != "velocity") {
+      for (long i = 0; i < 3 * *n; ++i) tok.real(name + " component");
+      return;
+    }
+    if (have_v) tok.fail("two VECTORS velocity");
+    have_v = true;
+    for (long i = 0; i < *n; ++i) {
+      const std::string of = " of point " + std::to_string(i);
+      s.vx.push_back(tok.real("velocity x" + of));
+      s.vy.push_back(tok.real("velocity y" + of));
+      tok.real("velocity z" + of);
+    }
   }
 
   void scalar_value(const std::string& name, long i) {
@@ -236,6 +265,7 @@ struct Reader {
     if (!have_m) tok.fail("no FIELD array m");
     if (!have_d) tok.fail("no SCALARS diameter");
     if (!have_half) tok.fail("no SCALARS half_set");
+    if (!have_v) tok.fail("no VECTORS velocity");
   }
 };
 

@@ -5,7 +5,8 @@
 // 1 upper) and field data m (magnification) and TIME (s). Written atomically.
 //
 // The reader takes only that format: sections are recognised by keyword in any order,
-// velocity and vertices are skipped, and anything else is an error rather than a guess.
+// vertices and the z of points and velocities are skipped, and anything else is an error
+// rather than a guess.
 
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@ struct ParticleSnapshot {
   double time = 0.0;                // s
   int m = 1;                        // SPA magnification, -
   std::vector<double> x, y, d;      // centre and representative diameter d', m
+  std::vector<double> vx, vy;       // velocity, m/s
   std::vector<int> half_set;        // 0 lower, 1 upper
 };
 
@@ -41,5 +43,10 @@ double bulk_voidage(const ParticleSnapshot& s, double bed_width);
 // Touching: centres closer than the sum of the radii, to 1e-6 of it, so a lattice of
 // touching discs counts (a bed's overlaps are 1e-5 d' and more).
 double bulk_coordination(const ParticleSnapshot& s, double bed_width);
+
+// The rms of the particles' velocity about their mean in that window (m/s), NaN where
+// bulk_voidage is. Over d' it is how many of its own diameters a particle still moves per
+// second: a bed rearranges, and so consolidates, only while that is not small.
+double bulk_velocity_fluctuation(const ParticleSnapshot& s, double bed_width);
 
 }  // namespace spa::analysis

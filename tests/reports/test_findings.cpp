@@ -134,12 +134,16 @@ TEST(Findings, TheStaticBedsLineWhereTheDragIsViscousOnly) {
 
 // Discs of d' = 10 mm on a square lattice, 50 columns of which every `keep`-th is kept, 20
 // rows, in a 0.5 m wide bed: the bulk window (30 mm in from walls, bottom and surface) holds
-// 44 whole columns, so its area fraction is π / (4 keep).
-analysis::Snapshot lattice(const std::filesystem::path& file, double t, int keep) {
+// 44 whole columns, so its area fraction is π / (4 keep). The bed drifts, and its kept
+// columns move up and down by v in turn (an even number of them in the window), so its
+// velocity fluctuation is v there; the first column, outside the window, rises at 1 m/s.
+analysis::Snapshot lattice(const std::filesystem::path& file, double t, int keep, double v = 0.0) {
   constexpr double d = 0.01;
   Particles p;
   for (int row = 0; row < 20; ++row)
-    for (int col = 0; col < 50; col += keep) p.push_back({.x = (col + 0.5) * d, .y = (row + 0.5) * d, .d = d, .mass = 1.0});
+    for (int col = 0; col < 50; col += keep)
+      p.push_back({.x = (col + 0.5) * d, .y = (row + 0.5) * d, .d = d, .mass = 1.0, .vx = 0.3,
+                   .vy = col == 0 ? 1.0 : col / keep % 2 ? -0.2 - v : -0.2 + v});
   analysis::write_particles_vtk(file.string(), p, 1, t);
   return {file.string(), t};
 }
@@ -158,7 +162,7 @@ TEST(Findings, TheBulkOnTheWayDownIsReadFromEverySnapshotAfterTheHold) {
     r.u0_max = 0.03;
     const std::string name = std::to_string(m) + "_" + std::to_string(seed) + "_";
     r.particle_snapshots = {lattice(dir / (name + "0.vtk"), 0.5, 1), lattice(dir / (name + "1.vtk"), 1.0, 2),
-                            lattice(dir / (name + "2.vtk"), 2.0, m == 1 ? 1 : 2)};
+                            lattice(dir / (name + "2.vtk"), 2.0, m == 1 ? 1 : 2, 0.001 * seed)};
     return r;
   };
   Study st;
@@ -190,8 +194,12 @@ TEST(Findings, TheBulkOnTheWayDownIsReadFromEverySnapshotAfterTheHold) {
   EXPECT_DOUBLE_EQ(rows[2].Z[0].mean, 4.0);
   EXPECT_DOUBLE_EQ(rows[2].Z[1].mean, 2.0);
   EXPECT_EQ(rows[2].Z[2].n, 0);
+  // v'/d' with the drift taken out: 1 mm/s on 10 mm discs, 2 mm/s for seed 2; none while still.
+  EXPECT_NEAR(rows[2].v_over_d[1].mean, 0.1, 1e-12);
+  EXPECT_NEAR(rows[2].v_over_d[0].mean, 0.15, 1e-12);
+  EXPECT_NEAR(rows[0].v_over_d[0].mean, 0.0, 1e-12);
   const std::string md = collapse_markdown(st, rows);
-  EXPECT_NE(md.find("| group_a_bubbling | 2.00 | 0.0000 | 0.4764 ± 0.0000 | 0.7382 | n/a | 4.00 ± 0.00 | 2.00 | n/a |"),
+  EXPECT_NE(md.find("| group_a_bubbling | 2.00 | 0.0000 | 0.4764 ± 0.0000 | 0.7382 | n/a | 4.00 ± 0.00 | 2.00 | n/a | 0.15 ± 0.64 | 0.1 | n/a |"),
             std::string::npos)
       << md;
   fs::remove_all(dir);

@@ -257,10 +257,14 @@ TEST(ParticlesVtk, RoundTripsTheSolverWriter) {
   ASSERT_EQ(s.y.size(), p.size());
   ASSERT_EQ(s.d.size(), p.size());
   ASSERT_EQ(s.half_set.size(), p.size());
+  ASSERT_EQ(s.vx.size(), p.size());
+  ASSERT_EQ(s.vy.size(), p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     EXPECT_EQ(s.x[i], p.x[i]);
     EXPECT_EQ(s.y[i], p.y[i]);
     EXPECT_EQ(s.d[i], 2.0 * p.radius[i]);
+    EXPECT_EQ(s.vx[i], p.vx[i]);
+    EXPECT_EQ(s.vy[i], p.vy[i]);
     EXPECT_EQ(s.half_set[i], p.tag[i]);
   }
 }
@@ -291,6 +295,10 @@ TEST(ParticlesVtk, MalformedFilesThrowNamingTheFile) {
   const std::string number = read_error(path, bad_number);
   EXPECT_EQ(number.rfind(path, 0), 0u) << number;
   EXPECT_NE(number.find("diameter of point 0"), std::string::npos) << number;
+
+  std::string no_velocity = good;
+  no_velocity.replace(no_velocity.find("VECTORS velocity"), 16, "VECTORS momentum");
+  EXPECT_NE(read_error(path, no_velocity).find("no VECTORS velocity"), std::string::npos);
 
   const std::string no_half = read_error(path, good.substr(0, good.find("SCALARS half_set")));
   EXPECT_NE(no_half.find("no SCALARS half_set"), std::string::npos) << no_half;
