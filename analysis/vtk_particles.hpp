@@ -46,7 +46,7 @@ double bulk_coordination(const ParticleSnapshot& s, double bed_width);
 
 // The rms of the particles' velocity about their mean in that window (m/s), NaN where
 // bulk_voidage is. Over d' it is how many of its own diameters a particle still moves per
-// second: a bed rearranges, and so consolidates, only while that is not small.
+// second, and so whether a settling bed can still rearrange (studies/findings.md, section 7).
 double bulk_velocity_fluctuation(const ParticleSnapshot& s, double bed_width);
 
 }  // namespace spa::analysis
