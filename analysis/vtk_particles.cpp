@@ -44,24 +44,20 @@ double particles_vtk_time(const std::string& path) {
 
 namespace {
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 std::vector<double> radii(const ParticleSnapshot& s) {
   std::vector<double> radius(s.d.size());
   for (std::size_t i = 0; i < radius.size(); ++i) radius[i] = 0.5 * s.d[i];
   return radius;
 }
 
-}  // namespace
-
-double bulk_voidage(const ParticleSnapshot& s, double bed_width) {
-  const BedShape shape = measure_bed_shape(s.x, s.y, radii(s), bed_width);
-  return shape.packing_fraction > 0.0 ? pseudo_2d_voidage(shape.packing_fraction)
-                                      : std::numeric_limits<double>::quiet_NaN();
+double voidage_of(const BedShape& shape) {
+  return shape.packing_fraction > 0.0 ? pseudo_2d_voidage(shape.packing_fraction) : kNaN;
 }
 
-double bulk_coordination(const ParticleSnapshot& s, double bed_width) {
-  const std::vector<double> radius = radii(s);
-  const BedShape shape = measure_bed_shape(s.x, s.y, radius, bed_width);
-  if (shape.packing_fraction <= 0.0) return std::numeric_limits<double>::quiet_NaN();
+// Contacts of the particles `inside` with partners anywhere, per particle.
+double coordination(const ParticleSnapshot& s, const std::vector<double>& radius, const std::vector<std::size_t>& inside) {
   // Cells one largest d' wide: a partner of a particle lies in its cell or the eight around.
   const double cell = *std::max_element(s.d.begin(), s.d.end());
   const auto key = [cell](double x, double y) {
@@ -69,10 +65,8 @@ double bulk_coordination(const ParticleSnapshot& s, double bed_width) {
   };
   std::map<std::pair<long, long>, std::vector<std::size_t>> grid;
   for (std::size_t i = 0; i < s.x.size(); ++i) grid[key(s.x[i], s.y[i])].push_back(i);
-  long contacts = 0, inside = 0;
-  for (std::size_t i = 0; i < s.x.size(); ++i) {
-    if (!shape.in_window(s.x[i], s.y[i])) continue;
-    ++inside;
+  long contacts = 0;
+  for (std::size_t i : inside) {
     const auto [cx, cy] = key(s.x[i], s.y[i]);
     for (long gx = cx - 1; gx <= cx + 1; ++gx)
       for (long gy = cy - 1; gy <= cy + 1; ++gy) {
@@ -82,17 +76,11 @@ double bulk_coordination(const ParticleSnapshot& s, double bed_width) {
           if (j != i && std::hypot(s.x[j] - s.x[i], s.y[j] - s.y[i]) < (radius[i] + radius[j]) * (1.0 + 1e-6)) ++contacts;
       }
   }
-  return inside > 0 ? static_cast<double>(contacts) / static_cast<double>(inside)
-                    : std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(contacts) / static_cast<double>(inside.size());
 }
 
-double bulk_velocity_fluctuation(const ParticleSnapshot& s, double bed_width) {
-  const BedShape shape = measure_bed_shape(s.x, s.y, radii(s), bed_width);
-  if (shape.packing_fraction <= 0.0) return std::numeric_limits<double>::quiet_NaN();
-  std::vector<std::size_t> inside;
-  for (std::size_t i = 0; i < s.x.size(); ++i)
-    if (shape.in_window(s.x[i], s.y[i])) inside.push_back(i);
-  if (inside.empty()) return std::numeric_limits<double>::quiet_NaN();
+// The rms of the velocity of the particles `inside` about their mean, m/s.
+double velocity_fluctuation(const ParticleSnapshot& s, const std::vector<std::size_t>& inside) {
   const double n = static_cast<double>(inside.size());
   double mean_x = 0.0, mean_y = 0.0;
   for (std::size_t i : inside) {
@@ -102,6 +90,24 @@ double bulk_velocity_fluctuation(const ParticleSnapshot& s, double bed_width) {
   double sq = 0.0;
   for (std::size_t i : inside) sq += (s.vx[i] - mean_x) * (s.vx[i] - mean_x) + (s.vy[i] - mean_y) * (s.vy[i] - mean_y);
   return std::sqrt(sq / n);
+}
+
+}  // namespace
+
+double bulk_voidage(const ParticleSnapshot& s, double bed_width) {
+  return voidage_of(measure_bed_shape(s.x, s.y, radii(s), bed_width));
+}
+
+Bulk measure_bulk(const ParticleSnapshot& s, double bed_width) {
+  const std::vector<double> radius = radii(s);
+  const BedShape shape = measure_bed_shape(s.x, s.y, radius, bed_width);
+  std::vector<std::size_t> inside;
+  if (shape.packing_fraction > 0.0)
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      if (shape.in_window(s.x[i], s.y[i])) inside.push_back(i);
+  if (inside.empty()) return {kNaN, kNaN, kNaN};
+  const double d = *std::max_element(s.d.begin(), s.d.end());
+  return {voidage_of(shape), coordination(s, radius, inside), velocity_fluctuation(s, inside) / d};
 }
 
 namespace {

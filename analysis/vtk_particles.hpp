@@ -38,15 +38,20 @@ double particles_vtk_time(const std::string& path);
 // NaN when the bed is too thin for that window.
 double bulk_voidage(const ParticleSnapshot& s, double bed_width);
 
-// Contacts per particle in that window (partners anywhere), NaN where bulk_voidage is: when
-// on the way down a bed's contact network forms, which its voidage alone does not tell.
-// Touching: centres closer than the sum of the radii, to 1e-6 of it, so a lattice of
-// touching discs counts (a bed's overlaps are 1e-5 d' and more).
-double bulk_coordination(const ParticleSnapshot& s, double bed_width);
-
-// The rms of the particles' velocity about their mean in that window (m/s), NaN where
-// bulk_voidage is. Over d' it is how many of its own diameters a particle still moves per
-// second, and so whether a settling bed can still rearrange (studies/findings.md, section 7).
-double bulk_velocity_fluctuation(const ParticleSnapshot& s, double bed_width);
+// The bulk of a snapshot's bed in that window, NaN throughout where bulk_voidage is NaN:
+// its voidage, and what it does not tell, how connected and how mobile the bed is.
+struct Bulk {
+  double voidage = 0.0;
+  // Contacts per particle (partners anywhere): when on the way down a bed's contact
+  // network forms. Touching: centres closer than the sum of the radii, to 1e-6 of it, so a
+  // lattice of touching discs counts (a bed's overlaps are 1e-5 d' and more).
+  double coordination = 0.0;
+  // The rms of the particles' velocity about their mean, over d' (1/s): how many of its own
+  // diameters a particle still moves per second, and so whether a settling bed can still
+  // rearrange (studies/findings.md, section 7). SPA keeps the gas's velocities, so at one
+  // fluctuation in m/s a representative moves m times fewer of its own diameters.
+  double v_over_d = 0.0;
+};
+Bulk measure_bulk(const ParticleSnapshot& s, double bed_width);
 
 }  // namespace spa::analysis

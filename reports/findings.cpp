@@ -181,11 +181,10 @@ std::vector<CollapsePoint> collapse_findings(const analysis::Study& study) {
           if (snap.t < t_fall) continue;
           Seeds& point = at[std::lround(snap.t * 1e3)];
           point.u0 = inlet_at(*r, snap.t);
-          const analysis::ParticleSnapshot bed = analysis::read_particles_vtk(snap.file);
-          point.eps[j].push_back(analysis::bulk_voidage(bed, r->bed_width));
-          point.Z[j].push_back(analysis::bulk_coordination(bed, r->bed_width));
-          point.v_over_d[j].push_back(bed.d.empty() ? kNaN
-                                                    : analysis::bulk_velocity_fluctuation(bed, r->bed_width) / bed.d.front());
+          const analysis::Bulk bulk = analysis::measure_bulk(analysis::read_particles_vtk(snap.file), r->bed_width);
+          point.eps[j].push_back(bulk.voidage);
+          point.Z[j].push_back(bulk.coordination);
+          point.v_over_d[j].push_back(bulk.v_over_d);
         }
       }
     for (const auto& [ms, point] : at) {

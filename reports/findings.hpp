@@ -51,9 +51,9 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study);
 // A Markdown table of the findings under a heading naming the folder.
 std::string umf_findings_markdown(const analysis::Study& study, const std::vector<UmfFinding>& rows);
 
-// The defluidizing bed's bulk voidage (analysis/vtk_particles.hpp bulk_voidage, eps_0's
-// window), its contacts per particle and its particles' velocity fluctuation at every
-// particle snapshot from the end of the hold on, over the seeds, per m:
+// The defluidizing bed's bulk (analysis/vtk_particles.hpp measure_bulk, eps_0's window:
+// voidage, contacts per particle, v'/d') at every particle snapshot from the end of the
+// hold on, over the seeds, per m:
 // when on the way down the packings of the m part, and whether a bed still settles at
 // u0 = 0. The fit reads u_mf from a bed that is still collapsing, so eps_end alone cannot
 // say when the packing it shows was made.
@@ -62,11 +62,8 @@ struct CollapsePoint {
   double t = 0.0;             // s, the snapshot's, the same in every run to 1 ms
   double u0 = 0.0;            // m/s, the inlet then
   std::vector<SeedMean> eps;  // one per m of kPaperMagnifications
-  std::vector<SeedMean> Z;    // contacts per particle in that window, one per m
-  // The velocity fluctuation over d' (1/s), one per m: diameters per second a particle
-  // still moves. SPA keeps the gas's velocities, so at a given fluctuation a representative
-  // moves m times fewer of its own diameters.
-  std::vector<SeedMean> v_over_d;
+  std::vector<SeedMean> Z;         // contacts per particle in that window, one per m
+  std::vector<SeedMean> v_over_d;  // velocity fluctuation over d' (1/s), one per m
 };
 std::vector<CollapsePoint> collapse_findings(const analysis::Study& study);
 std::string collapse_markdown(const analysis::Study& study, const std::vector<CollapsePoint>& rows);
