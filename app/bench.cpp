@@ -3,7 +3,7 @@
 //
 //   bench=dem N=<N> threads=<t> particle_steps_per_s=<value>
 //   bench=spa m=<m> cohesion=<name> N=<N> threads=<t> particle_steps_per_s=<value>
-//   bench=cfd_dem N=<N> threads=<t> particle_steps_per_s=<value> fluid_share=<fraction>
+//   bench=cfd_dem N=<N> bandwidth=<m> threads=<t> particle_steps_per_s=<value> fluid_share=<fraction>
 //   bench=pour N=<N> threads=<t> seconds=<wall time> t_settled=<simulated s> phi=<area fraction>
 //   bench=bubbles snapshots=50 nx=100 ny=300 levels=3 bubbles=<found> seconds=<wall time>
 //
@@ -15,7 +15,9 @@
 // rows fluidize the 30,000 bed (on a 12 mm gas grid, 42 x 125) and the 270,000 bed (on the
 // paper preset's 7 mm grid, 71 x 214) at 1.5 u_mf (Wen & Yu) with 20 DEM sub-steps per gas
 // step, and report the share of the wall time spent on the gas (exchange, gas step,
-// interpolation). A pour row is printed for every bed poured, with the threads it ran on;
+// interpolation), once with the footprint alone (bandwidth=0) and once with the Group D
+// scenarios' averaging length (bandwidth=0.015, coupling/diffusion_filter.hpp): the two
+// rows' ratio is what the averaging costs. A pour row is printed for every bed poured, with the threads it ran on;
 // `--fresh-beds` pours each bed again, once. `--micro` adds Google Benchmark timings of the
 // kernels (contact law, list build).
 
@@ -167,26 +169,27 @@ void bench_cfd_dem(const std::vector<int>& threads, double seconds, const fs::pa
     gas.ny = c.ny;
     gas.depth = b.d;
     gas.inlet = {{{0.0, 1.5 * u_mf}}};
-    for (int t : threads) {
-      omp_set_num_threads(t);
-      spa::CfdDem s(bed, gas, {});
-      for (int k = 0; k < 50; ++k) s.step();  // onset of fluidization
-      const int steps = std::max(5, static_cast<int>(seconds * 2e7 / (b.n * 20)));
-      double gas_time = 0.0, dem_time = 0.0;
-      for (int k = 0; k < steps; ++k) {
-        const auto t0 = std::chrono::steady_clock::now();
-        s.step_gas();
-        const auto t1 = std::chrono::steady_clock::now();
-        s.step_particles();
-        const auto t2 = std::chrono::steady_clock::now();
-        gas_time += std::chrono::duration<double>(t1 - t0).count();
-        dem_time += std::chrono::duration<double>(t2 - t1).count();
+    for (int t : threads)
+      for (double bandwidth : {0.0, 0.015}) {
+        omp_set_num_threads(t);
+        spa::CfdDem s(bed, gas, {.bandwidth = bandwidth});
+        for (int k = 0; k < 50; ++k) s.step();  // onset of fluidization
+        const int steps = std::max(5, static_cast<int>(seconds * 2e7 / (b.n * 20)));
+        double gas_time = 0.0, dem_time = 0.0;
+        for (int k = 0; k < steps; ++k) {
+          const auto t0 = std::chrono::steady_clock::now();
+          s.step_gas();
+          const auto t1 = std::chrono::steady_clock::now();
+          s.step_particles();
+          const auto t2 = std::chrono::steady_clock::now();
+          gas_time += std::chrono::duration<double>(t1 - t0).count();
+          dem_time += std::chrono::duration<double>(t2 - t1).count();
+        }
+        const double total = gas_time + dem_time;
+        std::printf("bench=cfd_dem N=%d bandwidth=%g threads=%d particle_steps_per_s=%.4g fluid_share=%.3f\n", b.n,
+                    bandwidth, t, b.n * 20.0 * steps / total, gas_time / total);
+        std::fflush(stdout);
       }
-      const double total = gas_time + dem_time;
-      std::printf("bench=cfd_dem N=%d threads=%d particle_steps_per_s=%.4g fluid_share=%.3f\n", b.n, t,
-                  b.n * 20.0 * steps / total, gas_time / total);
-      std::fflush(stdout);
-    }
   }
 }
 

@@ -118,8 +118,8 @@ int run_findings(const std::vector<std::string>& args) {
       "same seed's m = 1 as mean +- 95% interval over the seeds, the seeds' spread, the packing (eps_0 poured,\n"
       "eps_mf from the bed height at u_mf, eps_end of the defluidized bed's bulk), for viscous (Group A) beds the\n"
       "static bed's line below u_mf / 2 (slope: permeability; intercept: gas a compacting bed pushes out),\n"
-      "tau/t_g' (drag relaxation time over the representative's free-fall time), W/d' and gas cells across.\n"
-      "Folders that differ in one confounder (mesh, width, spring, bridge gap) side by side show\n"
+      "tau/t_g' (drag relaxation time over the representative's free-fall time), W/d', gas cells across and bandwidth.\n"
+      "Folders that differ in one confounder (mesh, bandwidth, width, spring, bridge gap) side by side show\n"
       "what it does (studies/findings.md)");
   bool collapse = false;
   opts.add_options()("help,h", "show this help")("preset", po::value(&preset), "preset of folders without study.json")(

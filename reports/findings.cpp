@@ -94,6 +94,8 @@ int gas_cells_across(const analysis::RunAnalysis& r) {
   return studies::make_run_setup(recorded_inputs(r), SpaScaling{.m = r.m}, static_cast<std::uint64_t>(r.seed), r.m).gas.nx;
 }
 
+double coupling_bandwidth(const analysis::RunAnalysis& r) { return recorded_inputs(r).real("coupling.bandwidth"); }
+
 std::string percent(const SeedMean& v) {
   const SeedMean p{100.0 * v.mean, 100.0 * v.half95, 100.0 * v.sd, v.n};
   return std::isfinite(p.mean) ? cell(p, "%+.1f", "%.1f") + "%" : "n/a";
@@ -132,6 +134,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
         ++f.seeds;
         f.W_over_d = r->bed_width / (m * r->d);
         f.gas_cells = gas_cells_across(*r);
+        f.bandwidth = coupling_bandwidth(*r);
         fit.push_back(u(r->umf));
         weight.push_back(u(r->umf_weight_line));
         const std::optional<analysis::FixedBedLine> line = static_line(*r);
@@ -226,15 +229,15 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
   std::ostringstream s;
   s << "### " << study.dir << " (preset " << study.record.preset << ", revision " << study.record.revision << ")\n\n"
     << "Means over the seeds ± the half-width of their 95% interval; errors against the same seed's m = 1.\n\n"
-    << "| scenario | m | seeds | W/d' | gas cells across | u_mf fit (m/s) | SPA error (fit) | u_mf weight line (m/s) "
+    << "| scenario | m | seeds | W/d' | gas cells across | bandwidth (mm) | u_mf fit (m/s) | SPA error (fit) | u_mf weight line (m/s) "
        "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | static slope (Pa s/m) | static intercept (Pa) | eps_0 | eps_mf | eps_end "
        "| tau/t_g' |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const UmfFinding& f : rows) {
     char sd[64];
     std::snprintf(sd, sizeof sd, "%.3g / %.3g", f.umf_fit.sd, f.umf_weight.sd);
     s << "| " << f.scenario << " | " << f.m << " | " << f.seeds << " | " << static_cast<int>(std::lround(f.W_over_d))
-      << " | " << f.gas_cells << " | " << cell(f.umf_fit, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_fit))
+      << " | " << f.gas_cells << " | " << f.bandwidth * 1e3 << " | " << cell(f.umf_fit, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_fit))
       << " | " << cell(f.umf_weight, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_weight)) << " | "
       << (f.seeds > 1 ? sd : "-") << " | " << cell(f.static_slope, "%.0f", "%.0f") << " | "
       << cell(f.static_intercept, "%.2f", "%.2f") << " | " << cell(f.eps_0, "%.4f", "%.4f")

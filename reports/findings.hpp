@@ -5,7 +5,7 @@
 // against the same seed's m = 1 with its 95% interval, the packing (eps_0 of the poured bed,
 // eps_mf at u_mf from the bed height, eps_end of the defluidized bed's bulk), the static
 // bed's line below u_mf, the drag relaxation time over the representative's free-fall time, and
-// what sets the harness's resolution: W/d' and gas cells across.
+// what sets the harness's resolution: W/d', gas cells across and the coupling's bandwidth.
 // `spa-validate findings DIR...` prints it; comparing the tables of results folders that
 // differ in one confounder (mesh, width, spring, bridge gap) shows what that one does.
 
@@ -28,6 +28,9 @@ std::string percent(const SeedMean& v);
 
 // Gas cells across the width, as the run set it up from its recorded inputs.
 int gas_cells_across(const analysis::RunAnalysis& r);
+// The coupling's averaging length the run recorded, m (0: the gas cell; also a run recorded
+// before the bandwidth existed).
+double coupling_bandwidth(const analysis::RunAnalysis& r);
 
 struct UmfFinding {
   std::string scenario;
@@ -35,6 +38,7 @@ struct UmfFinding {
   int seeds = 0;            // runs of this scenario and m
   double W_over_d = 0.0;    // bed width over d'
   int gas_cells = 0;        // across the width
+  double bandwidth = 0.0;   // the coupling's averaging length, m
   SeedMean umf_fit, umf_weight;  // m/s
   // The static bed's line below u_mf / 2 (analysis/umf.hpp fixed_bed_line), where the drag
   // law is viscous at u_mf: its slope is the defluidized bed's permeability (Pa s/m), its

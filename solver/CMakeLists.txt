@@ -13,6 +13,7 @@ add_library(spa_solver
   fluid/pressure_solver.cpp
   drag/drag_model.cpp
   coupling/weights.cpp
+  coupling/diffusion_filter.cpp
   coupling/cfd_dem.cpp
   spa/scaling.cpp
   cohesion/cohesion_model.cpp

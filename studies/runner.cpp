@@ -156,6 +156,7 @@ RunPlan plan_run(const RunRequest& q) {
   for (const std::string& a : q.sets) s.set(a);
   s.validate();
   p.setup = make_run_setup(s, q.spa, q.seed, q.largest_m);
+  check_coupling_bandwidth(s, p.setup, q.largest_m);
   p.inputs = s.write() + "\n# " + q.spa.describe() + " seed=" + std::to_string(q.seed) +
              " output_interval=" + std::to_string(q.output_interval) + "\n# build " + q.build + "\n";
   p.hash = fnv1a(p.inputs);

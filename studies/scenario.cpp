@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "solver/coupling/diffusion_filter.hpp"
 #include "solver/coupling/weights.hpp"
 
 namespace spa::studies {
@@ -40,6 +41,9 @@ constexpr KeyDecl kFlowKeys[] = {
      "DEM time step over the contact time t_c"},
     {"coupling.dem_substeps", ValueType::integer, "", "20", Interval{1.0, 1000.0, true, true},
      "DEM steps per gas step"},
+    {"coupling.bandwidth", ValueType::real, "m", "0", non_negative(),
+     "averaging length b of the voidage and the drag, the same for every m (0: the gas cell); at least 2.21 times "
+     "the ladder's largest d' (solver/coupling/diffusion_filter.hpp)"},
     {"cohesion.model", ValueType::text, "", "none", kAny, "cohesion law (spa-validate list)"},
     {"cohesion.gap", ValueType::text, "", "representative", kAny,
      "gap the law sees for a representative pair h' apart: representative (h') or scaled (h'/m); see solver/spa/scaling.hpp"},
@@ -170,6 +174,7 @@ bool is_first_of(const Settings& s, std::string_view key, std::string_view first
 
 int cells_across(double length, double cell) { return std::max(1, static_cast<int>(std::floor(length / cell))); }
 
+
 }  // namespace
 
 RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t seed, int largest_m) {
@@ -218,6 +223,7 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
 
   r.coupling.drag = s.text("coupling.drag");
   r.coupling.dem_substeps = static_cast<int>(s.integer("coupling.dem_substeps"));
+  r.coupling.bandwidth = s.real("coupling.bandwidth");
   r.coupling.spa = spa;
   r.coupling.probe_height = r.dem.height;
   try {
@@ -227,6 +233,21 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
   }
   r.t_end = s.real("run.t_end");
   return r;
+}
+
+void check_coupling_bandwidth(const Settings& s, const RunSetup& r, int largest_m) {
+  const double b = r.coupling.bandwidth;
+  const int m_largest = std::max(r.spa.m, largest_m);
+  const double d_largest = m_largest * r.bed.d / r.spa.m;
+  const double phi = self_solid_fraction(d_largest, d_largest, r.gas.dx(), r.gas.dy(), b);
+  if (phi <= kMaxSelfSolid) return;
+  char why[512];
+  std::snprintf(why, sizeof why,
+                ": coupling.bandwidth = %g m is too narrow for d' = %g m at m = %d: a lone representative would see %.3f "
+                "of its own solid (at most %.3f, solver/coupling/diffusion_filter.hpp); set it to at least %.3g m "
+                "(one bandwidth serves every m of the ladder)",
+                b, d_largest, m_largest, phi, kMaxSelfSolid, min_bandwidth(d_largest, d_largest));
+  throw ParameterError(s.origin("coupling.bandwidth") + why);
 }
 
 }  // namespace spa::studies

@@ -33,6 +33,13 @@ struct RunSetup {
 RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t seed,
                         int largest_m = kPaperMagnifications.back());
 
+// Throws ParameterError when the coupling's bandwidth (coupling.bandwidth; 0: the gas cell)
+// is too narrow for the largest d' of the ladder (max(m, largest_m)): a lone representative
+// would see more than kMaxSelfSolid of its own solid (solver/coupling/diffusion_filter.hpp).
+// Apart from make_run_setup because it guards new runs only: a run recorded before the
+// bandwidth existed (b = 0 on 7 d cells at m = 6) is still described by its inputs.
+void check_coupling_bandwidth(const Settings& s, const RunSetup& r, int largest_m = kPaperMagnifications.back());
+
 // "t:u0, t:u0, ..." (s:m/s) into an inlet table; errors name the key's origin.
 InletTable parse_inlet(const std::string& text, const std::string& origin);
 

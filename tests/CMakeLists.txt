@@ -17,6 +17,7 @@ spa_add_layer_tests(spa_solver_tests spa_solver
   solver/unit/test_hooke.cpp
   solver/unit/test_drag.cpp
   solver/unit/test_weights.cpp
+  solver/unit/test_diffusion_filter.cpp
   solver/unit/test_cohesion.cpp
   solver/dem/test_collision.cpp
   solver/dem/test_rolling.cpp
@@ -118,7 +119,7 @@ spa_add_cli_test(cli.all_refuses_a_scenario_the_folder_lacks 2
                  all --preset smoke --scenarios group_d_dryy --out cli_unused)
 spa_add_cli_test(cli.all_refuses_a_magnification_off_the_ladder 2
                  "--magnifications: '2' is not a magnification of the ladder 1, 3, 6" all --preset smoke --magnifications 2 --out cli_unused)
-spa_add_cli_test(cli.list_shows_the_study_presets 0 "mesh-fine +the mesh study.*paper-width.*spring-2 .*wide +the width study" list)
+spa_add_cli_test(cli.list_shows_the_study_presets 0 "bandwidth-wide +the averaging study.*mesh-fine +the mesh study.*paper-width.*spring-2 .*wide +the width study" list)
 spa_add_cli_test(cli.findings_needs_a_results_folder 2 "give one or more results folders" findings)
 spa_add_cli_test(cli.history_needs_a_results_folder 2 "give one or more results folders" history)
 spa_add_cli_test(cli.history_refuses_a_folder_without_sets 2

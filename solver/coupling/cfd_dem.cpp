@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <numbers>
 #include <sstream>
 
@@ -15,7 +16,21 @@ void CouplingConfig::validate() const {
   spa.validate();
   require_in("dem_substeps (DEM steps per gas step)", dem_substeps, "", Interval{1.0, 1e6, true, true});
   require_in("probe_height", probe_height, "m", finite());
+  require_in("bandwidth (averaging length of the coupling)", bandwidth, "m", non_negative());
 }
+
+namespace {
+
+struct Grids {
+  Axis cell_x, face_x, cell_y, face_y;
+  explicit Grids(const GasConfig& g)
+      : cell_x{0.0, g.dx(), g.nx, g.width},
+        face_x{-0.5 * g.dx(), g.dx(), g.nx + 1, g.width},
+        cell_y{0.0, g.dy(), g.ny, g.height},
+        face_y{-0.5 * g.dy(), g.dy(), g.ny + 1, g.height} {}
+};
+
+}  // namespace
 
 CfdDem::CfdDem(DemSystem dem, const GasConfig& gas, const CouplingConfig& coupling)
     : dem_(std::move(dem)), gas_(gas), cfg_(coupling), drag_(&drag::find_drag_model(coupling.drag)), force_(*this) {
@@ -36,6 +51,20 @@ CfdDem::CfdDem(DemSystem dem, const GasConfig& gas, const CouplingConfig& coupli
       << static_cast<int>(gas.width / footprint_side(d_max)) << " x " << static_cast<int>(gas.height / footprint_side(d_max))
       << " cells";
     throw ParameterError(s.str());
+  }
+  if (cfg_.bandwidth > 0.0) {
+    const double phi = self_solid_fraction(d_max, gas.depth, gas.dx(), gas.dy(), cfg_.bandwidth);
+    if (phi > kMaxSelfSolid) {
+      std::ostringstream s;
+      s << "coupling bandwidth " << cfg_.bandwidth << " m is too narrow for d = " << d_max << " m: a lone particle would see "
+        << phi << " of its own solid (at most " << kMaxSelfSolid << ", coupling/diffusion_filter.hpp); use at least "
+        << std::setprecision(3) << min_bandwidth(d_max, gas.depth) << " m";
+      throw ParameterError(s.str());
+    }
+    const Grids grids(gas);
+    filters_ = {DiffusionFilter(grids.cell_x, grids.cell_y, cfg_.bandwidth),
+                DiffusionFilter(grids.face_x, grids.cell_y, cfg_.bandwidth),
+                DiffusionFilter(grids.cell_x, grids.face_y, cfg_.bandwidth)};
   }
   const std::size_t n = p.size();
   for (auto* a : {&eps_p_, &c_p_, &ug_x_, &ug_y_, &fp_x_, &fp_y_, &v_x_, &v_y_}) a->assign(n, 0.0);
@@ -117,15 +146,6 @@ void CfdDem::step_particles() { dem_.run(cfg_.dem_substeps); }
 
 namespace {
 
-struct Grids {
-  Axis cell_x, face_x, cell_y, face_y;
-  explicit Grids(const GasConfig& g)
-      : cell_x{0.0, g.dx(), g.nx, g.width},
-        face_x{-0.5 * g.dx(), g.dx(), g.nx + 1, g.width},
-        cell_y{0.0, g.dy(), g.ny, g.height},
-        face_y{-0.5 * g.dy(), g.dy(), g.ny + 1, g.height} {}
-};
-
 double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
 // Control volume of face k of n + 1 faces along an axis: half volumes on the boundary, m^3.
@@ -144,7 +164,16 @@ void for_each_overlap(const AxisWeights& wx, const AxisWeights& wy, F&& f) {
 
 std::vector<double> CfdDem::voidage() const {
   const GasConfig& g = gas_.config();
-  return voidage_on_grid(dem_.particles(), g.width, g.height, g.nx, g.ny, g.depth);
+  std::vector<double> eps = voidage_on_grid(dem_.particles(), g.width, g.height, g.nx, g.ny, g.depth);
+  filters_.cell.apply(eps);
+  return eps;
+}
+
+void CfdDem::average_gas_velocity() {
+  u_avg_ = gas_.u();
+  filters_.x_face.apply(u_avg_);
+  v_avg_ = gas_.v();
+  filters_.y_face.apply(v_avg_);
 }
 
 namespace {
@@ -199,18 +228,20 @@ void CfdDem::exchange() {
     row[i] = first_row(weights_[i].y_cell);
   }
   const RowSpread rows(row, g.ny);
-  const std::vector<double> eps = spread_voidage(p, g.nx, g.ny, g.dx() * g.dy() * g.depth, rows, [&](std::size_t i) {
+  std::vector<double> eps = spread_voidage(p, g.nx, g.ny, g.dx() * g.dy() * g.depth, rows, [&](std::size_t i) {
     return std::pair{weights_[i].x_cell, weights_[i].y_cell};
   });
+  filters_.cell.apply(eps);
   if (cfg_.two_way) gas_.set_voidage(eps);
+  average_gas_velocity();
 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const Weights& w = weights_[i];
     double eps_p = 0.0, ux = 0.0, uy = 0.0;
     for_each_overlap(w.x_cell, w.y_cell, [&](int cx, int cy, double wt) { eps_p += wt * eps[gas_.cell(cx, cy)]; });
-    for_each_overlap(w.x_face, w.y_cell, [&](int fx, int cy, double wt) { ux += wt * gas_.u()[gas_.xface(fx, cy)]; });
-    for_each_overlap(w.x_cell, w.y_face, [&](int cx, int fy, double wt) { uy += wt * gas_.v()[gas_.yface(cx, fy)]; });
+    for_each_overlap(w.x_face, w.y_cell, [&](int fx, int cy, double wt) { ux += wt * u_avg_[gas_.xface(fx, cy)]; });
+    for_each_overlap(w.x_cell, w.y_face, [&](int cx, int fy, double wt) { uy += wt * v_avg_[gas_.yface(cx, fy)]; });
     const double slip = std::hypot(ux - p.vx[i], uy - p.vy[i]);
     const auto id = static_cast<std::size_t>(p.id[i]);
     eps_p_[id] = eps_p;
@@ -238,6 +269,8 @@ void CfdDem::exchange() {
       faces_.k_up_v[f] += wt * c * p.vy[i] / face_volume(fy, g.ny, g);
     });
   });
+  for (auto* k : {&faces_.k_u, &faces_.k_up_u}) filters_.x_face.apply(*k);
+  for (auto* k : {&faces_.k_v, &faces_.k_up_v}) filters_.y_face.apply(*k);
 }
 
 void CfdDem::interpolate_gas() {
@@ -256,16 +289,17 @@ void CfdDem::interpolate_gas() {
     if (j == g.ny) return (0.0 - pr[gas_.cell(i, j - 1)]) / (0.5 * dy);
     return (pr[gas_.cell(i, j)] - pr[gas_.cell(i, j - 1)]) / dy;
   };
+  average_gas_velocity();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Weights& w = weights_[i];
     double ux = 0.0, uy = 0.0, gx = 0.0, gy = 0.0;
     for_each_overlap(w.x_face, w.y_cell, [&](int fx, int cy, double wt) {
-      ux += wt * gas_.u()[gas_.xface(fx, cy)];
+      ux += wt * u_avg_[gas_.xface(fx, cy)];
       gx += wt * dpdx(fx, cy);
     });
     for_each_overlap(w.x_cell, w.y_face, [&](int cx, int fy, double wt) {
-      uy += wt * gas_.v()[gas_.yface(cx, fy)];
+      uy += wt * v_avg_[gas_.yface(cx, fy)];
       gy += wt * dpdy(cx, fy);
     });
     const auto id = static_cast<std::size_t>(p.id[i]);

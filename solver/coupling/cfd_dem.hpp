@@ -4,16 +4,20 @@
 // One coupled step advances the gas by dt_f and then the particles by `dem_substeps` DEM
 // steps of dt = dt_f / dem_substeps:
 //   1. voidage from the particles (area-weighted, pseudo-2D: solid volume π/6 d³ per
-//      particle over the cell volume Δx Δy · depth);
+//      particle over the cell volume Δx Δy · depth), averaged over the bandwidth
+//      (diffusion_filter.hpp);
 //   2. per particle: ε, gas velocity u (interstitial) at the particle, the drag law's β and
 //      the drag coefficient c = f β(d_law) V_p(d_law)/(1 − ε) (N s/m), with d_law and the
 //      factor f from the SPA layer (spa/scaling.hpp: original d and m³, or d' and 1);
 //   3. the gas step, with the particles' pull F_f = K (ū_p − u) on each face (K from the
-//      c's spread with the same weights), drag implicit in the gas;
+//      c's spread with the same weights, then averaged over the bandwidth), drag implicit
+//      in the gas;
 //   4. the particles then feel, at every DEM sub-step,
 //        F_fp = c (u − v) − f V_p(d_law) ∇p   (drag with the new gas velocity, pressure-gradient
 //                                             force; f V_p(d_law) is the representative volume),
 //      with u and ∇p interpolated once per coupled step and v the particle's own velocity.
+//      u is the gas velocity averaged over the bandwidth, read with the footprint weights:
+//      the transpose of the spreading, so the same transfer in both directions.
 // At the coupling instant Σ F_drag on particles = −Σ F_f V on the gas to round-off.
 
 #include <memory>
@@ -24,6 +28,7 @@
 #include "../drag/drag_model.hpp"
 #include "../fluid/gas_phase.hpp"
 #include "../spa/scaling.hpp"
+#include "diffusion_filter.hpp"
 #include "weights.hpp"
 
 namespace spa {
@@ -40,6 +45,10 @@ struct CouplingConfig {
   // Height of the pressure probe, m: ΔP is recorded from the inlet plane to here after
   // every gas step (choose it above the bed surface; at or below 0: the outlet).
   double probe_height = 0.0;
+  // Averaging length b of the voidage and the drag, m (diffusion_filter.hpp). 0: the gas
+  // cell a particle's footprint touches is the averaging volume. Above 0 it must be wide
+  // enough for the largest particle (min_bandwidth), or the system is refused.
+  double bandwidth = 0.0;
   SpaScaling spa{};  // how drag and pressure force see a representative particle
   void validate() const;
 };
@@ -69,7 +78,8 @@ struct Vec2 {
 class CfdDem {
  public:
   // The gas step is dem.config().dt · dem_substeps. Throws ParameterError when the gas and
-  // the particle box differ or a gas cell is smaller than a particle's footprint.
+  // the particle box differ, a gas cell is smaller than a particle's footprint, or a
+  // bandwidth above 0 is narrower than the largest particle needs.
   CfdDem(DemSystem dem, const GasConfig& gas, const CouplingConfig& coupling);
 
   void step();  // exchange, gas step, DEM sub-steps
@@ -101,7 +111,8 @@ class CfdDem {
   // The probe's time series, one sample per gas step.
   const std::vector<PressureSample>& pressure_history() const { return pressure_history_; }
   double probe_height() const;
-  // The voidage the particles give the cells now (what the next gas step will use).
+  // The voidage the particles give the cells now, averaged over the bandwidth (what the
+  // next gas step will use).
   std::vector<double> voidage() const;
   // By particle id, at the last exchange: the voidage the particle saw (-), and the gas
   // velocity interpolated to it after the gas step (m/s).
@@ -133,6 +144,11 @@ class CfdDem {
 
   void exchange();         // steps 1–2 and the face coupling K, K ū_p
   void interpolate_gas();  // step 4: u and ∇p at the particles
+  void average_gas_velocity();  // u_avg_, v_avg_ from the gas's u, v
+  // The three staggered grids' averaging, one bandwidth.
+  struct Filters {
+    DiffusionFilter cell, x_face, y_face;
+  };
 
   DemSystem dem_;
   GasPhase gas_;
@@ -140,6 +156,8 @@ class CfdDem {
   const drag::DragModel* drag_;
   GasForce force_;
   FaceCoupling faces_;
+  Filters filters_;
+  std::vector<double> u_avg_, v_avg_;  // the gas velocity on the faces, averaged (m/s)
   std::vector<PressureSample> pressure_history_;
   std::vector<Weights> weights_;  // by particle index, valid from exchange to interpolate_gas
   // By particle id, set at each exchange: ε at the particle (-), drag coefficient c (N s/m),

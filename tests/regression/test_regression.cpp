@@ -3,7 +3,11 @@
 // cohesion) fails a named test instead of drifting through the nightly unnoticed.
 //
 // Provenance: the `smoke` preset at m = 3, seed 1, run by `spa-validate run … --preset smoke`
-// at the commit after d91ec9f (2026-12-17: the pour feeds its falling lattice into the DEM
+// at the commit after 682c099 (2026-12-22: the coupling averages voidage and drag over the
+// scenarios' bandwidth, 15 d, in place of the gas cell alone; on the smoke beds, 7 cells
+// wide, that is a wide kernel: dP at the top of the dry ramp fell 15%, 1201 to 1016 Pa,
+// and the dry bed's height at t = 0.05 s 2%); before that, the commit after d91ec9f
+// (2026-12-17: the pour feeds its falling lattice into the DEM
 // row by row, the same pour to round-off, which a 300-particle bed turns into another
 // realization of its packing: Group D's smoke bed went from area fraction 0.889, nearly
 // crystalline, to 0.842, 2.6% taller, so dP at the top of the ramp fell 10% (Group A's:
@@ -65,15 +69,15 @@ void expect_regression(const std::string& scenario, const std::vector<Stored>& s
 }
 
 TEST(Regression, GroupDDrySmokeAtM3) {
-  expect_regression("group_d_dry", {{2, 0.02008704084, 1201.387038, 0.01318947803, 0.05316943565}, {5, 0.05007875158, -8.801745044, 0.01505255533, 0.05509045396}});
+  expect_regression("group_d_dry", {{2, 0.02008704084, 1016.166569, 0.01316630624, 0.05314802184}, {5, 0.05007875158, 5.083473922, 0.01406090329, 0.05396597372}});
 }
 
 TEST(Regression, GroupDWetSmokeAtM3) {
-  expect_regression("group_d_wet", {{5, 0.05007875158, -8.190203279, 0.0150604034, 0.05505654368}});
+  expect_regression("group_d_wet", {{5, 0.05007875158, 5.0185348, 0.01402825864, 0.05401315301}});
 }
 
 TEST(Regression, GroupABubblingSmokeAtM3) {
-  expect_regression("group_a_bubbling", {{5, 0.05006134603, 18.27394093, 0.001902794421, 0.00600797481}});
+  expect_regression("group_a_bubbling", {{5, 0.05006134603, 18.14518734, 0.001921521599, 0.005920426574}});
 }
 
 }  // namespace

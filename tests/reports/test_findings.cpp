@@ -85,6 +85,7 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
   EXPECT_NEAR(m3.W_over_d, 140.0 / 3.0, 1e-9);
   EXPECT_EQ(m1.gas_cells, 20) << "0.14 m in the scenario's 7 mm cells";
   EXPECT_EQ(m3.gas_cells, 20) << "the same mesh at every m";
+  EXPECT_EQ(m3.bandwidth, 0.015) << "the scenario's averaging length, recorded";
   EXPECT_NEAR(m3.eps_0.mean, 0.451, 1e-12);
   // Ergun at zero slip: rho_p eps d² / (150 (1 − eps) μ_f) = 0.78238 s at eps_0 = 0.451, over
   // sqrt(d'/g) = 17.487 ms at m = 3; at m = 1 (eps_0 = 0.445), 0.76362 s over 10.096 ms.
@@ -92,9 +93,9 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
   EXPECT_NEAR(m1.tau_over_tg.mean, 75.633, 1e-3);
 
   const std::string md = umf_findings_markdown(st, rows);
-  for (const char* piece : {"| group_d_dry | 3 | 3 | 47 | 20 | 0.7699 ± 0.04813 | +10.0 ± 5.0% | ",
+  for (const char* piece : {"| group_d_dry | 3 | 3 | 47 | 20 | 15 | 0.7699 ± 0.04813 | +10.0 ± 5.0% | ",
                             " | +10.0 ± 2.5% | ",
-                            "| group_d_dry | 1 | 3 | 140 | 20 | 0.7 ± 0.04969 | - | ",
+                            "| group_d_dry | 1 | 3 | 140 | 20 | 15 | 0.7 ± 0.04969 | - | ",
                             " | 0.02 / 0.01 | n/a | n/a | 0.4450",
                             "| n/a | n/a | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | 44.74 ± 0.00 |"})
     EXPECT_NE(md.find(piece), std::string::npos) << piece << "\n" << md;

@@ -179,6 +179,34 @@ TEST(RunSetup, OnePhysicalMeshForEveryMagnification) {
   EXPECT_EQ(m6.analysis_nx, 41);
 }
 
+// The coupling's averaging length: one for every m, set by the ladder's largest d' (6 mm
+// for the 1 mm Group D particles: at least 13.3 mm), and refused at m = 1 too.
+TEST(RunSetup, OneBandwidthForEveryMagnificationWideEnoughForTheLargest) {
+  Settings s(scenario_schema());
+  s.load_file((kScenarios / "group_d_dry.ini").string());
+  for (int m : {1, 3, 6}) {
+    const RunSetup r = make_run_setup(s, SpaScaling{.m = m}, 1);
+    EXPECT_EQ(r.coupling.bandwidth, 0.015) << "the scenario's, m = " << m;
+    EXPECT_NO_THROW(check_coupling_bandwidth(s, r));
+  }
+  s.set("coupling.bandwidth=0.012", "test.ini:4");
+  const RunSetup m1 = make_run_setup(s, SpaScaling{.m = 1}, 1);
+  EXPECT_NE(error_of([&] { check_coupling_bandwidth(s, m1); })
+                .find("test.ini:4: coupling.bandwidth = 0.012 m is too narrow for d' = 0.006 m at m = 6"),
+            std::string::npos)
+      << error_of([&] { check_coupling_bandwidth(s, m1); });
+  EXPECT_NE(error_of([&] { check_coupling_bandwidth(s, m1); }).find("set it to at least 0.0133 m"), std::string::npos);
+  EXPECT_NO_THROW(check_coupling_bandwidth(s, m1, 1)) << "a ladder of m = 1 alone needs 2.2 mm";
+  s.set("coupling.bandwidth=0");
+  EXPECT_NE(error_of([&] { check_coupling_bandwidth(s, make_run_setup(s, SpaScaling{.m = 6}, 1)); })
+                .find("would see 0.382 of its own solid"),
+            std::string::npos)
+      << "the footprint alone: 38% of a 7 mm cell (0.5 x 1.5 m in 71 x 214 cells)";
+  // A mesh that scales with d' (4 d' cells) keeps the footprint alone within the rule.
+  s.set("gas.cell_size=0");
+  EXPECT_NO_THROW(check_coupling_bandwidth(s, make_run_setup(s, SpaScaling{.m = 6}, 1)));
+}
+
 // The time step is not something the comparison varies: every m and arm of a scenario
 // steps with the original pair's dt (a naive m = 6 pair's own t_c is 6^1.5 = 15 times longer).
 TEST(RunSetup, EveryBedOfAScenarioStepsWithTheOriginalTimeStep) {
@@ -297,6 +325,10 @@ TEST(StudyOptions, EveryShippedPresetSetsUpEveryRunItNames) {
         s.load_file((kScenarios / (name + ".ini")).string());
         s.load_preset(e.path().string(), name, all);
         const RunSetup r = make_run_setup(s, SpaScaling{.m = m}, 1, largest);
+        EXPECT_NO_THROW(check_coupling_bandwidth(s, r, largest)) << e.path() << " " << name << " m = " << m;
+        if (e.path().stem() == "bandwidth-wide") {
+          EXPECT_EQ(r.coupling.bandwidth, name == "group_d_dry" ? 0.030 : 0.003) << name << ": twice the scenario's";
+        }
         if (e.path().stem() == "mesh-fine" && name == "group_d_dry") {
           EXPECT_EQ(r.gas.nx, 40) << "0.14 m in 3.5 mm cells";
           EXPECT_EQ(r.analysis_nx, 20) << "the analysis grid stays the common one";
@@ -305,8 +337,8 @@ TEST(StudyOptions, EveryShippedPresetSetsUpEveryRunItNames) {
       }
   }
   // paper, nightly, smoke: 4 scenarios x 3 m; mesh-fine 2 x 1; wide 2 x 3; paper-width 1 x 2;
-  // spring-2 and spring-20 1 x 3 each.
-  EXPECT_EQ(checked, 3 * 4 * 3 + 2 + 6 + 2 + 2 * 3);
+  // spring-2 and spring-20 1 x 3 each; bandwidth-wide 2 x 2.
+  EXPECT_EQ(checked, 3 * 4 * 3 + 2 + 6 + 2 + 2 * 3 + 4);
 }
 
 // The control arms: the nightly runs the naive one, the smoke none; spa is what is tested,

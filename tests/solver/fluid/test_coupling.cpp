@@ -36,10 +36,13 @@ GasConfig gas_config(double width, double height, int nx, int ny, double depth, 
   return g;
 }
 
-TEST(Coupling, MomentumGivenToParticlesIsTakenFromTheGasToRoundOff) {
+// With and without the averaging kernel (b = 6 mm: 1.2 cells, 3 d).
+class Momentum : public ::testing::TestWithParam<double> {};
+
+TEST_P(Momentum, GivenToParticlesIsTakenFromTheGasToRoundOff) {
   const double d = 2e-3;
   DemSystem bed = pour_bed(dem_config(0.06, 0.12, d, 2650.0), {.n = 400, .d = d, .rho_p = 2650.0});
-  CfdDem s(std::move(bed), gas_config(0.06, 0.12, 12, 24, d, 0.8), {});
+  CfdDem s(std::move(bed), gas_config(0.06, 0.12, 12, 24, d, 0.8), {.bandwidth = GetParam()});
   for (int k = 0; k < 20; ++k) {
     s.step();
     const Vec2 on_particles = s.drag_on_particles(), on_gas = s.force_on_gas();
@@ -49,6 +52,9 @@ TEST(Coupling, MomentumGivenToParticlesIsTakenFromTheGasToRoundOff) {
     EXPECT_NEAR(on_particles.y, -on_gas.y, 1e-12 * scale);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Coupling, Momentum, ::testing::Values(0.0, 0.006),
+                         [](const auto& info) { return info.param == 0.0 ? "FootprintOnly" : "Bandwidth6mm"; });
 
 // The drag law's terminal slip w for a particle of diameter d at voidage eps: drag balances
 // weight less buoyancy, β V_p w/(1 − ε) = (ρ_p − ρ_f) V_p g. Bisection on the law itself.
@@ -235,18 +241,139 @@ TEST(Coupling, CellsSmallerThanAParticleAreRefused) {
 }
 
 TEST(Coupling, OneAndTwoThreadsGiveTheSameBits) {
-  auto run = [](int threads) {
-    return with_threads(threads, [] {
-      const double d = 2e-3;
-      DemSystem bed = pour_bed(dem_config(0.06, 0.12, d, 2650.0), {.n = 400, .d = d, .rho_p = 2650.0});
-      CfdDem s(std::move(bed), gas_config(0.06, 0.12, 12, 24, d, 2.0), {});
-      for (int k = 0; k < 30; ++k) s.step();
-      return std::make_pair(s.dem().particles(), s.gas().p());
-    });
-  };
-  const auto one = run(1), two = run(2);
-  EXPECT_TRUE(same_state_bitwise(one.first, two.first));
-  EXPECT_EQ(one.second, two.second);
+  for (double bandwidth : {0.0, 0.006}) {
+    auto run = [bandwidth](int threads) {
+      return with_threads(threads, [bandwidth] {
+        const double d = 2e-3;
+        DemSystem bed = pour_bed(dem_config(0.06, 0.12, d, 2650.0), {.n = 400, .d = d, .rho_p = 2650.0});
+        CfdDem s(std::move(bed), gas_config(0.06, 0.12, 12, 24, d, 2.0), {.bandwidth = bandwidth});
+        for (int k = 0; k < 30; ++k) s.step();
+        return std::make_pair(s.dem().particles(), s.gas().p());
+      });
+    };
+    const auto one = run(1), two = run(2);
+    EXPECT_TRUE(same_state_bitwise(one.first, two.first)) << "b = " << bandwidth;
+    EXPECT_EQ(one.second, two.second) << "b = " << bandwidth;
+  }
+}
+
+// ---- The averaging length (coupling/diffusion_filter.hpp) ----------------------------
+// Group D at the nightly's mesh: original d = 1 mm, cells 7 mm, and the representative of
+// m = 6 (d' = 6 mm, 1.17 d' per cell) in a bed one d' deep.
+constexpr double kDOriginal = 1e-3, kCell = 0.007, kRhoD = 2650.0;
+
+struct LoneParticle {
+  SpaScaling spa;
+  double bandwidth;
+};
+
+// The drag a lone particle (of spa's m) feels at (x, y) in a still 0.14 x 0.28 m column,
+// over the single-particle drag (ε → 1), at a slip w (m/s).
+double lone_drag_ratio(const LoneParticle& c, double x, double y, double w) {
+  DemConfig cfg = dem_config(0.14, 0.28, kDOriginal, kRhoD);
+  cfg.material = c.spa.contact(cfg.material);
+  DemSystem dem(cfg);
+  ParticleSpec p = c.spa.particle(x, y, kDOriginal, kRhoD);
+  p.vy = -w;
+  dem.add_particle(p);
+  const double d_rep = p.d;
+  CfdDem s(std::move(dem), gas_config(0.14, 0.28, 20, 40, d_rep, 0.0),
+           {.bandwidth = c.bandwidth, .spa = c.spa});
+  s.step_gas();
+  const double eps = s.particle_voidage()[0];
+  const auto& law = s.drag_model();
+  return particle_drag_coefficient(law, c.spa, eps, d_rep, kMuF, kRhoF, w) /
+         particle_drag_coefficient(law, c.spa, 1.0 - 1e-12, d_rep, kMuF, kRhoF, w);
+}
+
+// The largest drag ratio over 5 x 5 places within one cell in the middle of the column (a
+// cell corner at 0.07, 0.14 m) and the slips of the Group D bed (0.3 and 8 m/s).
+double worst_lone_drag_ratio(const LoneParticle& c) {
+  double worst = 0.0;
+  for (int a = 0; a < 5; ++a)
+    for (int b = 0; b < 5; ++b)
+      for (double w : {0.3, 8.0})
+        worst = std::max(worst, lone_drag_ratio(c, 0.07 + 0.2 * a * kCell, 0.14 + 0.2 * b * kCell, w));
+  return worst;
+}
+
+const SpaScaling kM6{.m = 6}, kM1{.m = 1};
+// The Group D scenarios' bandwidth, 15 mm (2.5 d' at m = 6). The lone representative
+// would pass from 13.3 mm on; the tiled bed below needs 15 mm (at 14 mm its worst cell is
+// 0.0101 off), and that is what set it.
+constexpr double kBandwidthD = 0.015;
+
+TEST(Bandwidth, ALoneRepresentativeFeelsTheSingleParticleDragWhereverItSits) {
+  EXPECT_LE(worst_lone_drag_ratio({kM6, kBandwidthD}), 1.10);
+}
+
+// The original particle needs no rule of its own: the kernel that m = 6 needs is wider
+// than its own would be. (Leaving a particle's own volume out of the voidage it sees would
+// also give ε → 1 when alone, but in a cell of one or two representatives it would shift
+// the dense bed's voidage by a whole particle, so the kernel, not an exclusion, does it.)
+TEST(Bandwidth, ALoneOriginalParticleFeelsTheSingleParticleDragToo) {
+  EXPECT_LE(worst_lone_drag_ratio({kM1, kBandwidthD}), 1.10);
+}
+
+// The defect the kernel removes: the footprint alone on cells 1.17 d' wide.
+TEST(Bandwidth, WithoutTheKernelALoneRepresentativeSeesItsOwnSolid) {
+  EXPECT_GT(worst_lone_drag_ratio({kM6, 0.0}), 1.20);
+}
+
+TEST(Bandwidth, ABandwidthNarrowerThanTheParticleNeedsIsRefused) {
+  DemSystem dem(dem_config(0.14, 0.28, kDOriginal, kRhoD));
+  dem.add_particle(kM6.particle(0.07, 0.14, kDOriginal, kRhoD));
+  try {
+    CfdDem s(std::move(dem), gas_config(0.14, 0.28, 20, 40, 0.006, 0.0), {.bandwidth = 0.010, .spa = kM6});
+    FAIL() << "expected ParameterError";
+  } catch (const ParameterError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("too narrow"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("use at least 0.0133"), std::string::npos) << msg;
+  }
+}
+
+// A box tiled by touching m = 6 representatives (square lattice, 21 x 14 in 0.126 x
+// 0.084 m, cells 7 mm: the lattice and the mesh out of step), voidage 1 − π/6.
+std::vector<double> lattice_voidage(double bandwidth) {
+  const double a = 6 * kDOriginal, w = 21 * a, h = 14 * a;
+  DemConfig cfg = dem_config(w, h, kDOriginal, kRhoD);
+  cfg.material = kM6.contact(cfg.material);
+  DemSystem dem(cfg);
+  for (int j = 0; j < 14; ++j)
+    for (int i = 0; i < 21; ++i) dem.add_particle(kM6.particle((i + 0.5) * a, (j + 0.5) * a, kDOriginal, kRhoD));
+  const CfdDem s(std::move(dem), gas_config(w, h, 18, 12, a, 0.0), {.bandwidth = bandwidth, .spa = kM6});
+  return s.voidage();
+}
+
+double worst_deviation(const std::vector<double>& eps, double target) {
+  double worst = 0.0;
+  for (double e : eps) worst = std::max(worst, std::abs(e - target));
+  return worst;
+}
+
+TEST(Bandwidth, AUniformBedOfRepresentativesGivesItsVoidageInEveryCell) {
+  const double bed = 1.0 - std::numbers::pi / 6.0;
+  EXPECT_LE(worst_deviation(lattice_voidage(kBandwidthD), bed), 0.01);
+  // The footprint alone puts 0, 1 or 2 footprint columns in a cell out of step with them.
+  EXPECT_GT(worst_deviation(lattice_voidage(0.0), bed), 0.02);
+}
+
+// Particles touching the walls and sitting in the corners: the kernel keeps their solid
+// in the box (no-flux walls), so the grid holds what the particles hold.
+TEST(Bandwidth, TheGridHoldsTheParticlesSolidVolumeNextToWallsToo) {
+  const double r = 3 * kDOriginal, w = 0.14, h = 0.28;
+  DemConfig cfg = dem_config(w, h, kDOriginal, kRhoD);
+  cfg.material = kM6.contact(cfg.material);
+  DemSystem dem(cfg);
+  const double places[][2] = {{r, r}, {w - r, r}, {r, h - r}, {w - r, h - r}, {r, 0.1}, {w - r, 0.13},
+                              {0.05, r}, {0.09, h - r}, {0.07, 0.14}, {0.0731, 0.2034}};
+  for (const auto& xy : places) dem.add_particle(kM6.particle(xy[0], xy[1], kDOriginal, kRhoD));
+  const CfdDem s(std::move(dem), gas_config(w, h, 20, 40, 2 * r, 0.0), {.bandwidth = kBandwidthD, .spa = kM6});
+  double solid = 0.0;
+  for (double e : s.voidage()) solid += (1.0 - e) * kCell * kCell * 2 * r;
+  const double particles = std::size(places) * std::numbers::pi / 6.0 * std::pow(2 * r, 3);
+  EXPECT_NEAR(solid, particles, 1e-12 * particles);
 }
 
 TEST(Coupling, RestartFromACheckpointContinuesBitwise) {
