@@ -136,7 +136,8 @@ std::string meta_json(const RunMeta& m) {
                   {"particles", m.particles},
                   {"dP_weight", m.dP_weight},
                   {"packing", {{"area_fraction", m.packing.area_fraction}, {"voidage", m.packing.voidage},
-                               {"coordination", m.packing.coordination}, {"height", m.packing.height}}}};
+                               {"coordination", m.packing.coordination}, {"height", m.packing.height},
+                               {"pour_time", m.packing.pour_time}}}};
   return j.dump(2) + "\n";
 }
 
@@ -167,7 +168,8 @@ RunMeta read_meta(const std::string& path) {
   if (j.contains("packing") && j["packing"].is_object()) {
     const json& k = j["packing"];
     m.packing = {optional_field(k, "area_fraction", 0.0), optional_field(k, "voidage", 0.0),
-                 optional_field(k, "coordination", 0.0), optional_field(k, "height", 0.0)};
+                 optional_field(k, "coordination", 0.0), optional_field(k, "height", 0.0),
+                 optional_field(k, "pour_time", 0.0)};
   }
   return m;
 }

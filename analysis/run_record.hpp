@@ -49,6 +49,7 @@ struct RunId {
 // the area fraction), contacts per particle, the surface height (m). Zeros: not recorded.
 struct BedPacking {
   double area_fraction = 0.0, voidage = 0.0, coordination = 0.0, height = 0.0;
+  double pour_time = 0.0;  // simulated time the pour took to rest, s (0: recorded before it was)
 };
 
 // meta.json: a finished run. `schema` is the record's version (kRunRecordSchema when

@@ -45,7 +45,8 @@ void BedSpec::validate() const {
   require_in("bed settle_tau_over_tg", settle_tau_over_tg, "", positive());
   require_in("bed settle_speed", settle_speed, "", positive());
   require_in("bed settle_max_over_tg", settle_max_over_tg, "", positive());
-  require_in("bed relax_over_tg", relax_over_tg, "", non_negative());
+  require_in("bed rest_ke", rest_ke, "", positive());
+  require_in("bed rest_d", rest_d, "m", non_negative());
   require_in("bed lever_ratio", lever_ratio, "", open_closed(0.0, 1.0));
 }
 
@@ -255,8 +256,30 @@ DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgres
     }
   }
   s.remove_external_force(drag);
-  run_unless_stopped(s, static_cast<std::int64_t>(std::ceil(bed.relax_over_tg * t_g / cfg.dt)), stop);
+  const double d_rest = bed.rest_d > 0.0 ? bed.rest_d : bed.d;
+  while (true) {
+    run_unless_stopped(s, chunk, stop);
+    const double ke = kinetic_over_weight(s, d_rest);
+    if (progress) progress(s.time(), s.max_speed());
+    if (ke < bed.rest_ke) break;
+    if (s.time() > bed.settle_max_over_tg * t_g) {
+      std::ostringstream msg;
+      msg << "bed did not come to rest within settle_max_over_tg = " << bed.settle_max_over_tg << " t_g = "
+          << bed.settle_max_over_tg * t_g << " s (kinetic energy per particle " << ke << " M g d, at rest below "
+          << bed.rest_ke << ")";
+      throw SimulationError(msg.str());
+    }
+  }
   return s;
+}
+
+double kinetic_over_weight(const DemSystem& s, double d_rest) {
+  const Particles& p = s.particles();
+  if (p.size() == 0) return 0.0;
+  const double mass = std::accumulate(p.mass.begin(), p.mass.end(), 0.0);
+  const Energy e = s.energy();
+  const double g = std::hypot(s.config().gx, s.config().gy);
+  return (e.translational + e.rotational) / (mass * g * d_rest);
 }
 
 void tag_half_sets(DemSystem& s) {

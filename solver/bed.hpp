@@ -41,7 +41,13 @@ struct BedSpec {
   double settle_tau_over_tg = 5.0;     // settling drag time scale τ_settle / t_g, -
   double settle_speed = 1e-3;          // settled when every |v| < settle_speed · sqrt(|g| d), -
   double settle_max_over_tg = 1000.0;  // give up (error) after this long, in t_g, -
-  double relax_over_tg = 2.0;          // plain DEM after the drag is removed, in t_g, -
+  // After the drag is removed, plain DEM until the bed is at rest: the mean kinetic energy
+  // per particle (translation and rotation) below rest_ke · M g rest_d, tested every t_g.
+  // rest_d is the original particle's diameter, so that a bed is at rest at the same speeds
+  // at every m, as SPA keeps v' = v (M' = m³ M cancels); the former fixed 2 t_g of plain
+  // DEM was shorter than a tall bed's acoustic period and checked nothing.
+  double rest_ke = 1e-6;  // -
+  double rest_d = 0.0;    // m; 0: d
   double lever_ratio = 1.0;     // rotation radius / contact radius (SpaScaling::rotation_ratio), -
   // Rows join the DEM as the bed reaches them; false steps the whole lattice from the
   // start: the same pour, its fall 1.7x dearer, the reference the feeding is tested on.
@@ -59,10 +65,15 @@ using StopRequested = std::function<bool()>;
 struct PourStopped {};
 
 // Places bed.n particles on a jittered lattice, lets them fall and settle under a settling
-// drag until every speed is below the threshold, then relaxes them without it. The bed
-// depends on cfg, bed and the thread count only, never on progress or stop.
+// drag until every speed is below the threshold, then relaxes them without it until they
+// are at rest (BedSpec::rest_ke); the returned system's time() is how long the pour took.
+// The bed depends on cfg, bed and the thread count only, never on progress or stop.
 DemSystem pour_bed(const DemConfig& cfg, const BedSpec& bed, const SettleProgress& progress = {},
                    const StopRequested& stop = {});
+
+// The mean kinetic energy per particle (translation and rotation) over M g d_rest, M the
+// particles' mean mass: the pour's rest criterion (BedSpec::rest_ke).
+double kinetic_over_weight(const DemSystem& s, double d_rest);
 
 // The half-set of a particle in the static bed (the paper's H_L is the mean height of the
 // lower half), kept in Particles::tag.

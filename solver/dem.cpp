@@ -140,21 +140,42 @@ void DemSystem::remove_external_force(const ExternalForce& f) {
   external_.erase(std::remove(external_.begin(), external_.end(), &f), external_.end());
 }
 
-void DemSystem::prepare() {
-  if (prepared_) return;
-  timestep_report();
+void DemSystem::set_list_cutoff() {
   const double d_max = 2.0 * *std::max_element(p_.radius.begin(), p_.radius.end());
   // The list reaches as far as the cohesion law acts (0 when dry), in the pair's own gap.
   const CohesionConfig& coh = cfg_.cohesion;
   list_.set_cutoff(cfg_.skin_over_d * d_max, cohesion_law_->range(coh.radius_ratio * 0.5 * d_max) / coh.gap_ratio);
+}
+
+void DemSystem::prepare() {
+  if (prepared_) return;
+  timestep_report();
+  set_list_cutoff();
   f_.resize(p_.size());
   v_pred_ = {p_.vx, p_.vy, p_.omega};  // at t = 0 the prediction is the velocity itself
-  wall_history_.assign(p_.size(), {0.0, 0.0, 0.0, 0.0});
-  wall_bridge_.assign(p_.size(), {0, 0, 0, 0});
+  if (wall_history_.size() != p_.size()) {  // else continued_with brought them
+    wall_history_.assign(p_.size(), {0.0, 0.0, 0.0, 0.0});
+    wall_bridge_.assign(p_.size(), {0, 0, 0, 0});
+  }
   rebuild_neighbors();
   compute_forces(0.0, 0.0);
   check_overlap();
   prepared_ = true;
+}
+
+DemSystem DemSystem::continued_with(const DemConfig& cfg) const {
+  if (cfg.width != cfg_.width || cfg.height != cfg_.height)
+    throw ParameterError("DemSystem::continued_with: the box differs (the state belongs to its walls)");
+  // Not prepared: the first step prepares it with the external forces it has by then (the
+  // gas), and the list rebuild carries the springs over from the copied list.
+  DemSystem s(cfg);
+  s.p_ = p_;
+  s.list_ = list_;
+  s.pair_history_ = pair_history_;
+  s.pair_bridge_ = pair_bridge_;
+  s.wall_history_ = wall_history_;
+  s.wall_bridge_ = wall_bridge_;
+  return s;
 }
 
 void DemSystem::rebuild_neighbors() {

@@ -127,6 +127,13 @@ class DemSystem {
   // check_timestep for the current particles.
   TimestepReport timestep_report() const;
 
+  // This system's full state — positions, velocities, tangential springs of particle and
+  // wall contacts, liquid bridges — under another configuration (time step, cohesion) of
+  // the same box, from t = 0: a poured bed continues as the run's bed, rather than a bed
+  // rebuilt from its positions alone (velocities zeroed, springs dropped). Its first step
+  // computes the forces at the new configuration and keeps the springs as they are.
+  DemSystem continued_with(const DemConfig& cfg) const;
+
   // Relabels the particles (Particles::tag) by id; labels carry no physics.
   void set_tags(const std::vector<std::int32_t>& tag_by_id);
 
@@ -168,6 +175,7 @@ class DemSystem {
   };
 
   void rebuild_neighbors();
+  void set_list_cutoff();  // skin and the cohesion law's reach, for the current particles
   void size_scratch();  // per-step work arrays: pair forces and damping, predicted velocities
   // F(x(t+dt), v_pred) into f_, then v += kick F/M (kick = dt/2; 0 at set-up, which also
   // leaves the tangential springs as they are via dt_history = 0).

@@ -67,16 +67,19 @@ struct PouredBed {
   analysis::BedPacking packing;  // of the settled bed, before fluidization
 };
 
-// Area fraction, voidage as the coupling sees it, coordination and height of a settled bed.
+// Area fraction, voidage as the coupling sees it, coordination and height of a settled bed,
+// and how long its pour took.
 analysis::BedPacking packing_of(DemSystem& settled) {
   settled.prepare();  // the contacts of the settled state (this copy is not the run's bed)
   const BedStats st = measure_bed(settled);
   return {.area_fraction = st.packing_fraction, .voidage = pseudo_2d_voidage(st.packing_fraction),
-          .coordination = st.coordination, .height = st.height};
+          .coordination = st.coordination, .height = st.height, .pour_time = settled.time()};
 }
 
 // The bed of representative particles, poured dry at the largest stable step and tagged by
-// half-set, then re-created at the run's step with its cohesion. The settled bed depends
+// half-set, then continued at the run's step with its cohesion: the same velocities and
+// tangential springs, so the bed whose packing is recorded is the bed that runs (it was
+// rebuilt from its positions alone before). The settled bed depends
 // only on the inputs that shape it (bed, contact, magnification, rotation, seed) and on the
 // build that poured it, so it is cached under a hash of exactly those: runs that differ in
 // gas, inlet or run length share one pour. Returned with the packing it settled to.
@@ -112,11 +115,8 @@ PouredBed poured_bed(const RunSetup& r, const Settings& s, const std::string& bu
     bed.save_checkpoint(cached.string());
     return bed;
   }();
-  DemSystem bed(r.dem);
-  const Particles& p = settled.particles();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    bed.add_particle({.x = p.x[i], .y = p.y[i], .d = 2.0 * p.radius[i], .mass = p.mass[i], .tag = p.tag[i], .lever = p.lever[i]});
-  return {std::move(bed), packing_of(settled)};
+  analysis::BedPacking packing = packing_of(settled);
+  return {settled.continued_with(r.dem), std::move(packing)};
 }
 
 }  // namespace

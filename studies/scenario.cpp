@@ -206,7 +206,8 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
   r.dem.dt = s.real("coupling.dt_over_tc") * HookeContact(original).contact_time(0.5 * sphere_mass(rho_p, d));
   r.dem.validate();
 
-  r.bed = {.n = static_cast<std::int32_t>(n), .d = d_rep, .rho_p = rho_p, .seed = seed, .lever_ratio = spa.rotation_ratio()};
+  r.bed = {.n = static_cast<std::int32_t>(n), .d = d_rep, .rho_p = rho_p, .seed = seed, .rest_d = d,
+           .lever_ratio = spa.rotation_ratio()};
 
   r.gas.width = r.dem.width;
   r.gas.height = r.dem.height;

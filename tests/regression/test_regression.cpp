@@ -3,7 +3,10 @@
 // cohesion) fails a named test instead of drifting through the nightly unnoticed.
 //
 // Provenance: the `smoke` preset at m = 3, seed 1, run by `spa-validate run … --preset smoke`
-// at the commit after 682c099 (2026-12-22: the coupling averages voidage and drag over the
+// at the commit after e760771 (2026-12-22: the pour ends when the bed is at rest by its
+// kinetic energy, and the run continues the poured bed with its velocities and tangential
+// springs instead of rebuilding it from positions: dP and H_L move in the 4th digit); before
+// that, the commit after 682c099 (2026-12-22: the coupling averages voidage and drag over the
 // scenarios' bandwidth, 15 d, in place of the gas cell alone; on the smoke beds, 7 cells
 // wide, that is a wide kernel: dP at the top of the dry ramp fell 15%, 1201 to 1016 Pa,
 // and the dry bed's height at t = 0.05 s 2%); before that, the commit after d91ec9f
@@ -69,15 +72,15 @@ void expect_regression(const std::string& scenario, const std::vector<Stored>& s
 }
 
 TEST(Regression, GroupDDrySmokeAtM3) {
-  expect_regression("group_d_dry", {{2, 0.02008704084, 1016.166569, 0.01316630624, 0.05314802184}, {5, 0.05007875158, 5.083473922, 0.01406090329, 0.05396597372}});
+  expect_regression("group_d_dry", {{2, 0.02008704084, 1016.264993, 0.0131660839, 0.05314776533}, {5, 0.05007875158, 5.057554078, 0.01405933227, 0.05396619218}});
 }
 
 TEST(Regression, GroupDWetSmokeAtM3) {
-  expect_regression("group_d_wet", {{5, 0.05007875158, 5.0185348, 0.01402825864, 0.05401315301}});
+  expect_regression("group_d_wet", {{5, 0.05007875158, 5.119845816, 0.01402040284, 0.05400548803}});
 }
 
 TEST(Regression, GroupABubblingSmokeAtM3) {
-  expect_regression("group_a_bubbling", {{5, 0.05006134603, 18.14518734, 0.001921521599, 0.005920426574}});
+  expect_regression("group_a_bubbling", {{5, 0.05006134603, 17.9674591, 0.001921890222, 0.00592133432}});
 }
 
 }  // namespace

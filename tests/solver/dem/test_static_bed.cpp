@@ -160,3 +160,52 @@ TEST(StaticBed, TooManyParticlesForTheBoxIsAnError) {
 
 }  // namespace
 }  // namespace spa::test
+
+namespace spa::test {
+namespace {
+
+// A 400-particle bed of the 3 mm test particles, poured at rest (BedSpec::rest_ke).
+DemSystem small_poured_bed() {
+  DemConfig cfg;
+  cfg.width = 0.06;
+  cfg.height = 0.1;
+  cfg.dt = 0.05 * HookeContact(cfg.material).contact_time(0.5 * kMass());
+  return pour_bed(cfg, {.n = 400, .d = kD, .rho_p = kRho});
+}
+
+double max_speed_over(DemSystem s, double seconds) {
+  double v = 0.0;
+  while (s.time() < seconds) {
+    s.step();
+    v = std::max(v, s.max_speed());
+  }
+  return v;
+}
+
+TEST(StaticBed, ThePourEndsAtRestByItsKineticEnergy) {
+  const DemSystem s = small_poured_bed();
+  const BedSpec spec{};
+  EXPECT_LT(kinetic_over_weight(s, kD), spec.rest_ke);
+  EXPECT_GT(s.time(), 0.0) << "the pour's length is the system's time";
+}
+
+// Continued, the poured bed keeps its velocities and tangential springs and stays at rest;
+// rebuilt from its positions alone (springs dropped), the same bed slips as its friction
+// takes up the load again.
+TEST(StaticBed, AContinuedBedStaysAtRestWhereARebuiltOneSlips) {
+  const DemSystem poured = small_poured_bed();
+  DemConfig run = poured.config();
+  run.dt *= 0.5;  // another step, as the runs use
+  const double t_g = std::sqrt(kD / 9.81), v_scale = std::sqrt(9.81 * kD);
+  const double continued = max_speed_over(poured.continued_with(run), 2.0 * t_g);
+  DemSystem rebuilt(run);
+  const Particles& p = poured.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    rebuilt.add_particle({.x = p.x[i], .y = p.y[i], .d = 2.0 * p.radius[i], .mass = p.mass[i], .tag = p.tag[i]});
+  const double from_positions = max_speed_over(std::move(rebuilt), 2.0 * t_g);
+  EXPECT_LT(continued, 2e-3 * v_scale) << "rebuilt: " << from_positions / v_scale << " sqrt(g d)";
+  EXPECT_GT(from_positions, 5.0 * continued) << "continued: " << continued / v_scale << " sqrt(g d)";
+}
+
+}  // namespace
+}  // namespace spa::test
