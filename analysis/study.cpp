@@ -15,6 +15,7 @@
 #include "ini.hpp"
 #include "metrics.hpp"
 #include "run_record.hpp"
+#include "solver/bed.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/params.hpp"
 #include "vtk.hpp"
@@ -145,7 +146,7 @@ void voidage_at_umf(RunAnalysis& r) {
   if (!k || !(r.packing.height > 0.0)) return;
   r.eps_mf = 1.0 - (1.0 - r.packing.voidage) * r.packing.height / r.bed_height[*k];
   if (r.particle_snapshots.empty() || r.particle_snapshots.back().t < r.t[*k]) return;
-  r.eps_end = bulk_voidage(read_particles_vtk(r.particle_snapshots.back().file), r.bed_width);
+  r.eps_end = bulk_voidage(read_particles_vtk(r.particle_snapshots.back().file), r.bed_width, spa::window_diameter(r.d));
 }
 
 // u_mf only where u0 falls after its maximum: a run that never defluidizes has no branch.

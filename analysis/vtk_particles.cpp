@@ -94,13 +94,13 @@ double velocity_fluctuation(const ParticleSnapshot& s, const std::vector<std::si
 
 }  // namespace
 
-double bulk_voidage(const ParticleSnapshot& s, double bed_width) {
-  return voidage_of(measure_bed_shape(s.x, s.y, radii(s), bed_width));
+double bulk_voidage(const ParticleSnapshot& s, double bed_width, double d_window) {
+  return voidage_of(measure_bed_shape(s.x, s.y, radii(s), bed_width, d_window));
 }
 
-Bulk measure_bulk(const ParticleSnapshot& s, double bed_width) {
+Bulk measure_bulk(const ParticleSnapshot& s, double bed_width, double d_window) {
   const std::vector<double> radius = radii(s);
-  const BedShape shape = measure_bed_shape(s.x, s.y, radius, bed_width);
+  const BedShape shape = measure_bed_shape(s.x, s.y, radius, bed_width, d_window);
   std::vector<std::size_t> inside;
   if (shape.packing_fraction > 0.0)
     for (std::size_t i = 0; i < s.x.size(); ++i)

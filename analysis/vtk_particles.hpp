@@ -34,9 +34,10 @@ ParticleSnapshot read_particles_vtk(const std::string& path);
 double particles_vtk_time(const std::string& path);
 
 // The bulk voidage of a snapshot's bed in a box bed_width wide, measured as the pour's bed
-// is (solver/bed.hpp measure_bed_shape: 3 d' from walls, bottom and surface; pseudo-2D),
-// NaN when the bed is too thin for that window.
-double bulk_voidage(const ParticleSnapshot& s, double bed_width);
+// is (solver/bed.hpp measure_bed_shape: 3 d_window from walls, bottom and surface, the
+// surface from the area-fraction profile; pseudo-2D), NaN when the bed is too thin for
+// that window. d_window: window_diameter(d) of the original d, the same region for every m.
+double bulk_voidage(const ParticleSnapshot& s, double bed_width, double d_window);
 
 // The bulk of a snapshot's bed in that window, NaN throughout where bulk_voidage is NaN:
 // its voidage, and what it does not tell, how connected and how mobile the bed is.
@@ -52,6 +53,6 @@ struct Bulk {
   // fluctuation in m/s a representative moves m times fewer of its own diameters.
   double v_over_d = 0.0;
 };
-Bulk measure_bulk(const ParticleSnapshot& s, double bed_width);
+Bulk measure_bulk(const ParticleSnapshot& s, double bed_width, double d_window);
 
 }  // namespace spa::analysis

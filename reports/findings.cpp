@@ -184,7 +184,8 @@ std::vector<CollapsePoint> collapse_findings(const analysis::Study& study) {
           if (snap.t < t_fall) continue;
           Seeds& point = at[std::lround(snap.t * 1e3)];
           point.u0 = inlet_at(*r, snap.t);
-          const analysis::Bulk bulk = analysis::measure_bulk(analysis::read_particles_vtk(snap.file), r->bed_width);
+          const analysis::Bulk bulk =
+              analysis::measure_bulk(analysis::read_particles_vtk(snap.file), r->bed_width, window_diameter(r->d));
           point.eps[j].push_back(bulk.voidage);
           point.Z[j].push_back(bulk.coordination);
           point.v_over_d[j].push_back(bulk.v_over_d);

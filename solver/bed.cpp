@@ -296,40 +296,87 @@ void tag_half_sets(DemSystem& s) {
   s.set_tags(tag_by_id);
 }
 
-BedShape measure_bed_shape(std::span<const double> x, std::span<const double> y, std::span<const double> radius,
-                           double width) {
-  BedShape shape;
-  const std::size_t n = x.size();
-  if (n == 0) return shape;
-  const double d = 2.0 * *std::max_element(radius.begin(), radius.end());
+namespace {
 
-  const int n_cols = std::max(1, static_cast<int>(width / (2.0 * d)));
-  std::vector<double> col_top(static_cast<std::size_t>(n_cols), 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int c = std::clamp(static_cast<int>(x[i] / width * n_cols), 0, n_cols - 1);
-    col_top[static_cast<std::size_t>(c)] = std::max(col_top[static_cast<std::size_t>(c)], y[i] + radius[i]);
-  }
-  shape.height = std::accumulate(col_top.begin(), col_top.end(), 0.0) / n_cols;
+// Area of a disc of radius r centred at height yc below the line y = h.
+double disc_area_below(double yc, double r, double h) {
+  const double u = std::clamp((h - yc) / r, -1.0, 1.0);
+  return r * r * (0.5 * std::numbers::pi + u * std::sqrt(1.0 - u * u) + std::asin(u));
+}
 
-  shape.x_lo = 3 * d;
-  shape.x_hi = width - 3 * d;
-  shape.y_lo = 3 * d;
-  shape.y_hi = shape.height - 3 * d;
-  if (shape.x_hi > shape.x_lo && shape.y_hi > shape.y_lo) {
-    double area = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (shape.in_window(x[i], y[i])) area += std::numbers::pi * radius[i] * radius[i];
-    shape.packing_fraction = area / ((shape.x_hi - shape.x_lo) * (shape.y_hi - shape.y_lo));
+// The discs' area fraction in horizontal slabs `slab` thick from the floor up, each disc
+// shared between the slabs it spans by its exact area in each.
+std::vector<double> area_profile(std::span<const double> y, std::span<const double> radius, double width, double slab) {
+  double top = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) top = std::max(top, y[i] + radius[i]);
+  std::vector<double> area(static_cast<std::size_t>(top / slab) + 1, 0.0);
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    const auto k0 = static_cast<std::size_t>(std::max(0.0, (y[i] - radius[i]) / slab));
+    const auto k1 = std::min(area.size() - 1, static_cast<std::size_t>((y[i] + radius[i]) / slab));
+    for (std::size_t k = k0; k <= k1; ++k)
+      area[k] += disc_area_below(y[i], radius[i], (k + 1) * slab) - disc_area_below(y[i], radius[i], k * slab);
   }
+  for (double& a : area) a /= width * slab;
+  return area;
+}
+
+// Where the profile, read from the top down, first reaches `level`: linear between slab
+// centres, which puts a sharp step at its own height.
+double surface_of(const std::vector<double>& phi, double slab, double level) {
+  for (std::size_t k = phi.size(); k-- > 0;) {
+    if (phi[k] < level) continue;
+    const double above = k + 1 < phi.size() ? phi[k + 1] : 0.0;
+    return (k + 0.5) * slab + (phi[k] - level) / (phi[k] - above) * slab;
+  }
+  return 0.0;
+}
+
+// The window 3 d_w inside the walls, the floor and a surface at h, and its packing fraction.
+BedShape window_below(std::span<const double> x, std::span<const double> y, std::span<const double> radius, double width,
+                      double d_w, double h) {
+  BedShape shape{.height = h, .x_lo = 3 * d_w, .x_hi = width - 3 * d_w, .y_lo = 3 * d_w, .y_hi = h - 3 * d_w};
+  if (!(shape.x_hi > shape.x_lo && shape.y_hi > shape.y_lo)) return shape;
+  double area = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (shape.in_window(x[i], y[i])) area += std::numbers::pi * radius[i] * radius[i];
+  shape.packing_fraction = area / ((shape.x_hi - shape.x_lo) * (shape.y_hi - shape.y_lo));
   return shape;
 }
 
-BedStats measure_bed(const DemSystem& s) {
+// The first guess of the surface: the mean over columns 2 d_w wide of the top particle's top.
+double column_tops(std::span<const double> x, std::span<const double> y, std::span<const double> radius, double width,
+                   double d_w) {
+  const int n_cols = std::max(1, static_cast<int>(width / (2.0 * d_w)));
+  std::vector<double> col_top(static_cast<std::size_t>(n_cols), 0.0);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const int c = std::clamp(static_cast<int>(x[i] / width * n_cols), 0, n_cols - 1);
+    col_top[static_cast<std::size_t>(c)] = std::max(col_top[static_cast<std::size_t>(c)], y[i] + radius[i]);
+  }
+  return std::accumulate(col_top.begin(), col_top.end(), 0.0) / n_cols;
+}
+
+}  // namespace
+
+BedShape measure_bed_shape(std::span<const double> x, std::span<const double> y, std::span<const double> radius,
+                           double width, double d_window) {
+  if (x.empty()) return {};
+  const double d_w = d_window > 0.0 ? d_window : 2.0 * *std::max_element(radius.begin(), radius.end());
+  const std::vector<double> phi = area_profile(y, radius, width, d_w);
+  double h = column_tops(x, y, radius, width, d_w);
+  for (int pass = 0; pass < 5; ++pass) {
+    const BedShape w = window_below(x, y, radius, width, d_w, h);
+    if (!(w.packing_fraction > 0.0)) return w;
+    h = surface_of(phi, d_w, 0.5 * w.packing_fraction);
+  }
+  return window_below(x, y, radius, width, d_w, h);
+}
+
+BedStats measure_bed(const DemSystem& s, double d_window) {
   const Particles& p = s.particles();
   const DemConfig& cfg = s.config();
   BedStats st;
   if (p.size() == 0) return st;
-  const BedShape shape = measure_bed_shape(p.x, p.y, p.radius, cfg.width);
+  const BedShape shape = measure_bed_shape(p.x, p.y, p.radius, cfg.width, d_window);
   st.height = shape.height;
   st.packing_fraction = shape.packing_fraction;
   st.coordination = 2.0 * static_cast<double>(s.contact_count()) / static_cast<double>(p.size());

@@ -27,6 +27,7 @@
 #include <span>
 
 #include "dem.hpp"
+#include "spa/scaling.hpp"
 
 namespace spa {
 
@@ -84,7 +85,7 @@ enum class HalfSet : std::int32_t { lower = 0, upper = 1 };
 void tag_half_sets(DemSystem& s);
 
 struct BedStats {
-  double height = 0.0;            // bed surface: mean over columns 2 d wide of the top particle's top, m
+  double height = 0.0;            // bed surface from the area-fraction profile (measure_bed_shape), m
   double packing_fraction = 0.0;  // 2D area fraction of discs in the bulk window, -
   double coordination = 0.0;      // particle–particle contacts per particle, -
   double bottom_force = 0.0;      // normal load on the bottom wall, N
@@ -92,12 +93,26 @@ struct BedStats {
   double weight = 0.0;            // total weight Σ M |g|, N
 };
 
-// Packing fraction: discs whose centres lie in the window 3 d from the side walls and the
-// bottom and 3 d below the surface, area π r² each, over the window's area.
-BedStats measure_bed(const DemSystem& s);
+// The surface and the bulk window of a bed, in metres: the same region for every m of a
+// scenario, so that beds of different d' are compared where they are alike, not each in
+// its own 3 d' (at the nightly's width that window held 92% of the bed at m = 1 and 56% at
+// m = 6). The length they are measured in, d_w, is the largest d' of the paper's ladder,
+// window_diameter(d) = 6 d for originals of diameter d; 0 takes the particles' own largest
+// diameter (a bed measured on its own, as the solver's tests and the bench do).
+//   surface: the area fraction of the discs in horizontal slabs d_w thick (each disc's exact
+//            share of a slab) read from the top down: the surface is where it first reaches
+//            half the bulk's, interpolated between slab centres. A splashed particle or
+//            two above the bed lift no column maximum any more.
+//   window:  3 d_w from the side walls and the floor and 3 d_w below the surface; the
+//            packing fraction is the area of the discs whose centres lie in it over its
+//            area. Surface and bulk depend on each other: five passes from the mean of
+//            the column tops (each cuts the surface's error about 8-fold).
+inline double window_diameter(double d_original) { return kPaperMagnifications.back() * d_original; }
 
-// The surface and the bulk packing fraction of measure_bed from centres and radii alone, so
-// a snapshot read back from disk (analysis/study.cpp) is measured as the pour's bed was.
+BedStats measure_bed(const DemSystem& s, double d_window = 0.0);
+
+// measure_bed's surface and bulk packing fraction from centres and radii alone, so a
+// snapshot read back from disk (analysis/study.cpp) is measured as the pour's bed was.
 struct BedShape {
   double height = 0.0;            // m
   double packing_fraction = 0.0;  // 0 when the bed is too thin for the window
@@ -105,7 +120,7 @@ struct BedShape {
   bool in_window(double x, double y) const { return x >= x_lo && x < x_hi && y >= y_lo && y < y_hi; }
 };
 BedShape measure_bed_shape(std::span<const double> x, std::span<const double> y, std::span<const double> radius,
-                           double width);
+                           double width, double d_window = 0.0);
 
 // The voidage the coupling sees in a bed of disc area fraction phi: pseudo-2D, a sphere's
 // volume π/6 d'³ over its disc's area times the depth d' is 2/3 of that area

@@ -54,11 +54,15 @@ std::string hex(std::uint64_t v) {
 // bed another job pours, pouring one); run_scenario reports the run as interrupted.
 struct Interrupted {};
 
-Row sample(const CfdDem& sim) {
+// The length the bed's surface and bulk window are measured in (solver/bed.hpp): the
+// ladder's largest d' of the run's original d, the same region for every m.
+double window_of(const RunSetup& r) { return window_diameter(r.bed.d / r.spa.m); }
+
+Row sample(const CfdDem& sim, double d_window) {
   const Particles& p = sim.dem().particles();
   const double h_l = analysis::lower_half_mean_height(p.y, p.tag);
   const PressureSample& last = sim.pressure_history().back();
-  return {last.t, last.u0, last.dp, h_l, measure_bed(sim.dem()).height};
+  return {last.t, last.u0, last.dp, h_l, measure_bed(sim.dem(), d_window).height};
 }
 
 // A settled bed, ready for the run, and how it packed.
@@ -69,9 +73,9 @@ struct PouredBed {
 
 // Area fraction, voidage as the coupling sees it, coordination and height of a settled bed,
 // and how long its pour took.
-analysis::BedPacking packing_of(DemSystem& settled) {
-  settled.prepare();  // the contacts of the settled state (this copy is not the run's bed)
-  const BedStats st = measure_bed(settled);
+analysis::BedPacking packing_of(DemSystem& settled, double d_window) {
+  settled.prepare();  // the contacts of the settled state
+  const BedStats st = measure_bed(settled, d_window);
   return {.area_fraction = st.packing_fraction, .voidage = pseudo_2d_voidage(st.packing_fraction),
           .coordination = st.coordination, .height = st.height, .pour_time = settled.time()};
 }
@@ -115,7 +119,7 @@ PouredBed poured_bed(const RunSetup& r, const Settings& s, const std::string& bu
     bed.save_checkpoint(cached.string());
     return bed;
   }();
-  analysis::BedPacking packing = packing_of(settled);
+  analysis::BedPacking packing = packing_of(settled, window_of(r));
   return {settled.continued_with(r.dem), std::move(packing)};
 }
 
@@ -284,7 +288,7 @@ analysis::ScalarField voidage_snapshot(const RunPlan& p, const CfdDem& sim) {
 void record_due_outputs(const RunPlan& p, const RunRequest& q, RunProgressState& st) {
   const CfdDem& sim = *st.sim;
   if (sim.time() >= st.next_output - 1e-12) {
-    st.rows.push_back(sample(sim));
+    st.rows.push_back(sample(sim, window_of(p.setup)));
     st.next_output += q.output_interval;
   }
   const SnapshotSchedule& sn = p.snapshots;

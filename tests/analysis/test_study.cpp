@@ -132,14 +132,15 @@ TEST(Study, ABedThatNeverCarriedItsWeightHasNoFitOnlyABound) {
   fs::remove_all(base);
 }
 
-// A snapshot of discs of d' = 10 mm on a square lattice filling the 0.5 m wide bed, 20 rows:
-// its bulk window (30 mm from walls, bottom and surface) holds whole lattice cells, so the
-// area fraction is π/4 and the pseudo-2D voidage 1 − (2/3)(π/4).
+// A snapshot of discs of d' = 2 mm on a square lattice filling the 0.5 m wide bed, 30 rows:
+// its bulk window (18 mm from walls, bottom and surface: 3 window_diameter(1 mm), the same
+// for every m) holds whole lattice cells, and the profile's surface is the lattice's top
+// (60 mm, ten 6 mm slabs), so the area fraction is π/4 and the voidage 1 − (2/3)(π/4).
 void write_square_lattice(const fs::path& file, double time) {
-  constexpr double d = 0.01;
+  constexpr double d = 0.002;
   Particles p;
-  for (int row = 0; row < 20; ++row)
-    for (int col = 0; col < 50; ++col) p.push_back({.x = (col + 0.5) * d, .y = (row + 0.5) * d, .d = d, .mass = 1.0});
+  for (int row = 0; row < 30; ++row)
+    for (int col = 0; col < 250; ++col) p.push_back({.x = (col + 0.5) * d, .y = (row + 0.5) * d, .d = d, .mass = 1.0});
   write_particles_vtk(file.string(), p, 1, time);
 }
 

@@ -3,7 +3,9 @@
 // cohesion) fails a named test instead of drifting through the nightly unnoticed.
 //
 // Provenance: the `smoke` preset at m = 3, seed 1, run by `spa-validate run … --preset smoke`
-// at the commit after e760771 (2026-12-22: the pour ends when the bed is at rest by its
+// at the commit after 44421ef (2026-12-22: the bed's surface from its area-fraction profile,
+// in place of the mean of column tops, which a splashed particle lifted: bed heights 0.2-1.0%
+// lower, nothing else); before that, the commit after e760771 (2026-12-22: the pour ends when the bed is at rest by its
 // kinetic energy, and the run continues the poured bed with its velocities and tangential
 // springs instead of rebuilding it from positions: dP and H_L move in the 4th digit); before
 // that, the commit after 682c099 (2026-12-22: the coupling averages voidage and drag over the
@@ -72,15 +74,15 @@ void expect_regression(const std::string& scenario, const std::vector<Stored>& s
 }
 
 TEST(Regression, GroupDDrySmokeAtM3) {
-  expect_regression("group_d_dry", {{2, 0.02008704084, 1016.264993, 0.0131660839, 0.05314776533}, {5, 0.05007875158, 5.057554078, 0.01405933227, 0.05396619218}});
+  expect_regression("group_d_dry", {{2, 0.02008704084, 1016.264993, 0.0131660839, 0.052977838}, {5, 0.05007875158, 5.057554078, 0.01405933227, 0.05365685562}});
 }
 
 TEST(Regression, GroupDWetSmokeAtM3) {
-  expect_regression("group_d_wet", {{5, 0.05007875158, 5.119845816, 0.01402040284, 0.05400548803}});
+  expect_regression("group_d_wet", {{5, 0.05007875158, 5.119845816, 0.01402040284, 0.05387336562}});
 }
 
 TEST(Regression, GroupABubblingSmokeAtM3) {
-  expect_regression("group_a_bubbling", {{5, 0.05006134603, 17.9674591, 0.001921890222, 0.00592133432}});
+  expect_regression("group_a_bubbling", {{5, 0.05006134603, 17.9674591, 0.001921890222, 0.005862481814}});
 }
 
 }  // namespace

@@ -133,13 +133,14 @@ TEST(Findings, TheStaticBedsLineWhereTheDragIsViscousOnly) {
   EXPECT_TRUE(std::isnan(gd.static_intercept.mean));
 }
 
-// Discs of d' = 10 mm on a square lattice, 50 columns of which every `keep`-th is kept, 20
-// rows, in a 0.5 m wide bed: the bulk window (30 mm in from walls, bottom and surface) holds
-// 44 whole columns, so its area fraction is π / (4 keep). The bed drifts, and its kept
+// Discs of d' = 0.6 mm on a square lattice, 50 columns of which every `keep`-th is kept, 20
+// rows, in a 30 mm wide bed: the bulk window (1.8 mm in from walls, bottom and the profile's
+// surface, 3 window_diameter(0.1 mm) for Group A at every m) holds 44 whole columns and 14
+// whole rows, so its area fraction is π / (4 keep). The bed drifts, and its kept
 // columns move up and down by v in turn (an even number of them in the window), so its
 // velocity fluctuation is v there; the first column, outside the window, rises at 1 m/s.
 analysis::Snapshot lattice(const std::filesystem::path& file, double t, int keep, double v = 0.0) {
-  constexpr double d = 0.01;
+  constexpr double d = 0.0006;
   Particles p;
   for (int row = 0; row < 20; ++row)
     for (int col = 0; col < 50; col += keep)
@@ -157,13 +158,14 @@ TEST(Findings, TheBulkOnTheWayDownIsReadFromEverySnapshotAfterTheHold) {
   // Held at 0.03 m/s to 1 s, then down to 0 at 2 s; the snapshot at 0.5 s is the hold's.
   const auto bed = [&](int m, int seed) {
     RunAnalysis r = run("group_a_bubbling", m, seed, 0.004, 0.004);
-    r.bed_width = 0.5;
+    r.bed_width = 0.03;
+    r.d = 1e-4;  // Group A's original
     r.t = {0.0, 0.5, 1.0, 1.5, 2.0};
     r.u0 = {0.03, 0.03, 0.03, 0.015, 0.0};
     r.u0_max = 0.03;
     const std::string name = std::to_string(m) + "_" + std::to_string(seed) + "_";
     r.particle_snapshots = {lattice(dir / (name + "0.vtk"), 0.5, 1), lattice(dir / (name + "1.vtk"), 1.0, 2),
-                            lattice(dir / (name + "2.vtk"), 2.0, m == 1 ? 1 : 2, 0.001 * seed)};
+                            lattice(dir / (name + "2.vtk"), 2.0, m == 1 ? 1 : 2, 0.00006 * seed)};
     return r;
   };
   Study st;
@@ -195,10 +197,10 @@ TEST(Findings, TheBulkOnTheWayDownIsReadFromEverySnapshotAfterTheHold) {
   EXPECT_DOUBLE_EQ(rows[2].Z[0].mean, 4.0);
   EXPECT_DOUBLE_EQ(rows[2].Z[1].mean, 2.0);
   EXPECT_EQ(rows[2].Z[2].n, 0);
-  // v'/d' with the drift taken out: 1 mm/s on 10 mm discs, 2 mm/s for seed 2; none while still.
+  // v'/d' with the drift taken out: 0.06 mm/s on 0.6 mm discs, 0.12 mm/s for seed 2; none while still.
   EXPECT_NEAR(rows[2].v_over_d[1].mean, 0.1, 1e-12);
   EXPECT_NEAR(rows[2].v_over_d[0].mean, 0.15, 1e-12);
-  EXPECT_NEAR(rows[0].v_over_d[0].mean, 0.0, 1e-12);
+  EXPECT_NEAR(rows[0].v_over_d[0].mean, 0.0, 1e-10);  // round-off of the 0.3 m/s drift over 0.6 mm
   const std::string md = collapse_markdown(st, rows);
   EXPECT_NE(md.find("| group_a_bubbling | 2.00 | 0.0000 | 0.4764 ± 0.0000 | 0.7382 | n/a | 4.00 ± 0.00 | 2.00 | n/a | 0.15 ± 0.64 | 0.1 | n/a |"),
             std::string::npos)

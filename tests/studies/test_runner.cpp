@@ -287,9 +287,11 @@ TEST(Matrix, SmokePresetRunsEndToEnd) {
     const std::string meta = read(fs::path(r.dir) / "meta.json");
     EXPECT_EQ(meta.front(), '{');
     EXPECT_NE(meta.find("\"input_hash\""), std::string::npos);
-    // A dense random disc packing resting on its contacts (m = 6 is 8 discs across: no bulk).
+    // A dense random disc packing resting on its contacts. The bulk window keeps 18 d from
+    // walls, floor and surface at every m, which leaves the 50 d wide smoke bed 14 d across:
+    // a bulk at m = 1, under 5 d' at m = 3 (too few discs for a packing fraction), none at 6.
     const analysis::RunMeta record = analysis::read_meta((fs::path(r.dir) / "meta.json").string());
-    if (r.dir.find("_m6_") == std::string::npos) {
+    if (r.dir.find("_m1_") != std::string::npos) {
       EXPECT_GT(record.packing.area_fraction, 0.78) << r.dir;
       EXPECT_LT(record.packing.area_fraction, 0.907) << r.dir;
       EXPECT_GT(record.packing.coordination, 2.5) << r.dir;

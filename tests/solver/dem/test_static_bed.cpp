@@ -209,3 +209,45 @@ TEST(StaticBed, AContinuedBedStaysAtRestWhereARebuiltOneSlips) {
 
 }  // namespace
 }  // namespace spa::test
+
+namespace spa::test {
+namespace {
+
+// A square lattice of touching discs of diameter d, `cols` x `rows`, from the floor up, and
+// one disc splashed far above it.
+struct LatticeBed {
+  std::vector<double> x, y, r;
+};
+LatticeBed lattice_with_splash(double d, int cols, int rows, double splash_y) {
+  LatticeBed b;
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i) {
+      b.x.push_back((i + 0.5) * d);
+      b.y.push_back((j + 0.5) * d);
+      b.r.push_back(0.5 * d);
+    }
+  b.x.push_back(0.5 * cols * d);
+  b.y.push_back(splash_y);
+  b.r.push_back(0.5 * d);
+  return b;
+}
+
+// The surface comes from the area-fraction profile: the splashed disc 40 mm above a 60 mm
+// bed moves it by nothing (the mean of column tops rose by 4 mm); and the window is in
+// metres, 3 d_w from walls, floor and surface, whatever the discs' own size.
+TEST(BedShape, TheSurfaceIsTheProfilesAndTheWindowIsInMetres) {
+  const double d_w = 0.006;
+  for (double d : {0.001, 0.002}) {
+    const LatticeBed b = lattice_with_splash(d, static_cast<int>(0.06 / d), static_cast<int>(0.060 / d), 0.1);
+    const BedShape s = measure_bed_shape(b.x, b.y, b.r, 0.06, d_w);
+    EXPECT_NEAR(s.height, 0.060, 1e-7) << "d = " << d;  // the passes' residue
+    EXPECT_DOUBLE_EQ(s.x_lo, 0.018);
+    EXPECT_DOUBLE_EQ(s.x_hi, 0.042);
+    EXPECT_DOUBLE_EQ(s.y_lo, 0.018);
+    EXPECT_NEAR(s.y_hi, 0.042, 1e-7);
+    EXPECT_NEAR(s.packing_fraction, std::numbers::pi / 4.0, 1e-6) << "whole lattice cells in the window, d = " << d;
+  }
+}
+
+}  // namespace
+}  // namespace spa::test
