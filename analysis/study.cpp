@@ -131,22 +131,44 @@ void check_fluidized(RunAnalysis& r) {
   r.never_fluidized = r.dP_weight > 0.0 && r.u0_max > 0.0 && r.dP_hold < kFluidizedWeightFraction * r.dP_weight;
 }
 
-// The first sample after the maximum of u0 where u0 has fallen to u_mf (nullopt: no u_mf).
-std::optional<std::size_t> umf_crossing(const RunAnalysis& r) {
-  if (!r.umf) return std::nullopt;
+// The first sample after the maximum of u0 where u0 has fallen to u (nullopt: never).
+std::optional<std::size_t> crossing(const RunAnalysis& r, double u) {
+  if (r.u0.empty()) return std::nullopt;
   const auto peak = static_cast<std::size_t>(std::max_element(r.u0.begin(), r.u0.end()) - r.u0.begin());
   for (std::size_t k = peak; k < r.u0.size(); ++k)
-    if (r.u0[k] <= r.umf->u_mf) return k;
+    if (r.u0[k] <= u) return k;
   return std::nullopt;
 }
 
-// eps_mf from the bed height at the u_mf crossing; eps_end from the last particle snapshot.
-void voidage_at_umf(RunAnalysis& r) {
-  const std::optional<std::size_t> k = umf_crossing(r);
-  if (!k || !(r.packing.height > 0.0)) return;
-  r.eps_mf = 1.0 - (1.0 - r.packing.voidage) * r.packing.height / r.bed_height[*k];
-  if (r.particle_snapshots.empty() || r.particle_snapshots.back().t < r.t[*k]) return;
+// The voidage from the bed height when u0 first falls to u (NaN: never, or no packing).
+double voidage_at(const RunAnalysis& r, double u) {
+  const std::optional<std::size_t> k = crossing(r, u);
+  if (!k || !(r.packing.height > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  return 1.0 - (1.0 - r.packing.voidage) * r.packing.height / r.bed_height[*k];
+}
+
+// eps_mf and eps_half at the scenario's u0_ref, eps_end from the last particle snapshot.
+void voidage_at_common_u0(RunAnalysis& r, double u0_ref) {
+  if (!std::isfinite(u0_ref) || r.defluidization.empty()) return;
+  r.u0_ref = u0_ref;
+  r.eps_mf = voidage_at(r, u0_ref);
+  r.eps_half = voidage_at(r, 0.5 * u0_ref);
+  const std::optional<std::size_t> k = crossing(r, u0_ref);
+  if (!k || r.particle_snapshots.empty() || r.particle_snapshots.back().t < r.t[*k]) return;
   r.eps_end = bulk_voidage(read_particles_vtk(r.particle_snapshots.back().file), r.bed_width, spa::window_diameter(r.d));
+}
+
+// The original's u_mf per scenario: the fit's mean over the SPA arm's m = 1 seeds.
+std::map<std::string, double> original_umf(const std::vector<RunAnalysis>& runs) {
+  std::map<std::string, std::pair<double, int>> sum;
+  for (const RunAnalysis& r : runs)
+    if (r.m == 1 && r.umf) {
+      sum[r.scenario].first += r.umf->u_mf;
+      ++sum[r.scenario].second;
+    }
+  std::map<std::string, double> u;
+  for (const auto& [scenario, s] : sum) u[scenario] = s.first / s.second;
+  return u;
 }
 
 // u_mf only where u0 falls after its maximum: a run that never defluidizes has no branch.
@@ -228,7 +250,6 @@ RunAnalysis analyse_run(const fs::path& dir, const RunId& id, const RunMeta& met
   for (const std::string& f : snapshot_files(dir.string(), "particles")) r.particle_snapshots.push_back({f, particles_vtk_time(f)});
   check_fluidized(r);
   fit_defluidization(r);
-  voidage_at_umf(r);
   // Mixing on H_L / H_bed: an expanding bed lifts H_L and H_bed together, which is not
   // mixing; the ratio starts near 1/4 and reaches 1/2 when the lower half is spread over the bed.
   std::vector<MixingSample> mixing(r.t.size());
@@ -286,6 +307,10 @@ Study analyse_study(const std::string& dir, const std::string& preset) {
     const bool spa = id.mode == SpaMode::spa && id.rotation == RotationFrom::original;
     (spa ? st.runs : st.other_runs).push_back(analyse_run(fs::path(dir) / id.path(), id, meta));
   }
+  const std::map<std::string, double> u0_ref = original_umf(st.runs);
+  for (std::vector<RunAnalysis>* arm : {&st.runs, &st.other_runs})
+    for (RunAnalysis& r : *arm)
+      if (const auto u = u0_ref.find(r.scenario); u != u0_ref.end()) voidage_at_common_u0(r, u->second);
   if (st.record.revision.empty() && !st.runs.empty()) st.record.revision = st.runs.front().revision;
   if (st.record.host.empty() && !st.runs.empty()) st.record.host = st.runs.front().host;
   return st;
@@ -304,6 +329,7 @@ std::vector<MetricRow> study_metrics(const Study& st) {
       if (r.dP_weight > 0.0) add("u_mf (weight line)", "m/s", r.umf_weight_line ? r.umf_weight_line->u_mf : nan);
       if (r.packing.height > 0.0) {
         add("eps_mf", "-", r.eps_mf);
+        add("eps at u_mf/2", "-", r.eps_half);
         add("eps_end", "-", r.eps_end);
       }
       add("u_mf/Wen-Yu", "-", r.umf ? r.umf->u_mf / r.umf_wen_yu : nan);

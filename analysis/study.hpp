@@ -76,15 +76,21 @@ struct RunAnalysis {
   // then there is no fit and u_mf > u0_max.
   double dP_weight = 0.0, dP_hold = 0.0, u0_max = 0.0;
   bool never_fluidized = false;
-  // The settled bed it started from (meta.json), and its voidage at u_mf on the way down:
-  // the same solids over the bed height then, eps_mf = 1 − (1 − eps_0) H_0 / H(u_mf), with
-  // H the run's bed_height (NaN without a u_mf or a recorded packing).
+  // The settled bed it started from (meta.json), and its voidage on the way down at one u0
+  // for every m of the scenario, u0_ref: the original's u_mf (the fit's mean over the study's
+  // m = 1 seeds). The same solids over the bed height then: eps_mf = 1 − (1 − eps_0) H_0 / H,
+  // with H the run's bed_height when u0 first falls to u0_ref after its maximum, and eps_half
+  // the same at u0_ref / 2, in the fixed bed. Read at a run's own u_mf instead, a run with a
+  // higher u_mf would be read earlier, in a more expanded bed. NaN without a recorded
+  // packing, or when the study has no m = 1 u_mf for the scenario.
   BedPacking packing;
   double eps_mf = std::numeric_limits<double>::quiet_NaN();
+  double eps_half = std::numeric_limits<double>::quiet_NaN();
+  double u0_ref = std::numeric_limits<double>::quiet_NaN();  // m/s
   // The defluidized bed's bulk voidage, measured on the last particle snapshot as the pour's
-  // bed was (solver/bed.hpp: 3 d' from walls, bottom and surface), when that snapshot comes
-  // after u0 fell below u_mf. Beside eps_mf it tells a looser bulk from a rougher or bulging
-  // surface, which the height reading cannot (NaN: no u_mf, or no snapshot after it).
+  // bed was (solver/bed.hpp: the window in metres, the same for every m), when that snapshot
+  // comes after u0 fell below u0_ref. Beside eps_mf it tells a looser bulk from a rougher or bulging
+  // surface, which the height reading cannot (NaN: no u0_ref, or no snapshot after it).
   double eps_end = std::numeric_limits<double>::quiet_NaN();
   double umf_wen_yu = 0.0;   // Wen & Yu (1966) for the original particle (correlations.hpp), m/s
   MixingTimes mixing;     // of H_L / H_bed (see kBreakthroughMargin)
@@ -131,7 +137,7 @@ struct Study {
 Study control_arm(const Study& study, SpaMode mode);
 
 // Every comparison metric of the study (SPEC §5), per scenario, m and seed; the SPA
-// metrics are against the same seed's m = 1 run. Names: u_mf, u_mf (weight line), eps_mf, eps_end, u_mf/Wen-Yu,
+// metrics are against the same seed's m = 1 run. Names: u_mf, u_mf (weight line), eps_mf, eps at u_mf/2, eps_end, u_mf/Wen-Yu,
 // u_mf error vs m=1, t_breakthrough, t_mixed, H_L error vs m=1, and per eps_bcl: bubbles, bubble count
 // ratio vs m=1, D_b W1 vs m=1, D_b KS vs m=1, mean u_b; wall time.
 struct MetricRow {

@@ -124,7 +124,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       UmfFinding f;
       f.scenario = scenario;
       f.m = m;
-      std::vector<double> fit, weight, slope, intercept, err_fit, err_weight, eps_0, eps_mf, eps_end, tau;
+      std::vector<double> fit, weight, slope, intercept, err_fit, err_weight, eps_0, eps_mf, eps_half, eps_end, tau;
       const auto u = [](const std::optional<analysis::UmfFit>& x) { return x ? x->u_mf : kNaN; };
       bool has_branch = false;
       for (int seed : study.seeds_of(scenario, m)) {
@@ -142,6 +142,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
         intercept.push_back(line ? line->intercept : kNaN);
         eps_0.push_back(r->packing.voidage > 0.0 ? r->packing.voidage : kNaN);
         eps_mf.push_back(r->eps_mf);
+        eps_half.push_back(r->eps_half);
         eps_end.push_back(r->eps_end);
         tau.push_back(tau_over_tg(*r));
         const analysis::RunAnalysis* ref = m == 1 ? nullptr : study.find(scenario, 1, seed);
@@ -157,6 +158,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       f.error_weight = seed_mean(err_weight);
       f.eps_0 = seed_mean(eps_0);
       f.eps_mf = seed_mean(eps_mf);
+      f.eps_half = seed_mean(eps_half);
       f.eps_end = seed_mean(eps_end);
       f.tau_over_tg = seed_mean(tau);
       rows.push_back(f);
@@ -231,9 +233,9 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
   s << "### " << study.dir << " (preset " << study.record.preset << ", revision " << study.record.revision << ")\n\n"
     << "Means over the seeds ± the half-width of their 95% interval; errors against the same seed's m = 1.\n\n"
     << "| scenario | m | seeds | W/d' | gas cells across | bandwidth (mm) | u_mf fit (m/s) | SPA error (fit) | u_mf weight line (m/s) "
-       "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | static slope (Pa s/m) | static intercept (Pa) | eps_0 | eps_mf | eps_end "
+       "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | static slope (Pa s/m) | static intercept (Pa) | eps_0 | eps_mf | eps at u_mf/2 | eps_end "
        "| tau/t_g' |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const UmfFinding& f : rows) {
     char sd[64];
     std::snprintf(sd, sizeof sd, "%.3g / %.3g", f.umf_fit.sd, f.umf_weight.sd);
@@ -242,7 +244,8 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
       << " | " << cell(f.umf_weight, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_weight)) << " | "
       << (f.seeds > 1 ? sd : "-") << " | " << cell(f.static_slope, "%.0f", "%.0f") << " | "
       << cell(f.static_intercept, "%.2f", "%.2f") << " | " << cell(f.eps_0, "%.4f", "%.4f")
-      << " | " << cell(f.eps_mf, "%.3f", "%.3f") << " | " << cell(f.eps_end, "%.4f", "%.4f") << " | "
+      << " | " << cell(f.eps_mf, "%.3f", "%.3f") << " | " << cell(f.eps_half, "%.3f", "%.3f") << " | "
+      << cell(f.eps_end, "%.4f", "%.4f") << " | "
       << cell(f.tau_over_tg, "%.2f", "%.2f") << " |\n";
   }
   return s.str();

@@ -3,7 +3,8 @@
 // scenario with a defluidization branch and each m of the ladder, over the seeds, u_mf by
 // both estimators (analysis/umf.hpp: the fitted plateau and the weight line), SPA's error
 // against the same seed's m = 1 with its 95% interval, the packing (eps_0 of the poured bed,
-// eps_mf at u_mf from the bed height, eps_end of the defluidized bed's bulk), the static
+// eps_mf and eps at u_mf/2 from the bed height at the original's u_mf and half of it, the
+// same u0 for every m, eps_end of the defluidized bed's bulk), the static
 // bed's line below u_mf, the drag relaxation time over the representative's free-fall time, and
 // what sets the harness's resolution: W/d', gas cells across and the coupling's bandwidth.
 // `spa-validate findings DIR...` prints it; comparing the tables of results folders that
@@ -45,7 +46,7 @@ struct UmfFinding {
   // intercept the gas a compacting bed pushes out (Pa). NaN for an inertial bed.
   SeedMean static_slope, static_intercept;
   SeedMean error_fit, error_weight;  // (u_mf(m) − u_mf(1)) / u_mf(1), same seed; none at m = 1
-  SeedMean eps_0, eps_mf, eps_end;
+  SeedMean eps_0, eps_mf, eps_half, eps_end;  // eps_mf, eps_half at the original's u_mf and half of it
   // The drag relaxation time in the poured bed (at eps_0, the run's drag law) over the
   // representative's free-fall time sqrt(d'/g): SPA keeps the first, not the second.
   SeedMean tau_over_tg;

@@ -27,8 +27,10 @@ namespace fs = std::filesystem;
 // u_mf = 0.7 m/s; the bed doubles its height at t = 0.5 s (expansion, H_L/H unchanged);
 // H_L / H then rises from 0.25 to 0.5 between t_mix and t_mix + 1.
 // dP_weight: the weight per area meta.json records (W below: a fluidized bed; 0: unknown).
+// With expands = true the bed's height follows u0 from t = 0.5 s on, H = 0.4 (1 + u0 / 1.2);
+// u_mf moves the curve's kink.
 void write_run(const fs::path& dir, double t_mix, double dP_cap = 0.0, double dP_weight = 0.0,
-               BedPacking packing = {}) {
+               BedPacking packing = {}, double u_mf = 0.7, bool expands = false) {
   fs::create_directories(dir);
   // The inputs the analysis reads, as a run records them (the Group D particle in air).
   RunMeta meta;
@@ -41,13 +43,14 @@ void write_run(const fs::path& dir, double t_mix, double dP_cap = 0.0, double dP
   meta.dP_weight = dP_weight;
   meta.packing = packing;
   std::ofstream(dir / "meta.json") << meta_json(meta);
-  const double a = 1500.0, b = 900.0, u_mf = 0.7, W = dP_cap > 0.0 ? dP_cap : a * u_mf + b * u_mf * u_mf;
+  const double a = 1500.0 * 0.7 / u_mf, b = 900.0 * 0.49 / (u_mf * u_mf);  // the same weight W
+  const double W = dP_cap > 0.0 ? dP_cap : a * u_mf + b * u_mf * u_mf;
   std::ofstream csv(dir / "timeseries.csv");
   csv << "t,u0,dP,H_L,bed_height\n";
   for (int k = 0; k <= 500; ++k) {
     const double t = 0.01 * k;
     const double u0 = t < 1.0 ? 1.2 * t : t < 3.0 ? 1.2 : 1.2 * (5.0 - t) / 2.0;
-    const double H = t < 0.5 ? 0.4 : 0.8;
+    const double H = t < 0.5 ? 0.4 : expands ? 0.4 * (1.0 + u0 / 1.2) : 0.8;
     const double ratio = 0.25 + 0.25 * std::clamp(t - t_mix, 0.0, 1.0);
     csv << t << ',' << u0 << ',' << std::min(a * u0 + b * u0 * u0, W) << ',' << ratio * H << ',' << H << '\n';
   }
@@ -142,6 +145,29 @@ void write_square_lattice(const fs::path& file, double time) {
   for (int row = 0; row < 30; ++row)
     for (int col = 0; col < 250; ++col) p.push_back({.x = (col + 0.5) * d, .y = (row + 0.5) * d, .d = d, .mass = 1.0});
   write_particles_vtk(file.string(), p, 1, time);
+}
+
+// The voidage on the way down is read at one u0 for every m: the original's u_mf (0.7 m/s)
+// and half of it, not at each run's own u_mf (0.84 m/s for the m = 3 bed here, +20%), where
+// its expanding bed would read looser.
+TEST(Study, EpsMfIsReadAtTheOriginalsUmfForEveryM) {
+  const fs::path base = fs::temp_directory_path() / ("spa_study_common_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const BedPacking poured{.area_fraction = 0.825, .voidage = 0.45, .height = 0.4};
+  write_run(base / "group_d_dry/spa_m1_seed1", 1.0, 0.0, kPlateau, poured, 0.7, true);
+  write_run(base / "group_d_dry/spa_m3_seed1", 1.0, 0.0, kPlateau, poured, 0.84, true);
+  const Study st = analyse_study(base.string(), "nightly");
+  const RunAnalysis *m1 = st.find("group_d_dry", 1, 1), *m3 = st.find("group_d_dry", 3, 1);
+  ASSERT_TRUE(m1->umf && m3->umf);
+  EXPECT_NEAR(m3->umf->u_mf, 0.84, 0.01);
+  const auto eps_at = [](double u) { return 1.0 - 0.55 * 0.4 / (0.4 * (1.0 + u / 1.2)); };
+  for (const RunAnalysis* r : {m1, m3}) {
+    EXPECT_DOUBLE_EQ(r->u0_ref, m1->umf->u_mf) << "m = " << r->m;
+    EXPECT_NEAR(r->eps_mf, eps_at(0.7), 0.003) << "m = " << r->m;
+    EXPECT_NEAR(r->eps_half, eps_at(0.35), 0.003) << "m = " << r->m;
+  }
+  EXPECT_GT(eps_at(0.84) - eps_at(0.7), 0.02) << "what reading m = 3 at its own u_mf would have added";
+  fs::remove_all(base);
 }
 
 TEST(Study, TheDefluidizedBedsBulkIsMeasuredAsThePourWas) {
