@@ -12,8 +12,9 @@
 // and 270,000 (1 mm). Settling the 270,000 bed takes minutes, so settled beds are kept as
 // checkpoints in --bed-cache and reused. SPA rows step the paper's Group D beds at m = 3
 // and 6 (k' = m³ k, dt = t_c/20 of the original), dry and with liquid bridges. The cfd_dem
-// rows fluidize the 30,000 bed (on a 12 mm gas grid, 42 x 125) and the 270,000 bed (on the
-// paper preset's 7 mm grid, 71 x 214) at 1.5 u_mf (Wen & Yu) with 20 DEM sub-steps per gas
+// rows fluidize the --sizes beds, 7,500 (the m = 6 SPA bed) and 30,000 on a 12 mm gas grid
+// (42 x 125) and 270,000 on the paper preset's 7 mm grid (71 x 214), at 1.5 u_mf (Wen & Yu
+// of the original d) with 20 DEM sub-steps per gas
 // step, and report the share of the wall time spent on the gas (exchange, gas step,
 // interpolation), once with the footprint alone (bandwidth=0) and once with the Group D
 // scenarios' averaging length (bandwidth=0.015, coupling/diffusion_filter.hpp): the two
@@ -153,17 +154,20 @@ void bench_dem(const std::vector<int>& sizes, const std::vector<int>& threads, d
   }
 }
 
-void bench_cfd_dem(const std::vector<int>& threads, double seconds, const fs::path& cache, bool fresh) {
+void bench_cfd_dem(const std::vector<int>& sizes, const std::vector<int>& threads, double seconds, const fs::path& cache,
+                   bool fresh) {
   struct CfdBed {
-    BedSize bed;
     int nx, ny;  // gas cells
   };
-  for (const CfdBed& c : {CfdBed{{30000, 3e-3}, 42, 125}, CfdBed{{270000, 1e-3}, 71, 214}}) {
-    const BedSize& b = c.bed;
+  for (int n : sizes) {
+    // The 7,500 bed as the m = 6 SPA bed of 1 mm originals (the beds of 6 mm particles with
+    // their own step would break the gas's CFL limit): the original's drag and time step.
+    const BedSize b = n == 7500 ? BedSize{7500, 6e-3, {.m = 6}} : known_bed(n);
+    const CfdBed c = n == 270000 ? CfdBed{71, 214} : CfdBed{42, 125};
     const spa::DemSystem bed = settled_bed(b, cache, "none", fresh);
-    const double rho_f = 1.15, mu_f = 1.75e-5, rho_p = 2650.0;
-    const double ar = rho_f * (rho_p - rho_f) * 9.81 * std::pow(b.d, 3) / (mu_f * mu_f);
-    const double u_mf = (std::sqrt(33.7 * 33.7 + 0.0408 * ar) - 33.7) * mu_f / (rho_f * b.d);  // Wen & Yu
+    const double rho_f = 1.15, mu_f = 1.75e-5, rho_p = 2650.0, d = b.spa.law_diameter(b.d);
+    const double ar = rho_f * (rho_p - rho_f) * 9.81 * std::pow(d, 3) / (mu_f * mu_f);
+    const double u_mf = (std::sqrt(33.7 * 33.7 + 0.0408 * ar) - 33.7) * mu_f / (rho_f * d);  // Wen & Yu
     spa::GasConfig gas;
     gas.nx = c.nx;
     gas.ny = c.ny;
@@ -172,7 +176,7 @@ void bench_cfd_dem(const std::vector<int>& threads, double seconds, const fs::pa
     for (int t : threads)
       for (double bandwidth : {0.0, 0.015}) {
         omp_set_num_threads(t);
-        spa::CfdDem s(bed, gas, {.bandwidth = bandwidth});
+        spa::CfdDem s(bed, gas, {.bandwidth = bandwidth, .spa = b.spa});
         for (int k = 0; k < 50; ++k) s.step();  // onset of fluidization
         const int steps = std::max(5, static_cast<int>(seconds * 2e7 / (b.n * 20)));
         double gas_time = 0.0, dem_time = 0.0;
@@ -298,7 +302,7 @@ int main(int argc, char** argv) {
   bool micro = false, no_cfd = false, no_spa = false, fresh = false;
   po::options_description opts("bench: solver speed in particle-steps per second");
   opts.add_options()("help,h", "show this help")
-      ("sizes", po::value(&sizes)->default_value(sizes), "DEM bed sizes N (7500, 30000, 270000)")
+      ("sizes", po::value(&sizes)->default_value(sizes), "bed sizes N of the DEM and coupled rows (7500, 30000, 270000)")
       ("threads", po::value(&threads)->default_value(threads), "OpenMP thread counts to time")
       ("seconds", po::value(&seconds)->default_value(seconds), "approximate time per row, s (at 2e7 steps/s)")
       ("bed-cache", po::value(&cache)->default_value(cache), "folder for the settled beds")
@@ -323,7 +327,7 @@ int main(int argc, char** argv) {
     bench_dem(parse_list(sizes), thread_counts, seconds, cache, fresh);
     bench_bubbles();
     if (!no_spa) bench_spa(thread_counts, seconds, cache);
-    if (!no_cfd) bench_cfd_dem(thread_counts, seconds, cache, fresh);
+    if (!no_cfd) bench_cfd_dem(parse_list(sizes), thread_counts, seconds, cache, fresh);
     if (micro) {
       int bargc = 1;
       benchmark::Initialize(&bargc, argv);
