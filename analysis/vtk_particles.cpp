@@ -92,6 +92,34 @@ double velocity_fluctuation(const ParticleSnapshot& s, const std::vector<std::si
   return std::sqrt(sq / n);
 }
 
+// The rms of the velocity of the particles `inside` about the mean of their own square cell
+// (side `cell`, cells tiling the window from its corner), m/s: the pooled within-cell
+// variance Σ |v − v̄_cell|² / Σ (n_cell − 1), so a cell of a few representatives is not read
+// as stiller than one of many originals, and a mean flow that changes from cell to cell (a
+// compacting or circulating bed) is not counted as fluctuation.
+double local_velocity_fluctuation(const ParticleSnapshot& s, const std::vector<std::size_t>& inside, const BedShape& w,
+                                  double cell) {
+  struct Sum {
+    double vx = 0.0, vy = 0.0, v2 = 0.0;
+    int n = 0;
+  };
+  std::map<std::pair<long, long>, Sum> cells;
+  for (std::size_t i : inside) {
+    Sum& c = cells[{static_cast<long>(std::floor((s.x[i] - w.x_lo) / cell)), static_cast<long>(std::floor((s.y[i] - w.y_lo) / cell))}];
+    c.vx += s.vx[i];
+    c.vy += s.vy[i];
+    c.v2 += s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
+    ++c.n;
+  }
+  double sq = 0.0;
+  long dof = 0;
+  for (const auto& [key, c] : cells) {
+    sq += c.v2 - (c.vx * c.vx + c.vy * c.vy) / c.n;
+    dof += c.n - 1;
+  }
+  return dof > 0 ? std::sqrt(std::max(sq, 0.0) / static_cast<double>(dof)) : kNaN;
+}
+
 }  // namespace
 
 double bulk_voidage(const ParticleSnapshot& s, double bed_width, double d_window) {
@@ -105,9 +133,11 @@ Bulk measure_bulk(const ParticleSnapshot& s, double bed_width, double d_window) 
   if (shape.packing_fraction > 0.0)
     for (std::size_t i = 0; i < s.x.size(); ++i)
       if (shape.in_window(s.x[i], s.y[i])) inside.push_back(i);
-  if (inside.empty()) return {kNaN, kNaN, kNaN};
+  if (inside.empty()) return {kNaN, kNaN, kNaN, kNaN};
   const double d = *std::max_element(s.d.begin(), s.d.end());
-  return {voidage_of(shape), coordination(s, radius, inside), velocity_fluctuation(s, inside) / d};
+  const double cell = 2.0 * (d_window > 0.0 ? d_window : d);
+  return {voidage_of(shape), coordination(s, radius, inside), velocity_fluctuation(s, inside) / d,
+          local_velocity_fluctuation(s, inside, shape, cell)};
 }
 
 namespace {

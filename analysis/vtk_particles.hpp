@@ -50,8 +50,16 @@ struct Bulk {
   // The rms of the particles' velocity about their mean, over d' (1/s): how many of its own
   // diameters a particle still moves per second, and so whether a settling bed can still
   // rearrange (studies/findings.md, section 7). SPA keeps the gas's velocities, so at one
-  // fluctuation in m/s a representative moves m times fewer of its own diameters.
+  // fluctuation in m/s a representative moves m times fewer of its own diameters. It is m
+  // times smaller by construction at one fluctuation in m/s, and it counts a mean flow that
+  // varies across the window (a compacting bed's) as fluctuation: it shows how a bed moves
+  // in its own size, not that its particles move less.
   double v_over_d = 0.0;
+  // The velocity fluctuation in m/s about the local mean: the rms about the mean of each
+  // square cell 2 d_window wide (12 d, the same cells at every m, at least ~4
+  // representatives at m = 6), pooled with n − 1 per cell. What v'/d' cannot tell: whether
+  // the particles of two beds move alike in m/s once the bed-scale flow is taken out.
+  double v_prime = 0.0;
 };
 Bulk measure_bulk(const ParticleSnapshot& s, double bed_width, double d_window);
 

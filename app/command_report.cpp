@@ -125,8 +125,9 @@ int run_findings(const std::vector<std::string>& args) {
   bool collapse = false;
   opts.add_options()("help,h", "show this help")("preset", po::value(&preset), "preset of folders without study.json")(
       "collapse", po::bool_switch(&collapse),
-      "also the bulk voidage, the contacts per particle Z and the particles' velocity fluctuation over d' "
-      "(v'/d', own diameters per second; eps_0's window) at every particle snapshot from the end of the hold on, "
+      "also the bulk voidage, the contacts per particle Z and the particles' velocity fluctuation, over d' "
+      "(v'/d', own diameters per second) and about the local mean (v', mm/s, cells 12 d wide at every m), in "
+      "eps_0's window at every particle snapshot from the end of the hold on, "
       "per m: when on the way down the packings part, when a bed's contact network forms, how long its particles "
       "still rearrange, and whether a bed still settles at u0 = 0");
   po::variables_map vm;

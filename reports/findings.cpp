@@ -175,6 +175,7 @@ std::vector<CollapsePoint> collapse_findings(const analysis::Study& study) {
       std::vector<std::vector<double>> eps = std::vector<std::vector<double>>(n_m);
       std::vector<std::vector<double>> Z = std::vector<std::vector<double>>(n_m);
       std::vector<std::vector<double>> v_over_d = std::vector<std::vector<double>>(n_m);
+      std::vector<std::vector<double>> v_prime = std::vector<std::vector<double>>(n_m);
     };
     std::map<long, Seeds> at;  // by the snapshot's time in ms
     for (std::size_t j = 0; j < n_m; ++j)
@@ -191,13 +192,15 @@ std::vector<CollapsePoint> collapse_findings(const analysis::Study& study) {
           point.eps[j].push_back(bulk.voidage);
           point.Z[j].push_back(bulk.coordination);
           point.v_over_d[j].push_back(bulk.v_over_d);
+          point.v_prime[j].push_back(bulk.v_prime);
         }
       }
     for (const auto& [ms, point] : at) {
-      CollapsePoint p{scenario, 1e-3 * static_cast<double>(ms), point.u0, {}, {}, {}};
+      CollapsePoint p{scenario, 1e-3 * static_cast<double>(ms), point.u0, {}, {}, {}, {}};
       for (const std::vector<double>& eps : point.eps) p.eps.push_back(seed_mean(eps));
       for (const std::vector<double>& Z : point.Z) p.Z.push_back(seed_mean(Z));
       for (const std::vector<double>& v : point.v_over_d) p.v_over_d.push_back(seed_mean(v));
+      for (const std::vector<double>& v : point.v_prime) p.v_prime.push_back(seed_mean(v));
       rows.push_back(p);
     }
   }
@@ -207,14 +210,16 @@ std::vector<CollapsePoint> collapse_findings(const analysis::Study& study) {
 std::string collapse_markdown(const analysis::Study& study, const std::vector<CollapsePoint>& rows) {
   std::ostringstream s;
   s << "### " << study.dir << ": the bulk on the way down\n\n"
-    << "Bulk voidage, contacts per particle (Z) and the particles' velocity fluctuation over d' (v'/d', 1/s: its own diameters a particle moves per second) in "
+    << "Bulk voidage, contacts per particle (Z), the particles' velocity fluctuation over d' (v'/d', 1/s: its own diameters a particle moves per second; "
+       "m times smaller by construction at one fluctuation in m/s) and about the local mean in mm/s (v': cells 12 d wide, the same at every m) in "
        "eps_0's window at each particle snapshot from the end of the hold on; means over the seeds ± the half-width "
        "of their 95% interval.\n\n| scenario | t (s) | u0 (m/s) |";
   for (int m : kPaperMagnifications) s << " eps m = " << m << " |";
   for (int m : kPaperMagnifications) s << " Z m = " << m << " |";
   for (int m : kPaperMagnifications) s << " v'/d' m = " << m << " |";
+  for (int m : kPaperMagnifications) s << " v' (mm/s) m = " << m << " |";
   s << "\n|---|---|---|";
-  for (std::size_t j = 0; j < 3 * std::size(kPaperMagnifications); ++j) s << "---|";
+  for (std::size_t j = 0; j < 4 * std::size(kPaperMagnifications); ++j) s << "---|";
   s << "\n";
   for (const CollapsePoint& p : rows) {
     char head[96];
@@ -223,6 +228,7 @@ std::string collapse_markdown(const analysis::Study& study, const std::vector<Co
     for (const SeedMean& e : p.eps) s << " " << cell(e, "%.4f", "%.4f") << " |";
     for (const SeedMean& z : p.Z) s << " " << cell(z, "%.2f", "%.2f") << " |";
     for (const SeedMean& v : p.v_over_d) s << " " << cell(v, "%.3g", "%.2g") << " |";
+    for (const SeedMean& v : p.v_prime) s << " " << cell({1e3 * v.mean, 1e3 * v.half95, 1e3 * v.sd, v.n}, "%.3g", "%.2g") << " |";
     s << "\n";
   }
   return s.str();

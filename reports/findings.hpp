@@ -69,6 +69,7 @@ struct CollapsePoint {
   std::vector<SeedMean> eps;  // one per m of kPaperMagnifications
   std::vector<SeedMean> Z;         // contacts per particle in that window, one per m
   std::vector<SeedMean> v_over_d;  // velocity fluctuation over d' (1/s), one per m
+  std::vector<SeedMean> v_prime;   // velocity fluctuation about the local mean (m/s), one per m
 };
 std::vector<CollapsePoint> collapse_findings(const analysis::Study& study);
 std::string collapse_markdown(const analysis::Study& study, const std::vector<CollapsePoint>& rows);

@@ -201,10 +201,17 @@ TEST(Findings, TheBulkOnTheWayDownIsReadFromEverySnapshotAfterTheHold) {
   EXPECT_NEAR(rows[2].v_over_d[1].mean, 0.1, 1e-12);
   EXPECT_NEAR(rows[2].v_over_d[0].mean, 0.15, 1e-12);
   EXPECT_NEAR(rows[0].v_over_d[0].mean, 0.0, 1e-10);  // round-off of the 0.3 m/s drift over 0.6 mm
+  // v' about the mean of each 1.2 mm cell (two columns, two rows): at m = 1 a cell holds one
+  // column going up and one going down, so v' is v with n − 1 = 3 of 4 (v · 2/√3); at m = 3
+  // every cell holds one kept column, whose ±v is a flow from cell to cell: no fluctuation.
+  EXPECT_NEAR(rows[2].v_prime[0].mean, 1.5 * 0.00006 * 2.0 / std::sqrt(3.0), 1e-10);
+  EXPECT_NEAR(rows[2].v_prime[1].mean, 0.0, 1e-7);
+  EXPECT_GT(rows[2].v_over_d[1].mean, 0.09) << "where v'/d' counts that flow";
   const std::string md = collapse_markdown(st, rows);
-  EXPECT_NE(md.find("| group_a_bubbling | 2.00 | 0.0000 | 0.4764 ± 0.0000 | 0.7382 | n/a | 4.00 ± 0.00 | 2.00 | n/a | 0.15 ± 0.64 | 0.1 | n/a |"),
+  EXPECT_NE(md.find("| group_a_bubbling | 2.00 | 0.0000 | 0.4764 ± 0.0000 | 0.7382 | n/a | 4.00 ± 0.00 | 2.00 | n/a | 0.15 ± 0.64 | 0.1 | n/a | 0.104 ± 0.44 |"),
             std::string::npos)
       << md;
+  EXPECT_NE(md.find(" v' (mm/s) m = 6 |"), std::string::npos) << md;
   fs::remove_all(dir);
 }
 
