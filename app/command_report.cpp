@@ -10,10 +10,21 @@
 #include "reports/report.hpp"
 #include "reports/sensitivity.hpp"
 #include "solver/params.hpp"
+#include "studies/settings.hpp"
 
 namespace po = boost::program_options;
 
 namespace spa::app {
+
+namespace {
+
+// --preset must name a preset that exists, even where DIR's study.json names the runs' own
+// and the flag goes unused: a misspelt name must not pass silently.
+void check_preset_option(const std::string& preset) {
+  if (!preset.empty()) studies::preset_file(preset);
+}
+
+}  // namespace
 
 int report_and_summarize(const reports::ReportRequest& request) {
   std::printf("analysing %s and drawing the plots...\n", request.results_dir.c_str());
@@ -55,6 +66,7 @@ int run_report(const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!parse_command(args, opts, vm, "dir", 1, po::value(&q.results_dir))) return 0;
   if (q.results_dir.empty()) throw ParameterError("give the results folder (see --help)");
+  check_preset_option(q.preset);
   return report_and_summarize(q);
 }
 
@@ -88,6 +100,7 @@ int run_compare(const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!parse_command(args, opts, vm, "dirs", 2, po::value(&dirs))) return 0;
   if (dirs.size() != 2) throw ParameterError("give two results folders (see --help)");
+  check_preset_option(q.preset);
   q.dir_a = dirs[0];
   q.dir_b = dirs[1];
   const reports::CompareResult r = reports::build_comparison(q);
@@ -133,6 +146,7 @@ int run_findings(const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!parse_command(args, opts, vm, "dirs", -1, po::value(&dirs))) return 0;
   if (dirs.empty()) throw ParameterError("give one or more results folders (see --help)");
+  check_preset_option(preset);
   for (const std::string& dir : dirs) {
     const analysis::Study st = analysis::analyse_study(dir, preset);
     std::printf("%s\n", reports::umf_findings_markdown(st, reports::umf_findings(st)).c_str());

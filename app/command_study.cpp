@@ -143,6 +143,9 @@ int run_list(const std::vector<std::string>& args) {
   opts.add_options()("help,h", "show this help")("scenarios", po::value(&dir)->default_value(dir), "scenario folder");
   po::variables_map vm;
   if (!parse_command(args, opts, vm)) return 0;
+  if (!std::filesystem::is_directory(dir))
+    throw ParameterError("--scenarios: folder '" + dir + "' does not exist (the shipped scenarios are in " +
+                         SPA_SCENARIO_DIR + ")");
 
   std::cout << "scenarios (" << dir << "):\n";
   std::vector<std::filesystem::path> files;

@@ -119,6 +119,9 @@ spa_add_cli_test(cli.all_refuses_a_scenario_the_folder_lacks 2
                  all --preset smoke --scenarios group_d_dryy --out cli_unused)
 spa_add_cli_test(cli.all_refuses_a_magnification_off_the_ladder 2
                  "--magnifications: '2' is not a magnification of the ladder 1, 3, 6" all --preset smoke --magnifications 2 --out cli_unused)
+spa_add_cli_test(cli.report_refuses_an_unknown_preset 2 "no preset 'nope'" report /nonexistent --preset nope)
+spa_add_cli_test(cli.findings_refuses_an_unknown_preset 2 "no preset 'nope'" findings /nonexistent --preset nope)
+spa_add_cli_test(cli.list_refuses_a_missing_scenario_folder 2 "--scenarios: folder '/nonexistent' does not exist \\(the shipped scenarios are in .*studies/scenarios\\)" list --scenarios /nonexistent)
 spa_add_cli_test(cli.list_shows_the_study_presets 0 "bandwidth-wide +the averaging study.*mesh-fine +the mesh study.*paper-width.*spring-2 .*wide +the width study" list)
 spa_add_cli_test(cli.findings_needs_a_results_folder 2 "give one or more results folders" findings)
 spa_add_cli_test(cli.history_needs_a_results_folder 2 "give one or more results folders" history)
