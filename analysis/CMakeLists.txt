@@ -7,6 +7,7 @@ add_library(spa_analysis
   ini.cpp
   json.cpp
   umf.cpp
+  holds.cpp
   mixing.cpp
   metrics.cpp
   vtk.cpp

@@ -49,6 +49,29 @@ std::vector<TimeseriesRow> read_timeseries(const std::string& path) {
   return rows;
 }
 
+std::string holds_csv(const std::vector<Hold>& holds) {
+  std::ostringstream csv;
+  csv.precision(10);
+  csv << "u0,t_start,t_end,t_steady,n,dP,dP_rms,drift,steady\n";
+  for (const Hold& h : holds)
+    csv << h.u0 << ',' << h.t_start << ',' << h.t_end << ',' << h.t_steady << ',' << h.n << ',' << h.dP << ','
+        << h.dP_rms << ',' << h.drift << ',' << (h.steady ? 1 : 0) << '\n';
+  return csv.str();
+}
+
+std::vector<Hold> read_holds(const std::string& path) {
+  const CsvColumns c =
+      read_csv_columns(path, {"u0", "t_start", "t_end", "t_steady", "n", "dP", "dP_rms", "drift", "steady"});
+  if (c.rows == 0) throw ParameterError(path + ": no data rows");
+  std::vector<Hold> holds(c.rows);
+  const auto& v = c.values;
+  for (std::size_t k = 0; k < c.rows; ++k)
+    holds[k] = {.u0 = v.at("u0")[k], .t_start = v.at("t_start")[k], .t_end = v.at("t_end")[k],
+                .t_steady = v.at("t_steady")[k], .n = static_cast<std::size_t>(v.at("n")[k]), .dP = v.at("dP")[k],
+                .dP_rms = v.at("dP_rms")[k], .drift = v.at("drift")[k], .steady = v.at("steady")[k] != 0.0};
+  return holds;
+}
+
 std::string RunId::folder_name() const {
   return std::string(mode_name(mode)) + "_m" + std::to_string(m) +
          (rotation == RotationFrom::representative ? "_rotation-representative" : "") + "_seed" + std::to_string(seed);

@@ -7,6 +7,7 @@
 //   DIR/<scenario>/<RunId folder>/       one run (spa_m<m>_seed<s>, naive_m<m>_seed<s>, ...):
 //     meta.json                          every input, input hash, revision, host, times (RunMeta)
 //     timeseries.csv                     t (s), u0 (m/s), dP (Pa), H_L (m), bed_height (m)
+//     holds.csv                          a stepped defluidization's holds (analysis/holds.hpp), one row each
 //     failed.json                        instead of meta.json: the solver could not go on (RunFailure)
 //     voidage_NNNN.vtk, particles_NNNN.vtk  snapshots (analysis/vtk.hpp, vtk_particles.hpp)
 
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/holds.hpp"
 #include "solver/spa/scaling.hpp"
 
 namespace spa::analysis {
@@ -26,6 +28,12 @@ struct TimeseriesRow {
 std::string timeseries_csv(const std::vector<TimeseriesRow>& rows);
 // Throws ParameterError naming the file for a missing column or no data rows.
 std::vector<TimeseriesRow> read_timeseries(const std::string& path);
+
+// holds.csv: u0, t_start, t_end, t_steady, n, dP, dP_rms, drift, steady (1 or 0), one row
+// per hold in the order they ran. read_holds throws std::runtime_error naming the file for
+// a missing column, ParameterError for no data rows.
+std::string holds_csv(const std::vector<Hold>& holds);
+std::vector<Hold> read_holds(const std::string& path);
 
 // What makes a run distinct, and its folder: <scenario>/<mode>_m<m>[_rotation-representative]_seed<s>
 // (spa_m3_seed1, naive_m6_seed1, spa_m3_rotation-representative_seed2). The runner, the

@@ -172,13 +172,20 @@ std::map<std::string, double> original_umf(const std::vector<RunAnalysis>& runs)
 }
 
 // u_mf only where u0 falls after its maximum: a run that never defluidizes has no branch.
-void fit_defluidization(RunAnalysis& r) {
+// A stepped run's branch is its holds (holds.csv), one point each; a ramp's is the
+// time series' falling part, binned.
+void fit_defluidization(RunAnalysis& r, const fs::path& dir) {
   std::vector<UmfSample> series(r.t.size());
   for (std::size_t k = 0; k < r.t.size(); ++k) series[k] = {r.t[k], r.u0[k], r.dP[k]};
   if (r.u0.back() >= 0.5 * r.u0_max) return;
-  r.defluidization = defluidization_branch(series);
-  if (r.defluidization.size() > UmfOptions{}.max_points)
-    r.defluidization = bin_by_u0(r.defluidization, UmfOptions{}.max_points);
+  if (fs::exists(dir / "holds.csv")) {
+    r.holds = read_holds((dir / "holds.csv").string());
+    r.defluidization = hold_points(r.holds);
+  } else {
+    r.defluidization = defluidization_branch(series);
+    if (r.defluidization.size() > UmfOptions{}.max_points)
+      r.defluidization = bin_by_u0(r.defluidization, UmfOptions{}.max_points);
+  }
   if (r.never_fluidized) {
     char why[160];
     std::snprintf(why, sizeof why, "the bed never fluidized: at u0 = %.3g m/s the gas carried %.0f%% of its weight",
@@ -249,7 +256,7 @@ RunAnalysis analyse_run(const fs::path& dir, const RunId& id, const RunMeta& met
   for (const std::string& f : snapshot_files(dir.string(), "voidage")) r.voidage.push_back({f, 0.0});
   for (const std::string& f : snapshot_files(dir.string(), "particles")) r.particle_snapshots.push_back({f, particles_vtk_time(f)});
   check_fluidized(r);
-  fit_defluidization(r);
+  fit_defluidization(r, dir);
   // Mixing on H_L / H_bed: an expanding bed lifts H_L and H_bed together, which is not
   // mixing; the ratio starts near 1/4 and reaches 1/2 when the lower half is spread over the bed.
   std::vector<MixingSample> mixing(r.t.size());
@@ -327,6 +334,11 @@ std::vector<MetricRow> study_metrics(const Study& st) {
     if (!r.defluidization.empty()) {
       add("u_mf", "m/s", r.umf ? r.umf->u_mf : nan);
       if (r.dP_weight > 0.0) add("u_mf (weight line)", "m/s", r.umf_weight_line ? r.umf_weight_line->u_mf : nan);
+      if (!r.holds.empty()) {
+        add("holds", "-", static_cast<double>(r.holds.size()));
+        add("holds not steady", "-",
+            static_cast<double>(std::count_if(r.holds.begin(), r.holds.end(), [](const Hold& h) { return !h.steady; })));
+      }
       if (r.packing.height > 0.0) {
         add("eps_mf", "-", r.eps_mf);
         add("eps at u_mf/2", "-", r.eps_half);

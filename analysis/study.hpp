@@ -64,6 +64,7 @@ struct RunAnalysis {
   std::vector<double> t, u0, dP, H_L, bed_height;  // s, m/s, Pa, m, m
   // u_mf: when the run has a defluidization branch (u0 decreases after its maximum).
   std::vector<UmfSample> defluidization;  // the branch, binned as the fit saw it
+  std::vector<Hold> holds;  // a stepped defluidization's (holds.csv); its branch is one point per hold
   std::optional<UmfFit> umf;
   std::string umf_error;     // why there is no fit, when there is a branch
   // The weight-line estimator (umf.hpp) on the same branch, when the run recorded its

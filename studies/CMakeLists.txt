@@ -1,4 +1,4 @@
-add_library(spa_studies settings.cpp scenario.cpp runner.cpp plan.cpp progress.cpp)
+add_library(spa_studies settings.cpp scenario.cpp defluidization.cpp runner.cpp plan.cpp progress.cpp)
 target_link_libraries(spa_studies PUBLIC spa_analysis)
 target_compile_definitions(spa_studies PUBLIC SPA_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/studies/scenarios"
                                               SPA_PRESET_DIR="${PROJECT_SOURCE_DIR}/studies/presets")

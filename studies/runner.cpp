@@ -186,6 +186,7 @@ struct RunProgressState {
   bool resumed = false;
   int checkpoints = 0;  // written by this process
   analysis::BedPacking packing;  // of the settled bed the run started from
+  std::optional<SteppedDefluidization> stepped;  // the inlet's controller, for a stepped defluidization
   // Wall time of the segments before this one (a run resumed after a Slurm time limit runs
   // in several), and when this one started: meta.json records their sum.
   double wall_before = 0.0;  // s
@@ -207,6 +208,7 @@ void write_checkpoint(const RunPlan& p, const RunRequest& q, RunProgressState& s
   w.add("runner.packing", std::vector<double>{st.packing.area_fraction, st.packing.voidage, st.packing.coordination,
                                               st.packing.height});
   w.add_scalar("runner.wall_s", st.wall_s());
+  if (st.stepped) st.stepped->write_blocks(w);
   if (st.checkpoints == q.kill_after_checkpoints) {
     const std::string bytes = w.bytes();
     std::ofstream(io::temporary_path((p.dir / "state.ckpt").string()), std::ios::binary)
@@ -228,6 +230,22 @@ std::vector<std::string> remove_leftovers(const fs::path& dir) {
     }
   std::sort(removed.begin(), removed.end());
   return removed;
+}
+
+// The bed's weight less buoyancy per area, Pa: the dP a fluidized bed reads
+// (GasPhase::pressure_drop), for the analysis to tell a bed that never fluidized.
+double weight_per_area(const RunPlan& p, const CfdDem& sim) {
+  double mass = 0.0;
+  for (double m_i : sim.dem().particles().mass) mass += m_i;
+  const GasConfig& gas = sim.gas().config();
+  return mass * kGravity * (1.0 - gas.rho_f / p.setup.bed.rho_p) / (gas.width * gas.depth);
+}
+
+// The stepped defluidization's controller, when the run has one, and the inlet it sets.
+void start_protocol(const RunPlan& p, RunProgressState& st) {
+  if (!p.setup.stepped) return;
+  st.stepped.emplace(*p.setup.stepped, p.setup.gas.inlet, weight_per_area(p, *st.sim), st.sim->fluid_dt());
+  st.sim->replace_inlet(st.stepped->inlet());
 }
 
 // From the run folder's checkpoint when it has this input hash, else from a poured bed. A
@@ -252,6 +270,11 @@ RunProgressState resume_or_start(const RunPlan& p, const RunRequest& q, const Ru
         st.packing = {packing[0], packing[1], packing[2], packing[3]};
         // Checkpoints written before the wall time was kept in them count from here.
         if (r.has("runner.wall_s")) st.wall_before = r.get_scalar<double>("runner.wall_s");
+        start_protocol(p, st);
+        if (st.stepped) {
+          st.stepped->read_blocks(r);
+          st.sim->replace_inlet(st.stepped->inlet());
+        }
         st.resumed = true;
         return st;
       }
@@ -265,6 +288,7 @@ RunProgressState resume_or_start(const RunPlan& p, const RunRequest& q, const Ru
   PouredBed poured = poured_bed(p.setup, p.settings, q.build, fs::path(q.out_dir) / "beds", progress);
   st.sim = std::make_unique<CfdDem>(std::move(poured.bed), p.setup.gas, p.setup.coupling);
   st.packing = poured.packing;
+  start_protocol(p, st);
   return st;
 }
 
@@ -304,19 +328,11 @@ void record_due_outputs(const RunPlan& p, const RunRequest& q, RunProgressState&
   }
 }
 
-// The bed's weight less buoyancy per area, Pa: the dP a fluidized bed reads
-// (GasPhase::pressure_drop), for the analysis to tell a bed that never fluidized.
-double weight_per_area(const RunPlan& p, const CfdDem& sim) {
-  double mass = 0.0;
-  for (double m_i : sim.dem().particles().mass) mass += m_i;
-  const GasConfig& gas = sim.gas().config();
-  return mass * kGravity * (1.0 - gas.rho_f / p.setup.bed.rho_p) / (gas.width * gas.depth);
-}
-
 // timeseries.csv and meta.json of a finished run; the checkpoint is no longer needed.
 void record_finished(const RunPlan& p, const RunRequest& q, const RunProgressState& st, const std::string& started,
                      double wall_s) {
   io::write_file_atomically((p.dir / "timeseries.csv").string(), analysis::timeseries_csv(st.rows));
+  if (st.stepped) io::write_file_atomically((p.dir / "holds.csv").string(), analysis::holds_csv(st.stepped->holds()));
   const analysis::RunMeta meta{.id = p.id,
                                .spa = q.spa.describe(),
                                .build = q.build,
@@ -354,6 +370,10 @@ RunReport run_locked(const RunPlan& p, const RunRequest& q, const RunProgress& p
     st.sim->step();
     ++gas_steps;
     record_due_outputs(p, q, st);
+    if (st.stepped) {
+      st.stepped->after_step(*st.sim);
+      if (st.stepped->done()) break;
+    }
     if (progress) progress({.t = st.sim->time(), .t_end = t_end, .dem_steps = st.sim->dem().steps()});
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >= q.checkpoint_wall) {
       write_checkpoint(p, q, st);

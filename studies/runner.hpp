@@ -5,6 +5,8 @@
 //   state.ckpt       particles, gas, coupling and the time series so far (while running)
 //   timeseries.csv   t (s), u0 (m/s), dP (Pa), H_L (m), bed_height (m), one row per
 //                    output interval (written when the run completes)
+//   holds.csv        a stepped defluidization's holds (defluidization.protocol = stepped):
+//                    u0, when each ran, its steady part's mean dP, scatter and drift
 //   meta.json        every input value, the input hash, revision, host, threads, times
 //   voidage_NNNN.vtk voidage snapshots (VTK STRUCTURED_POINTS, scalar "voidage", TIME) on
 //                    the analysis grid, for `spa-validate bubbles`

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "analysis/holds.hpp"
 #include "solver/coupling/diffusion_filter.hpp"
 #include "solver/coupling/weights.hpp"
 
@@ -36,6 +37,12 @@ constexpr KeyDecl kFlowKeys[] = {
     {"gas.walls", ValueType::text, "", "no_slip", kAny, "side walls: no_slip or free_slip"},
     {"inlet.u0", ValueType::text, "m/s", "", kAny,
      "superficial inlet velocity u0(t): piecewise-linear 't:u0' points, comma separated (s:m/s)"},
+    {"defluidization.protocol", ValueType::text, "", "ramp", kAny,
+     "ramp: inlet.u0 throughout; stepped: from defluidization.start, u0 held at each of defluidization.u0_steps "
+     "until dP is steady (analysis/holds.hpp), and the run ends with the last hold"},
+    {"defluidization.start", ValueType::real, "s", "0", non_negative(), "when the stepped protocol takes over the inlet"},
+    {"defluidization.u0_steps", ValueType::text, "m/s", "none", kAny,
+     "the stepped protocol's u0, decreasing, comma separated; at least six, three on each side of u_mf"},
     {"coupling.drag", ValueType::text, "", "ergun_wen_yu", kAny, "drag law (spa-validate list)"},
     {"coupling.dt_over_tc", ValueType::real, "", "0.05", Interval{0.0, 0.1, false, true},
      "DEM time step over the contact time t_c"},
@@ -115,6 +122,7 @@ std::span<const KeyDecl> scenario_schema() {
     b.law<ContactMaterial>("contact", kContactParams);
     b.law<GasConfig>("gas", kGasParams);
     b.own(kFlowKeys);
+    b.law<analysis::HoldRule>("defluidization", analysis::kHoldParams);
     b.law<cohesion::CohesionParams>("cohesion", cohesion_params());
     b.own(kRunKeys);
     return b;
@@ -233,6 +241,7 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
     throw ParameterError(s.origin("coupling.drag") + ": " + e.what());
   }
   r.t_end = s.real("run.t_end");
+  r.stepped = stepped_protocol(s, r.t_end);
   return r;
 }
 

@@ -5,6 +5,7 @@
 
 #include <span>
 
+#include "defluidization.hpp"
 #include "settings.hpp"
 #include "solver/bed.hpp"
 #include "solver/coupling/cfd_dem.hpp"
@@ -23,7 +24,8 @@ struct RunSetup {
   DemConfig dem;       // k' = m³ k (spa mode), cohesion through the layer, dt = dt_over_tc · t_c of the original pair
   GasConfig gas;       // depth d', cells gas.cell_size, or gas.cell_over_d · d'
   CouplingConfig coupling;
-  double t_end = 0.0;  // s
+  double t_end = 0.0;  // s; with a stepped defluidization, its limit (the run ends with the last hold)
+  std::optional<SteppedProtocol> stepped;  // defluidization.protocol = stepped
   int analysis_nx = 1, analysis_ny = 1;  // the voidage snapshots' grid (analysis.cell_size or cell_over_d)
 };
 

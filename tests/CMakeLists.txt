@@ -36,6 +36,7 @@ spa_add_layer_tests(spa_solver_tests spa_solver
 
 spa_add_layer_tests(spa_analysis_tests spa_analysis
   analysis/test_umf.cpp
+  analysis/test_holds.cpp
   analysis/test_mixing.cpp
   analysis/test_metrics.cpp
   analysis/test_vtk.cpp
@@ -55,6 +56,7 @@ endif()
 spa_add_layer_tests(spa_studies_tests spa_studies
   studies/test_settings.cpp
   studies/test_runner.cpp
+  studies/test_defluidization.cpp
   studies/test_progress.cpp
   studies/test_plan.cpp
 )

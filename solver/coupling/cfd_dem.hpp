@@ -98,6 +98,9 @@ class CfdDem {
   void step_gas();
   void step_particles();
 
+  // The gas's u0(t) from now on (GasPhase::replace_inlet).
+  void replace_inlet(InletTable inlet) { gas_.replace_inlet(std::move(inlet)); }
+
   double time() const { return gas_.time(); }
   double fluid_dt() const { return dem_.config().dt * cfg_.dem_substeps; }
   const DemSystem& dem() const { return dem_; }

@@ -126,6 +126,11 @@ void GasPhase::check_step_limits(double dt) const {
   }
 }
 
+void GasPhase::replace_inlet(InletTable inlet) {
+  inlet.validate();
+  cfg_.inlet = std::move(inlet);
+}
+
 // Superficial u0 through the distributor, interstitial u0/ε in the bottom cells.
 void GasPhase::set_inlet(double u0) {
   for (int i = 0; i < nx_; ++i) v_[yface(i, 0)] = u0 / cell_voidage(i, 0);

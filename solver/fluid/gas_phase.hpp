@@ -101,6 +101,11 @@ class GasPhase {
   // no particles).
   void step(double dt, const FaceCoupling& coupling);
 
+  // A new u0(t) table from now on (validated), for a protocol that decides u0 as the run
+  // goes (studies/defluidization.hpp). The table is not part of the gas's checkpoint: the
+  // one who changes it keeps and restores it.
+  void replace_inlet(InletTable inlet);
+
   const GasConfig& config() const { return cfg_; }
   double time() const { return t_; }
   int nx() const { return nx_; }

@@ -170,6 +170,32 @@ TEST(Study, EpsMfIsReadAtTheOriginalsUmfForEveryM) {
   fs::remove_all(base);
 }
 
+// A stepped run's u_mf comes from its holds (holds.csv), one point each, not from the time
+// series: here the series' curve has its kink at 0.7 m/s and the holds' at 0.8 m/s
+// (plateau 1,000 Pa, fixed bed 1,250 Pa s/m · u0), one of them flagged unsteady.
+TEST(Study, ASteppedRunsUmfIsFittedToItsHolds) {
+  const fs::path base = fs::temp_directory_path() / ("spa_study_holds_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const fs::path dir = base / "group_d_dry/spa_m1_seed1";
+  write_run(dir, 1.0);
+  std::vector<Hold> holds;
+  for (double u : {1.1, 1.0, 0.9, 0.85, 0.7, 0.6, 0.5, 0.4})
+    holds.push_back({.u0 = u, .t_start = 5.0 - u, .t_end = 5.1 - u, .n = 50, .dP = std::min(1250.0 * u, 1000.0),
+                     .steady = u != 0.9});
+  std::ofstream(dir / "holds.csv") << holds_csv(holds);
+  const Study st = analyse_study(base.string(), "nightly");
+  const RunAnalysis* r = st.find("group_d_dry", 1, 1);
+  ASSERT_TRUE(r && r->umf) << (r ? r->umf_error : "no run");
+  EXPECT_EQ(r->holds.size(), 8u);
+  EXPECT_EQ(r->defluidization.size(), 8u) << "one point per hold";
+  EXPECT_NEAR(r->umf->u_mf, 0.8, 1e-6);
+  int unsteady = -1;
+  for (const MetricRow& row : study_metrics(st))
+    if (row.name == "holds not steady") unsteady = static_cast<int>(row.value);
+  EXPECT_EQ(unsteady, 1);
+  fs::remove_all(base);
+}
+
 TEST(Study, TheDefluidizedBedsBulkIsMeasuredAsThePourWas) {
   const fs::path base = fs::temp_directory_path() / ("spa_study_end_" + std::to_string(::getpid()));
   fs::remove_all(base);

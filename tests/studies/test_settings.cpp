@@ -329,6 +329,12 @@ TEST(StudyOptions, EveryShippedPresetSetsUpEveryRunItNames) {
         if (e.path().stem() == "bandwidth-wide") {
           EXPECT_EQ(r.coupling.bandwidth, name == "group_d_dry" ? 0.030 : 0.003) << name << ": twice the scenario's";
         }
+        if (e.path().stem() == "stepped") {
+          ASSERT_TRUE(r.stepped) << name;
+          EXPECT_EQ(r.stepped->start, name == "group_d_dry" ? 0.6 : 0.5) << "after 0.4 s of bubbling";
+        } else {
+          EXPECT_FALSE(r.stepped) << e.path() << " " << name << ": the nightly and its studies ramp";
+        }
         if (e.path().stem() == "mesh-fine" && name == "group_d_dry") {
           EXPECT_EQ(r.gas.nx, 40) << "0.14 m in 3.5 mm cells";
           EXPECT_EQ(r.analysis_nx, 20) << "the analysis grid stays the common one";
@@ -337,8 +343,8 @@ TEST(StudyOptions, EveryShippedPresetSetsUpEveryRunItNames) {
       }
   }
   // paper, nightly, smoke: 4 scenarios x 3 m; mesh-fine 2 x 1; wide 2 x 3; paper-width 1 x 2;
-  // spring-2 and spring-20 1 x 3 each; bandwidth-wide 2 x 2.
-  EXPECT_EQ(checked, 3 * 4 * 3 + 2 + 6 + 2 + 2 * 3 + 4);
+  // spring-2 and spring-20 1 x 3 each; bandwidth-wide and stepped 2 x 2 each.
+  EXPECT_EQ(checked, 3 * 4 * 3 + 2 + 6 + 2 + 2 * 3 + 4 + 4);
 }
 
 // The control arms: the nightly runs the naive one, the smoke none; spa is what is tested,
