@@ -147,7 +147,7 @@ double voidage_at(const RunAnalysis& r, double u) {
   return 1.0 - (1.0 - r.packing.voidage) * r.packing.height / r.bed_height[*k];
 }
 
-// eps_mf and eps_half at the scenario's u0_ref, eps_end from the last particle snapshot.
+// eps_mf and eps_half at the scenario's u0_ref; eps_end and the order from the last particle snapshot.
 void voidage_at_common_u0(RunAnalysis& r, double u0_ref) {
   if (!std::isfinite(u0_ref) || r.defluidization.empty()) return;
   r.u0_ref = u0_ref;
@@ -155,7 +155,10 @@ void voidage_at_common_u0(RunAnalysis& r, double u0_ref) {
   r.eps_half = voidage_at(r, 0.5 * u0_ref);
   const std::optional<std::size_t> k = crossing(r, u0_ref);
   if (!k || r.particle_snapshots.empty() || r.particle_snapshots.back().t < r.t[*k]) return;
-  r.eps_end = bulk_voidage(read_particles_vtk(r.particle_snapshots.back().file), r.bed_width, spa::window_diameter(r.d));
+  const Bulk end = measure_bulk(read_particles_vtk(r.particle_snapshots.back().file), r.bed_width, spa::window_diameter(r.d));
+  r.eps_end = end.voidage;
+  r.psi6_end = end.psi6;
+  r.six_end = end.six_share;
 }
 
 // The original's u_mf per scenario: the fit's mean over the SPA arm's m = 1 seeds.
@@ -343,6 +346,8 @@ std::vector<MetricRow> study_metrics(const Study& st) {
         add("eps_mf", "-", r.eps_mf);
         add("eps at u_mf/2", "-", r.eps_half);
         add("eps_end", "-", r.eps_end);
+        add("psi6_end", "-", r.psi6_end);
+        add("six-neighbour share (end)", "-", r.six_end);
       }
       add("u_mf/Wen-Yu", "-", r.umf ? r.umf->u_mf / r.umf_wen_yu : nan);
       if (ref) add("u_mf error vs m=1", "-", r.umf && ref->umf ? relative_error(r.umf->u_mf, ref->umf->u_mf) : nan);

@@ -93,6 +93,10 @@ struct RunAnalysis {
   // comes after u0 fell below u0_ref. Beside eps_mf it tells a looser bulk from a rougher or bulging
   // surface, which the height reading cannot (NaN: no u0_ref, or no snapshot after it).
   double eps_end = std::numeric_limits<double>::quiet_NaN();
+  // The same bulk's hexagonal order (vtk_particles.hpp's Bulk::psi6, six_share): what a
+  // defluidized bed's packing collapsed into (NaN where eps_end is).
+  double psi6_end = std::numeric_limits<double>::quiet_NaN();
+  double six_end = std::numeric_limits<double>::quiet_NaN();
   double umf_wen_yu = 0.0;   // Wen & Yu (1966) for the original particle (correlations.hpp), m/s
   MixingTimes mixing;     // of H_L / H_bed (see kBreakthroughMargin)
   std::vector<BubbleLevel> bubbles;  // one per eps_bcl of the run's inputs

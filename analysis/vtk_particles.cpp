@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -56,16 +57,18 @@ double voidage_of(const BedShape& shape) {
   return shape.packing_fraction > 0.0 ? pseudo_2d_voidage(shape.packing_fraction) : kNaN;
 }
 
-// Contacts of the particles `inside` with partners anywhere, per particle.
-double coordination(const ParticleSnapshot& s, const std::vector<double>& radius, const std::vector<std::size_t>& inside) {
-  // Cells one largest d' wide: a partner of a particle lies in its cell or the eight around.
-  const double cell = *std::max_element(s.d.begin(), s.d.end());
+// Calls f(i, j) for every particle j (anywhere) whose centre lies within reach · (r_i + r_j)
+// of a particle i of `inside`, j != i.
+template <class F>
+void for_neighbours(const ParticleSnapshot& s, const std::vector<double>& radius, const std::vector<std::size_t>& inside,
+                    double reach, F f) {
+  // Cells reach · the largest d' wide: a neighbour of a particle lies in its cell or the eight around.
+  const double cell = reach * *std::max_element(s.d.begin(), s.d.end());
   const auto key = [cell](double x, double y) {
     return std::pair{static_cast<long>(std::floor(x / cell)), static_cast<long>(std::floor(y / cell))};
   };
   std::map<std::pair<long, long>, std::vector<std::size_t>> grid;
   for (std::size_t i = 0; i < s.x.size(); ++i) grid[key(s.x[i], s.y[i])].push_back(i);
-  long contacts = 0;
   for (std::size_t i : inside) {
     const auto [cx, cy] = key(s.x[i], s.y[i]);
     for (long gx = cx - 1; gx <= cx + 1; ++gx)
@@ -73,10 +76,35 @@ double coordination(const ParticleSnapshot& s, const std::vector<double>& radius
         const auto found = grid.find({gx, gy});
         if (found == grid.end()) continue;
         for (std::size_t j : found->second)
-          if (j != i && std::hypot(s.x[j] - s.x[i], s.y[j] - s.y[i]) < (radius[i] + radius[j]) * (1.0 + 1e-6)) ++contacts;
+          if (j != i && std::hypot(s.x[j] - s.x[i], s.y[j] - s.y[i]) < (radius[i] + radius[j]) * reach) f(i, j);
       }
   }
+}
+
+// Contacts of the particles `inside` with partners anywhere, per particle.
+double coordination(const ParticleSnapshot& s, const std::vector<double>& radius, const std::vector<std::size_t>& inside) {
+  long contacts = 0;
+  for_neighbours(s, radius, inside, 1.0 + 1e-6, [&](std::size_t, std::size_t) { ++contacts; });
   return static_cast<double>(contacts) / static_cast<double>(inside.size());
+}
+
+// The hexagonal order of the particles `inside` (see Bulk::psi6): the mean of |ψ6| and the
+// share with six neighbours, neighbours within kOrderShell of contact.
+std::pair<double, double> hexagonal_order(const ParticleSnapshot& s, const std::vector<double>& radius,
+                                          const std::vector<std::size_t>& inside) {
+  std::map<std::size_t, std::pair<std::complex<double>, int>> bonds;
+  for_neighbours(s, radius, inside, kOrderShell, [&](std::size_t i, std::size_t j) {
+    auto& [sum, n] = bonds[i];
+    sum += std::polar(1.0, 6.0 * std::atan2(s.y[j] - s.y[i], s.x[j] - s.x[i]));
+    ++n;
+  });
+  double psi = 0.0, six = 0.0;
+  for (const auto& [i, b] : bonds) {
+    psi += std::abs(b.first) / b.second;
+    six += b.second == 6 ? 1.0 : 0.0;
+  }
+  const double n = static_cast<double>(inside.size());
+  return {psi / n, six / n};
 }
 
 // The rms of the velocity of the particles `inside` about their mean, m/s.
@@ -133,11 +161,12 @@ Bulk measure_bulk(const ParticleSnapshot& s, double bed_width, double d_window) 
   if (shape.packing_fraction > 0.0)
     for (std::size_t i = 0; i < s.x.size(); ++i)
       if (shape.in_window(s.x[i], s.y[i])) inside.push_back(i);
-  if (inside.empty()) return {kNaN, kNaN, kNaN, kNaN};
+  if (inside.empty()) return {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
   const double d = *std::max_element(s.d.begin(), s.d.end());
   const double cell = 2.0 * (d_window > 0.0 ? d_window : d);
+  const auto [psi6, six] = hexagonal_order(s, radius, inside);
   return {voidage_of(shape), coordination(s, radius, inside), velocity_fluctuation(s, inside) / d,
-          local_velocity_fluctuation(s, inside, shape, cell)};
+          local_velocity_fluctuation(s, inside, shape, cell), psi6, six};
 }
 
 namespace {

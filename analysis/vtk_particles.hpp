@@ -60,7 +60,16 @@ struct Bulk {
   // representatives at m = 6), pooled with n − 1 per cell. What v'/d' cannot tell: whether
   // the particles of two beds move alike in m/s once the bed-scale flow is taken out.
   double v_prime = 0.0;
+  // The hexagonal order of the bed's packing (issue 28 §6: the pseudo-2D voidage reaches the
+  // paper's 0.39 only near hexagonal order). Neighbours: centres within kOrderShell of
+  // contact, between the first shell of a triangular lattice (at contact) and its second
+  // (1.73 d'). psi6: the mean over the particles of |ψ6_j|, ψ6_j = (1/n_j) Σ_k exp(6 i θ_jk)
+  // over j's n_j neighbours (1 on a perfect lattice, whatever its orientation; 0 for a
+  // particle without neighbours); six_share: the share with exactly six neighbours.
+  double psi6 = 0.0;
+  double six_share = 0.0;
 };
+inline constexpr double kOrderShell = 1.2;  // neighbour reach over the sum of the radii
 Bulk measure_bulk(const ParticleSnapshot& s, double bed_width, double d_window);
 
 }  // namespace spa::analysis

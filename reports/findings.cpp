@@ -124,7 +124,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       UmfFinding f;
       f.scenario = scenario;
       f.m = m;
-      std::vector<double> fit, weight, slope, intercept, err_fit, err_weight, eps_0, eps_mf, eps_half, eps_end, tau;
+      std::vector<double> fit, weight, slope, intercept, err_fit, err_weight, eps_0, eps_mf, eps_half, eps_end, psi6, six, tau;
       const auto u = [](const std::optional<analysis::UmfFit>& x) { return x ? x->u_mf : kNaN; };
       bool has_branch = false;
       for (int seed : study.seeds_of(scenario, m)) {
@@ -144,6 +144,8 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
         eps_mf.push_back(r->eps_mf);
         eps_half.push_back(r->eps_half);
         eps_end.push_back(r->eps_end);
+        psi6.push_back(r->psi6_end);
+        six.push_back(r->six_end);
         tau.push_back(tau_over_tg(*r));
         const analysis::RunAnalysis* ref = m == 1 ? nullptr : study.find(scenario, 1, seed);
         err_fit.push_back(ref ? (u(r->umf) - u(ref->umf)) / u(ref->umf) : kNaN);
@@ -160,6 +162,8 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       f.eps_mf = seed_mean(eps_mf);
       f.eps_half = seed_mean(eps_half);
       f.eps_end = seed_mean(eps_end);
+      f.psi6_end = seed_mean(psi6);
+      f.six_end = seed_mean(six);
       f.tau_over_tg = seed_mean(tau);
       rows.push_back(f);
     }
@@ -240,8 +244,8 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
     << "Means over the seeds ± the half-width of their 95% interval; errors against the same seed's m = 1.\n\n"
     << "| scenario | m | seeds | W/d' | gas cells across | bandwidth (mm) | u_mf fit (m/s) | SPA error (fit) | u_mf weight line (m/s) "
        "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | static slope (Pa s/m) | static intercept (Pa) | eps_0 | eps_mf | eps at u_mf/2 | eps_end "
-       "| tau/t_g' |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "| psi6_end | six neighbours (end) | tau/t_g' |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const UmfFinding& f : rows) {
     char sd[64];
     std::snprintf(sd, sizeof sd, "%.3g / %.3g", f.umf_fit.sd, f.umf_weight.sd);
@@ -251,7 +255,8 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
       << (f.seeds > 1 ? sd : "-") << " | " << cell(f.static_slope, "%.0f", "%.0f") << " | "
       << cell(f.static_intercept, "%.2f", "%.2f") << " | " << cell(f.eps_0, "%.4f", "%.4f")
       << " | " << cell(f.eps_mf, "%.3f", "%.3f") << " | " << cell(f.eps_half, "%.3f", "%.3f") << " | "
-      << cell(f.eps_end, "%.4f", "%.4f") << " | "
+      << cell(f.eps_end, "%.4f", "%.4f") << " | " << cell(f.psi6_end, "%.3f", "%.3f") << " | "
+      << cell(f.six_end, "%.3f", "%.3f") << " | "
       << cell(f.tau_over_tg, "%.2f", "%.2f") << " |\n";
   }
   return s.str();

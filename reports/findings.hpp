@@ -46,7 +46,8 @@ struct UmfFinding {
   // intercept the gas a compacting bed pushes out (Pa). NaN for an inertial bed.
   SeedMean static_slope, static_intercept;
   SeedMean error_fit, error_weight;  // (u_mf(m) − u_mf(1)) / u_mf(1), same seed; none at m = 1
-  SeedMean eps_0, eps_mf, eps_half, eps_end;  // eps_mf, eps_half at the original's u_mf and half of it
+  SeedMean eps_0, eps_mf, eps_half, eps_end;
+  SeedMean psi6_end, six_end;  // the defluidized bulk's hexagonal order (analysis::Bulk::psi6)  // eps_mf, eps_half at the original's u_mf and half of it
   // The drag relaxation time in the poured bed (at eps_0, the run's drag law) over the
   // representative's free-fall time sqrt(d'/g): SPA keeps the first, not the second.
   SeedMean tau_over_tg;

@@ -46,6 +46,7 @@ void DemConfig::validate() const {
   model.validate(cohesion.params);
   require_in("cohesion radius_ratio (law radius / contact radius)", cohesion.radius_ratio, "", open_closed(0.0, 1.0));
   require_in("cohesion force_factor", cohesion.force_factor, "", positive());
+  require_in("cohesion wall_force_factor", cohesion.wall_force_factor, "", positive());
   require_in("cohesion gap_ratio (law gap / pair gap)", cohesion.gap_ratio, "", open_closed(0.0, 1.0));
 }
 
@@ -70,7 +71,7 @@ DemSystem::DemSystem(const DemConfig& cfg)
       cohesion_law_(cohesion_->make(cfg.cohesion.params)),
       contact_cohesion_(cfg.cohesion.force_factor * cfg.cohesion.radius_ratio * cohesion_law_->contact_force_per_radius()),
       wall_law_(cfg.cohesion.walls ? cohesion_->make(cohesion_->wall_params(cfg.cohesion.params)) : nullptr),
-      wall_contact_cohesion_(wall_law_ ? cfg.cohesion.force_factor * 2.0 * cfg.cohesion.radius_ratio *
+      wall_contact_cohesion_(wall_law_ ? cfg.cohesion.wall_force_factor * 2.0 * cfg.cohesion.radius_ratio *
                                              wall_law_->contact_force_per_radius()
                                        : 0.0),
       list_(cfg.width, cfg.height) {}
@@ -324,7 +325,7 @@ void DemSystem::compute_forces(double dt_history, double kick) {
   const HookeContact law = law_;
   const cohesion::CohesionLaw* wall_law = wall_law_.get();
   const bool forms_on_contact = cohesion_->forms_on_contact;
-  const double wall_radius = 2.0 * cfg_.cohesion.radius_ratio, factor = cfg_.cohesion.force_factor,
+  const double wall_radius = 2.0 * cfg_.cohesion.radius_ratio, factor = cfg_.cohesion.wall_force_factor,
                gap_ratio = cfg_.cohesion.gap_ratio;
 
   // External forces first, into zeroed accumulators, so that pass 2 can finish each

@@ -52,12 +52,14 @@ inline constexpr double kMaxOverlapOverRadius = 0.5;
 // Cohesion between particles (cohesion/cohesion_model.hpp), and between particles and walls
 // when `walls` is set (the law at twice the radius: CohesionModel::wall_params); otherwise
 // walls stay dry.
-// The SPA layer sets radius_ratio = 1/m and force_factor = m³ (spa/scaling.hpp).
+// The SPA layer sets radius_ratio = 1/m, force_factor = m³ and wall_force_factor = m³ or m²
+// (spa/scaling.hpp).
 struct CohesionConfig {
   std::string model = "none";
   cohesion::CohesionParams params{};
   double radius_ratio = 1.0;  // radius the law sees / contact radius, -
   double force_factor = 1.0;  // factor on the law's force, -
+  double wall_force_factor = 1.0;  // factor on the wall law's force, - (m³ or m², spa/scaling.hpp's WallBridges)
   double gap_ratio = 1.0;     // gap the law sees / the pair's surface gap, - (spa/scaling.hpp's BridgeGap)
   bool walls = false;         // particle–wall pairs feel the law too
 };

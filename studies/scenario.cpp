@@ -56,6 +56,9 @@ constexpr KeyDecl kFlowKeys[] = {
      "gap the law sees for a representative pair h' apart: representative (h') or scaled (h'/m); see solver/spa/scaling.hpp"},
     {"cohesion.walls", ValueType::text, "", "dry", kAny,
      "dry: walls feel no cohesion; wet: particle-wall pairs feel the law too (at twice the radius, Derjaguin)"},
+    {"cohesion.wall_bridges", ValueType::text, "", "m3", kAny,
+     "wet walls at m > 1: m3 (the pairs' m^3, the wall's adhesion stress m times the original's) or m2 (the "
+     "original's stress); see solver/spa/scaling.hpp"},
 };
 constexpr KeyDecl kRunKeys[] = {
     {"run.t_end", ValueType::real, "s", "", positive(), "simulated time"},
@@ -205,7 +208,9 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
   r.dem.height = s.real("bed.height");
   r.dem.material = spa.contact(original);
   r.dem.cohesion = spa.cohesion(s.text("cohesion.model"), coh,
-                                parse_bridge_gap(s.text("cohesion.gap"), s.origin("cohesion.gap") + ": cohesion.gap"));
+                                parse_bridge_gap(s.text("cohesion.gap"), s.origin("cohesion.gap") + ": cohesion.gap"),
+                                parse_wall_bridges(s.text("cohesion.wall_bridges"),
+                                                   s.origin("cohesion.wall_bridges") + ": cohesion.wall_bridges"));
   r.dem.cohesion.walls = !is_first_of(s, "cohesion.walls", "dry", "wet");
   // Every bed of a scenario steps with the original pair's contact time, so that neither the
   // DEM step nor the gas step (dem_substeps of it) varies with m or arm: an SPA pair's t_c

@@ -40,6 +40,7 @@ void DemSystem::write_blocks(io::BlockWriter& w) const {
   w.add_scalar("config.cohesion.params", cfg_.cohesion.params);
   w.add_scalar("config.cohesion.radius_ratio", cfg_.cohesion.radius_ratio);
   w.add_scalar("config.cohesion.force_factor", cfg_.cohesion.force_factor);
+  w.add_scalar("config.cohesion.wall_force_factor", cfg_.cohesion.wall_force_factor);
   w.add_scalar("config.cohesion.gap_ratio", cfg_.cohesion.gap_ratio);
   w.add_scalar("config.cohesion.walls", static_cast<std::int32_t>(cfg_.cohesion.walls));
   w.add_scalar("time", t_);
@@ -90,6 +91,10 @@ DemSystem DemSystem::from_blocks(const io::BlockReader& r) {
   cfg.cohesion.params = r.get_scalar<cohesion::CohesionParams>("config.cohesion.params");
   cfg.cohesion.radius_ratio = r.get_scalar<double>("config.cohesion.radius_ratio");
   cfg.cohesion.force_factor = r.get_scalar<double>("config.cohesion.force_factor");
+  // Checkpoints from before the wall rule scaled wall bridges as pairs.
+  cfg.cohesion.wall_force_factor = r.has("config.cohesion.wall_force_factor")
+                                       ? r.get_scalar<double>("config.cohesion.wall_force_factor")
+                                       : cfg.cohesion.force_factor;
   cfg.cohesion.gap_ratio = r.get_scalar<double>("config.cohesion.gap_ratio");
   cfg.cohesion.walls = r.get_scalar<std::int32_t>("config.cohesion.walls") != 0;
 

@@ -196,6 +196,41 @@ TEST(Study, ASteppedRunsUmfIsFittedToItsHolds) {
   fs::remove_all(base);
 }
 
+// The hexagonal order of a bulk (Bulk::psi6, six_share) on lattices of touching discs of
+// d = 1 mm filling a 40 mm wide box: a triangular one is perfectly ordered, turned by 10°
+// too (|ψ6| does not see the orientation); a square one has four neighbours in the shell,
+// whose exp(6iθ) cancel, so psi6 = 0 and no particle has six.
+ParticleSnapshot disc_lattice(bool triangular, double turn) {
+  ParticleSnapshot s;
+  const double d = 1e-3, width = 0.04, row = triangular ? d * std::sqrt(3.0) / 2.0 : d;
+  const double c = std::cos(turn), sn = std::sin(turn), cx = 0.5 * width, cy = 0.03;
+  for (int j = -45; j < 45; ++j)
+    for (int i = -30; i < 30; ++i) {
+      const double x0 = (i + (triangular && j % 2 != 0 ? 0.5 : 0.0)) * d, y0 = j * row;
+      const double x = cx + c * x0 - sn * y0, y = cy + sn * x0 + c * y0;
+      if (x < 0.5 * d || x > width - 0.5 * d || y < 0.5 * d || y > 0.06) continue;
+      s.x.push_back(x);
+      s.y.push_back(y);
+      s.d.push_back(d);
+      s.vx.push_back(0.0);
+      s.vy.push_back(0.0);
+      s.half_set.push_back(0);
+    }
+  return s;
+}
+
+TEST(Study, TheBulksHexagonalOrderIsOneOnATriangularLatticeAndZeroOnASquareOne) {
+  for (double turn : {0.0, 10.0 * std::numbers::pi / 180.0}) {
+    const Bulk b = measure_bulk(disc_lattice(true, turn), 0.04, 0.0);
+    EXPECT_NEAR(b.psi6, 1.0, 1e-9) << "turned by " << turn << " rad";
+    EXPECT_NEAR(b.six_share, 1.0, 1e-12);
+  }
+  const Bulk square = measure_bulk(disc_lattice(false, 0.0), 0.04, 0.0);
+  EXPECT_NEAR(square.psi6, 0.0, 1e-9);
+  EXPECT_EQ(square.six_share, 0.0);
+  EXPECT_NEAR(square.coordination, 4.0, 1e-12) << "the contacts, counted by the same neighbour search";
+}
+
 TEST(Study, TheDefluidizedBedsBulkIsMeasuredAsThePourWas) {
   const fs::path base = fs::temp_directory_path() / ("spa_study_end_" + std::to_string(::getpid()));
   fs::remove_all(base);

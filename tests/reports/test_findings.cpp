@@ -97,7 +97,7 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
                             " | +10.0 ± 2.5% | ",
                             "| group_d_dry | 1 | 3 | 140 | 20 | 15 | 0.7 ± 0.04969 | - | ",
                             " | 0.02 / 0.01 | n/a | n/a | 0.4450",
-                            "| n/a | n/a | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | n/a | 44.74 ± 0.00 |"})
+                            "| n/a | n/a | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | n/a | n/a | n/a | 44.74 ± 0.00 |"})
     EXPECT_NE(md.find(piece), std::string::npos) << piece << "\n" << md;
 }
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "fixtures.hpp"
@@ -190,6 +191,38 @@ TEST(LiquidBridge, AWetWallPullsAParticleInAndHoldsItUntilTheBridgeRuptures) {
   ASSERT_GT(gap_at_rupture, 0.0) << "the wall bridge never ruptured";
   EXPECT_NEAR(gap_at_rupture, h_c, 0.02 * h_c);
   EXPECT_LT(s.particles().vx[0], 0.3) << "the bridge slowed the particle";
+}
+
+// The wall rule (spa/scaling.hpp's WallBridges) on a representative at m = 3 just touching
+// a wet wall: pulled by m³ the wall law at the original radius under m3, by m² under m2,
+// which keeps the wall's adhesion stress (A / d'² contacts, m² fewer than originals) equal
+// to the original's. A naive bed keeps its own law whatever the rule.
+TEST(LiquidBridge, AWetWallPullsARepresentativeByMCubedOrMSquaredAsTheRuleSays) {
+  const int m = 3;
+  const cohesion::CohesionModel& mikami = cohesion::find_cohesion_model("liquid_bridge_mikami");
+  const double f_wall = mikami.make(mikami.wall_params(cohesion::CohesionParams{}))->force(kD1, 0.0);
+  for (const auto& [mode, rule, factor] : {std::tuple{SpaMode::spa, WallBridges::m3, 27.0},
+                                           std::tuple{SpaMode::spa, WallBridges::m2, 9.0},
+                                           std::tuple{SpaMode::naive, WallBridges::m2, 1.0}}) {
+    const SpaScaling spa{.m = m, .mode = mode};
+    DemConfig c = wet_config("liquid_bridge_mikami", 0.05, 0.05);
+    c.cohesion = spa.cohesion("liquid_bridge_mikami", cohesion::CohesionParams{}, BridgeGap::representative, rule);
+    c.cohesion.walls = true;
+    c.material = spa.contact(c.material);
+    DemSystem s(c);
+    const double overlap = 1e-12, r_rep = 0.5 * m * kD1;
+    s.add_particle(spa.particle(r_rep - overlap, 0.025, kD1, kRho1));
+    s.prepare();
+    const double pull = -s.forces().fx[0] + c.material.k_n * overlap;  // the wall's spring pushes +x
+    // naive: the law at the big particle's own radius, 2 r' against the wall.
+    const double expected =
+        mode == SpaMode::naive ? mikami.make(mikami.wall_params(cohesion::CohesionParams{}))->force(2.0 * r_rep, 0.0)
+                               : factor * f_wall;
+    EXPECT_NEAR(pull, expected, 1e-9 * expected + 1e-5 * c.material.k_n * overlap)
+        << mode_name(mode) << " " << (rule == WallBridges::m2 ? "m2" : "m3");
+  }
+  EXPECT_EQ(parse_wall_bridges("m2", "test"), WallBridges::m2);
+  EXPECT_THROW(parse_wall_bridges("m4", "test"), ParameterError);
 }
 
 TEST(LiquidBridge, ABridgeGapIsNamedFromItsTable) {
