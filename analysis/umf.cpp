@@ -177,6 +177,13 @@ double checked_umf(const UmfFit& f, double umax, double max_plateau_slope_ratio)
         << " m/s";
     fail(why.str());
   }
+  // Ergun's viscous term is a permeability: a bed's dP rises with u0 from the origin. A
+  // fixed-bed fit with a <= 0 is not a fixed bed (a wet plug falling onto the distributor
+  // at dP near its weight, then 0, fits dP = -41,000 u0 + 2.9e6 u0² on three points).
+  if (!(f.a > 0.0)) {
+    why << "the fixed-bed fit has no positive viscous term (a = " << f.a << " Pa s/m): these points are not a packed bed";
+    fail(why.str());
+  }
   const double fixed_slope = f.a + 2.0 * f.b * u_mf;
   if (!(fixed_slope > 0.0)) {
     why << "the fixed-bed fit does not rise at u_mf = " << u_mf << " m/s";

@@ -11,7 +11,8 @@
 // (the second form is the usual root written without the cancellation of −a + sqrt(·) when
 // b u_mf ≪ a, so Group A beds with a negligible inertial term come out exact, and b = 0
 // gives dP_plateau / a.) Both fits are ordinary least squares in dP; a and b are free in
-// sign, so a slightly negative b from a nearly linear Group A curve is accepted.
+// sign in the fit, so a slightly negative b from a nearly linear Group A curve is accepted;
+// a fit with a <= 0 is then refused (below).
 //
 // Why the defluidization branch: the rising branch of a packed bed overshoots the plateau
 // (interparticle friction and the initial packing), so the intersection there depends on
@@ -22,7 +23,7 @@
 // with at least min_branch_points points on each side is tried, and the one with the least
 // total squared residual (plateau constant + Ergun quadratic) is kept. That best split is
 // then checked, not just accepted: the intersection must lie in (0, max u0), the fixed-bed
-// fit must rise at u_mf, and the plateau's own least-squares slope must be small next to
+// fit must have a positive viscous term a and rise at u_mf, and the plateau's own least-squares slope must be small next to
 // the fixed bed's, |slope_plateau| ≤ max_plateau_slope_ratio · (a + 2 b u_mf); a curve that
 // keeps rising (no fluidization reached) fails that last check.
 //
@@ -32,6 +33,14 @@
 // averaged in max_points equal-width u0 bins over [min u0, max u0] (mean u0, dP and t of
 // each non-empty bin), so that a long hold at one u0 (a transient record at a fixed inlet
 // velocity) counts as one point and the split is not dominated by it.
+//
+// A stepped defluidization (holds.hpp) gives the fit one point per hold instead of the
+// binned ramp. Its convergence, measured (studies/findings.md, section 8; the `stepped`
+// preset, three seeds at m = 3): holds of 0.2 s and 0.4 s give the same Group A u_mf (seed
+// means 0.00556 m/s both, each seed within 2.3%; the weight line +0.5%), and the same
+// Group D u_mf by the weight line (-0.4%); the Group D fit moves -3.1% (one seed -6.5%),
+// its slugging plateau averaged over less than a slug period per hold. At 0.1 s Group A
+// reads 5.5% lower. The nightly's ramp read Group A m = 3 20% below the stepped value.
 //
 // Units: t in s, u0 in m/s, dP in Pa, a in Pa s/m, b in Pa s²/m².
 // Errors: spa::ParameterError for the fit (too few points, no plateau, a non-positive u0

@@ -130,10 +130,11 @@ int run_findings(const std::vector<std::string>& args) {
       "defluidization branch and each m: both estimators (fitted plateau, weight line), SPA's error against the\n"
       "same seed's m = 1 as mean +- 95% interval over the seeds, the seeds' spread, the packing (eps_0 poured,\n"
       "eps_mf and eps at u_mf/2 from the bed height at the original's u_mf and half of it, eps_end of the defluidized\n"
-      "bed's bulk), for viscous (Group A) beds the\n"
+      "bed's bulk and its hexagonal order: psi6, the share with six neighbours), for viscous (Group A) beds the\n"
       "static bed's line below u_mf / 2 (slope: permeability; intercept: gas a compacting bed pushes out),\n"
       "tau/t_g' (drag relaxation time over the representative's free-fall time), W/d', gas cells across and bandwidth.\n"
-      "Folders that differ in one confounder (mesh, bandwidth, width, spring, bridge gap) side by side show\n"
+      "A stepped run's branch is its holds (holds.csv). Folders that differ in one confounder (mesh, bandwidth,\n"
+      "width, spring, bridge gap, hold time) side by side show\n"
       "what it does (studies/findings.md)");
   bool collapse = false;
   opts.add_options()("help,h", "show this help")("preset", po::value(&preset), "preset of folders without study.json")(

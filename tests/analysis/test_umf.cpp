@@ -227,6 +227,24 @@ TEST(Umf, NoPlateau) {
   EXPECT_THROW(fit_umf(s), ParameterError);
 }
 
+// A wet plug held at its weight while u0 falls to 0.13 m/s, then on the distributor: the
+// best split leaves three "fixed-bed" points that a quadratic through the origin fits only
+// with a negative viscous term. That is no packed bed, and no u_mf (nightly wet bed, m = 3,
+// b194540: the fit read 0.033 m/s).
+TEST(Umf, AFixedBedWithoutAPositiveViscousTermIsRefused) {
+  std::vector<UmfSample> s;
+  for (int i = 1; i <= 60; ++i) {
+    const double u = 0.01 * i;
+    s.push_back({double(i), u, i == 1 ? 25.0 : i == 2 ? 600.0 : i == 3 ? 1850.0 : 1860.0 + 20.0 * ((i % 3) - 1)});
+  }
+  try {
+    const UmfFit f = fit_umf_curve(s);
+    FAIL() << "accepted u_mf = " << f.u_mf << " with a = " << f.a;
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("no positive viscous term"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Umf, NonPositiveU0Range) {
   std::vector<UmfSample> s;
   for (int i = 0; i < 10; ++i) s.push_back({double(i), 0.0, 100.0});
