@@ -141,7 +141,8 @@ int run_findings(const std::vector<std::string>& args) {
       "collapse", po::bool_switch(&collapse),
       "also the bulk voidage, the contacts per particle Z and the particles' velocity fluctuation, over d' "
       "(v'/d', own diameters per second) and about the local mean (v', mm/s, cells 12 d wide at every m), in "
-      "eps_0's window at every particle snapshot from the end of the hold on, "
+      "eps_0's window at every particle snapshot from the end of the hold on (stepped runs: at each hold's last "
+      "snapshot, one row per u0 step), "
       "per m: when on the way down the packings part, when a bed's contact network forms, how long its particles "
       "still rearrange, and whether a bed still settles at u0 = 0");
   po::variables_map vm;

@@ -88,6 +88,26 @@ double inlet_at(const analysis::RunAnalysis& r, double t) {
   return r.u0[k - 1] + w * (r.u0[k] - r.u0[k - 1]);
 }
 
+// The snapshots the bulk on the way down reads, each with its row's key: on a ramp every
+// one from the end of the hold on, by its time in ms; in steps the last one of each hold's
+// steady part (the bed settled at that u0), by -u0 in µm/s.
+std::vector<std::pair<long, const analysis::Snapshot*>> collapse_snapshots(const analysis::RunAnalysis& r) {
+  std::vector<std::pair<long, const analysis::Snapshot*>> out;
+  if (r.holds.empty()) {
+    const double t_fall = hold_end(r);
+    for (const analysis::Snapshot& snap : r.particle_snapshots)
+      if (snap.t >= t_fall) out.emplace_back(std::lround(snap.t * 1e3), &snap);
+    return out;
+  }
+  for (const analysis::Hold& h : r.holds) {
+    const analysis::Snapshot* last = nullptr;
+    for (const analysis::Snapshot& snap : r.particle_snapshots)
+      if (snap.t >= h.t_steady && snap.t <= h.t_end) last = &snap;
+    if (last) out.emplace_back(-std::lround(h.u0 * 1e6), last);
+  }
+  return out;
+}
+
 }  // namespace
 
 int gas_cells_across(const analysis::RunAnalysis& r) {
@@ -135,6 +155,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
         f.W_over_d = r->bed_width / (m * r->d);
         f.gas_cells = gas_cells_across(*r);
         f.bandwidth = coupling_bandwidth(*r);
+        f.mobility_rate = recorded_inputs(*r).real("mobility.rate");
         fit.push_back(u(r->umf));
         weight.push_back(u(r->umf_weight_line));
         const std::optional<analysis::FixedBedLine> line = static_line(*r);
@@ -181,26 +202,28 @@ std::vector<CollapsePoint> collapse_findings(const analysis::Study& study) {
       std::vector<std::vector<double>> v_over_d = std::vector<std::vector<double>>(n_m);
       std::vector<std::vector<double>> v_prime = std::vector<std::vector<double>>(n_m);
     };
-    std::map<long, Seeds> at;  // by the snapshot's time in ms
+    // A ramp's rows by the snapshot's time in ms (the same u0 in every run); a stepped run's
+    // by its hold's u0 in µm/s, negated so the rows run down the steps, since its holds end
+    // at other times at every m.
+    std::map<long, Seeds> at;
     for (std::size_t j = 0; j < n_m; ++j)
       for (int seed : study.seeds_of(scenario, kPaperMagnifications[j])) {
         const analysis::RunAnalysis* r = study.find(scenario, kPaperMagnifications[j], seed);
         if (!r || r->defluidization.empty()) continue;
-        const double t_fall = hold_end(*r);
-        for (const analysis::Snapshot& snap : r->particle_snapshots) {
-          if (snap.t < t_fall) continue;
-          Seeds& point = at[std::lround(snap.t * 1e3)];
-          point.u0 = inlet_at(*r, snap.t);
+        for (const auto& [key, snap] : collapse_snapshots(*r)) {
+          Seeds& point = at[key];
+          point.u0 = r->holds.empty() ? inlet_at(*r, snap->t) : -1e-6 * static_cast<double>(key);
           const analysis::Bulk bulk =
-              analysis::measure_bulk(analysis::read_particles_vtk(snap.file), r->bed_width, window_diameter(r->d));
+              analysis::measure_bulk(analysis::read_particles_vtk(snap->file), r->bed_width, window_diameter(r->d));
           point.eps[j].push_back(bulk.voidage);
           point.Z[j].push_back(bulk.coordination);
           point.v_over_d[j].push_back(bulk.v_over_d);
           point.v_prime[j].push_back(bulk.v_prime);
         }
       }
-    for (const auto& [ms, point] : at) {
-      CollapsePoint p{scenario, 1e-3 * static_cast<double>(ms), point.u0, {}, {}, {}, {}};
+    for (const auto& [key, point] : at) {
+      const double t = key < 0 ? kNaN : 1e-3 * static_cast<double>(key);
+      CollapsePoint p{scenario, t, point.u0, {}, {}, {}, {}};
       for (const std::vector<double>& eps : point.eps) p.eps.push_back(seed_mean(eps));
       for (const std::vector<double>& Z : point.Z) p.Z.push_back(seed_mean(Z));
       for (const std::vector<double>& v : point.v_over_d) p.v_over_d.push_back(seed_mean(v));
@@ -216,8 +239,8 @@ std::string collapse_markdown(const analysis::Study& study, const std::vector<Co
   s << "### " << study.dir << ": the bulk on the way down\n\n"
     << "Bulk voidage, contacts per particle (Z), the particles' velocity fluctuation over d' (v'/d', 1/s: its own diameters a particle moves per second; "
        "m times smaller by construction at one fluctuation in m/s) and about the local mean in mm/s (v': cells 12 d wide, the same at every m) in "
-       "eps_0's window at each particle snapshot from the end of the hold on; means over the seeds ± the half-width "
-       "of their 95% interval.\n\n| scenario | t (s) | u0 (m/s) |";
+       "eps_0's window at each particle snapshot from the end of the hold on (a stepped run: the last snapshot of each "
+       "hold's steady half, t = hold); means over the seeds ± the half-width of their 95% interval.\n\n| scenario | t (s) | u0 (m/s) |";
   for (int m : kPaperMagnifications) s << " eps m = " << m << " |";
   for (int m : kPaperMagnifications) s << " Z m = " << m << " |";
   for (int m : kPaperMagnifications) s << " v'/d' m = " << m << " |";
@@ -227,7 +250,10 @@ std::string collapse_markdown(const analysis::Study& study, const std::vector<Co
   s << "\n";
   for (const CollapsePoint& p : rows) {
     char head[96];
-    std::snprintf(head, sizeof head, "| %s | %.2f | %.4f |", p.scenario.c_str(), p.t, p.u0);
+    if (std::isnan(p.t))
+      std::snprintf(head, sizeof head, "| %s | hold | %.5g |", p.scenario.c_str(), p.u0);
+    else
+      std::snprintf(head, sizeof head, "| %s | %.2f | %.4f |", p.scenario.c_str(), p.t, p.u0);
     s << head;
     for (const SeedMean& e : p.eps) s << " " << cell(e, "%.4f", "%.4f") << " |";
     for (const SeedMean& z : p.Z) s << " " << cell(z, "%.2f", "%.2f") << " |";
@@ -244,8 +270,8 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
     << "Means over the seeds ± the half-width of their 95% interval; errors against the same seed's m = 1.\n\n"
     << "| scenario | m | seeds | W/d' | gas cells across | bandwidth (mm) | u_mf fit (m/s) | SPA error (fit) | u_mf weight line (m/s) "
        "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | static slope (Pa s/m) | static intercept (Pa) | eps_0 | eps_mf | eps at u_mf/2 | eps_end "
-       "| psi6_end | six neighbours (end) | tau/t_g' |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "| psi6_end | six neighbours (end) | tau/t_g' | mobility rate (1/s) |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const UmfFinding& f : rows) {
     char sd[64];
     std::snprintf(sd, sizeof sd, "%.3g / %.3g", f.umf_fit.sd, f.umf_weight.sd);
@@ -257,7 +283,7 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
       << " | " << cell(f.eps_mf, "%.3f", "%.3f") << " | " << cell(f.eps_half, "%.3f", "%.3f") << " | "
       << cell(f.eps_end, "%.4f", "%.4f") << " | " << cell(f.psi6_end, "%.3f", "%.3f") << " | "
       << cell(f.six_end, "%.3f", "%.3f") << " | "
-      << cell(f.tau_over_tg, "%.2f", "%.2f") << " |\n";
+      << cell(f.tau_over_tg, "%.2f", "%.2f") << " | " << f.mobility_rate << " |\n";
   }
   return s.str();
 }

@@ -40,14 +40,15 @@ struct UmfFinding {
   double W_over_d = 0.0;    // bed width over d'
   int gas_cells = 0;        // across the width
   double bandwidth = 0.0;   // the coupling's averaging length, m
+  double mobility_rate = 0.0;  // the mobility experiment's rate (mobility.rate), 1/s; 0: off
   SeedMean umf_fit, umf_weight;  // m/s
   // The static bed's line below u_mf / 2 (analysis/umf.hpp fixed_bed_line), where the drag
   // law is viscous at u_mf: its slope is the defluidized bed's permeability (Pa s/m), its
   // intercept the gas a compacting bed pushes out (Pa). NaN for an inertial bed.
   SeedMean static_slope, static_intercept;
   SeedMean error_fit, error_weight;  // (u_mf(m) − u_mf(1)) / u_mf(1), same seed; none at m = 1
-  SeedMean eps_0, eps_mf, eps_half, eps_end;
-  SeedMean psi6_end, six_end;  // the defluidized bulk's hexagonal order (analysis::Bulk::psi6)  // eps_mf, eps_half at the original's u_mf and half of it
+  SeedMean eps_0, eps_mf, eps_half, eps_end;  // eps_mf, eps_half at the original's u_mf and half of it
+  SeedMean psi6_end, six_end;  // the defluidized bulk's hexagonal order (analysis::Bulk::psi6)
   // The drag relaxation time in the poured bed (at eps_0, the run's drag law) over the
   // representative's free-fall time sqrt(d'/g): SPA keeps the first, not the second.
   SeedMean tau_over_tg;
@@ -65,8 +66,8 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
 // say when the packing it shows was made.
 struct CollapsePoint {
   std::string scenario;
-  double t = 0.0;             // s, the snapshot's, the same in every run to 1 ms
-  double u0 = 0.0;            // m/s, the inlet then
+  double t = 0.0;             // s, the snapshot's, the same in every run to 1 ms; NaN for a hold
+  double u0 = 0.0;            // m/s, the inlet then (a stepped run's: the hold's)
   std::vector<SeedMean> eps;  // one per m of kPaperMagnifications
   std::vector<SeedMean> Z;         // contacts per particle in that window, one per m
   std::vector<SeedMean> v_over_d;  // velocity fluctuation over d' (1/s), one per m

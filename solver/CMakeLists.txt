@@ -14,6 +14,7 @@ add_library(spa_solver
   drag/drag_model.cpp
   coupling/weights.cpp
   coupling/diffusion_filter.cpp
+  coupling/fluctuation_relaxation.cpp
   coupling/cfd_dem.cpp
   spa/scaling.cpp
   cohesion/cohesion_model.cpp

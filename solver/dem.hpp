@@ -59,7 +59,7 @@ struct CohesionConfig {
   cohesion::CohesionParams params{};
   double radius_ratio = 1.0;  // radius the law sees / contact radius, -
   double force_factor = 1.0;  // factor on the law's force, -
-  double wall_force_factor = 1.0;  // factor on the wall law's force, - (m³ or m², spa/scaling.hpp's WallBridges)
+  double wall_force_factor = 1.0;  // factor on the wall law's force, - (m³ or m², spa/scaling.hpp's BridgeStress)
   double gap_ratio = 1.0;     // gap the law sees / the pair's surface gap, - (spa/scaling.hpp's BridgeGap)
   bool walls = false;         // particle–wall pairs feel the law too
 };

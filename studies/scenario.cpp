@@ -51,6 +51,10 @@ constexpr KeyDecl kFlowKeys[] = {
     {"coupling.bandwidth", ValueType::real, "m", "0", non_negative(),
      "averaging length b of the voidage and the drag, the same for every m (0: the gas cell); at least 2.21 times "
      "the ladder's largest d' (solver/coupling/diffusion_filter.hpp)"},
+    {"mobility.rate", ValueType::real, "1/s", "0", kAny,
+     "the mobility experiment (solver/coupling/fluctuation_relaxation.hpp): each particle's velocity relaxed at this "
+     "rate toward its gas cell's mean, momentum kept; above 0 damps, below 0 amplifies the fluctuation; 0: off"},
+    {"mobility.from", ValueType::real, "s", "0", non_negative(), "when the mobility experiment starts"},
     {"cohesion.model", ValueType::text, "", "none", kAny, "cohesion law (spa-validate list)"},
     {"cohesion.gap", ValueType::text, "", "representative", kAny,
      "gap the law sees for a representative pair h' apart: representative (h') or scaled (h'/m); see solver/spa/scaling.hpp"},
@@ -59,6 +63,9 @@ constexpr KeyDecl kFlowKeys[] = {
     {"cohesion.wall_bridges", ValueType::text, "", "m3", kAny,
      "wet walls at m > 1: m3 (the pairs' m^3, the wall's adhesion stress m times the original's) or m2 (the "
      "original's stress); see solver/spa/scaling.hpp"},
+    {"cohesion.pair_bridges", ValueType::text, "", "m3", kAny,
+     "particle pairs at m > 1: m3 (eq 13; the bed's adhesion stress, its tensile strength, m times the original's) "
+     "or m2 (the original's stress: an experiment, issue 28 §7); see solver/spa/scaling.hpp"},
 };
 constexpr KeyDecl kRunKeys[] = {
     {"run.t_end", ValueType::real, "s", "", positive(), "simulated time"},
@@ -209,8 +216,10 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
   r.dem.material = spa.contact(original);
   r.dem.cohesion = spa.cohesion(s.text("cohesion.model"), coh,
                                 parse_bridge_gap(s.text("cohesion.gap"), s.origin("cohesion.gap") + ": cohesion.gap"),
-                                parse_wall_bridges(s.text("cohesion.wall_bridges"),
-                                                   s.origin("cohesion.wall_bridges") + ": cohesion.wall_bridges"));
+                                parse_bridge_stress(s.text("cohesion.wall_bridges"),
+                                                    s.origin("cohesion.wall_bridges") + ": cohesion.wall_bridges"),
+                                parse_bridge_stress(s.text("cohesion.pair_bridges"),
+                                                    s.origin("cohesion.pair_bridges") + ": cohesion.pair_bridges"));
   r.dem.cohesion.walls = !is_first_of(s, "cohesion.walls", "dry", "wet");
   // Every bed of a scenario steps with the original pair's contact time, so that neither the
   // DEM step nor the gas step (dem_substeps of it) varies with m or arm: an SPA pair's t_c
@@ -238,6 +247,7 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
   r.coupling.drag = s.text("coupling.drag");
   r.coupling.dem_substeps = static_cast<int>(s.integer("coupling.dem_substeps"));
   r.coupling.bandwidth = s.real("coupling.bandwidth");
+  r.coupling.mobility = {.rate = s.real("mobility.rate"), .from = s.real("mobility.from")};
   r.coupling.spa = spa;
   r.coupling.probe_height = r.dem.height;
   try {

@@ -30,6 +30,7 @@ spa_add_layer_tests(spa_solver_tests spa_solver
   solver/dem/test_liquid_bridge.cpp
   solver/fluid/test_gas_phase.cpp
   solver/fluid/test_coupling.cpp
+  solver/fluid/test_fluctuation_relaxation.cpp
   solver/fluid/test_pressure_solver.cpp
   solver/spa/test_spa.cpp
 )

@@ -17,6 +17,7 @@ void CouplingConfig::validate() const {
   require_in("dem_substeps (DEM steps per gas step)", dem_substeps, "", Interval{1.0, 1e6, true, true});
   require_in("probe_height", probe_height, "m", finite());
   require_in("bandwidth (averaging length of the coupling)", bandwidth, "m", non_negative());
+  mobility.validate();
 }
 
 namespace {
@@ -70,6 +71,15 @@ CfdDem::CfdDem(DemSystem dem, const GasConfig& gas, const CouplingConfig& coupli
   for (auto* a : {&eps_p_, &c_p_, &ug_x_, &ug_y_, &fp_x_, &fp_y_, &v_x_, &v_y_}) a->assign(n, 0.0);
   std::fill(eps_p_.begin(), eps_p_.end(), 1.0);
   dem_.add_external_force(force_);
+  if (cfg_.mobility.active()) {
+    if (std::abs(cfg_.mobility.rate) * d.dt > 0.1) {
+      std::ostringstream s;
+      s << "mobility rate " << cfg_.mobility.rate << " 1/s is too fast for the DEM step " << d.dt
+        << " s (|rate| dt at most 0.1; fluctuation_relaxation.hpp)";
+      throw ParameterError(s.str());
+    }
+    relaxation_.emplace(cfg_.mobility.rate, gas.width, gas.height, gas.nx, gas.ny);
+  }
 }
 
 double particle_drag_coefficient(const drag::DragModel& law, const SpaScaling& spa, double eps, double d_rep,
@@ -142,7 +152,13 @@ void CfdDem::step_gas() {
 
 double CfdDem::probe_height() const { return cfg_.probe_height > 0.0 ? cfg_.probe_height : gas_.config().height; }
 
-void CfdDem::step_particles() { dem_.run(cfg_.dem_substeps); }
+void CfdDem::step_particles() {
+  if (relaxation_ && !relaxing_ && time() >= cfg_.mobility.from) {
+    dem_.add_external_force(*relaxation_);
+    relaxing_ = true;
+  }
+  dem_.run(cfg_.dem_substeps);
+}
 
 namespace {
 

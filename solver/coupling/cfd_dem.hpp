@@ -21,6 +21,7 @@
 // At the coupling instant Σ F_drag on particles = −Σ F_f V on the gas to round-off.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@
 #include "../fluid/gas_phase.hpp"
 #include "../spa/scaling.hpp"
 #include "diffusion_filter.hpp"
+#include "fluctuation_relaxation.hpp"
 #include "weights.hpp"
 
 namespace spa {
@@ -49,6 +51,8 @@ struct CouplingConfig {
   // cell a particle's footprint touches is the averaging volume. Above 0 it must be wide
   // enough for the largest particle (min_bandwidth), or the system is refused.
   double bandwidth = 0.0;
+  // The mobility experiment (fluctuation_relaxation.hpp): off unless its rate is set.
+  MobilityConfig mobility{};
   SpaScaling spa{};  // how drag and pressure force see a representative particle
   void validate() const;
 };
@@ -78,8 +82,9 @@ struct Vec2 {
 class CfdDem {
  public:
   // The gas step is dem.config().dt · dem_substeps. Throws ParameterError when the gas and
-  // the particle box differ, a gas cell is smaller than a particle's footprint, or a
-  // bandwidth above 0 is narrower than the largest particle needs.
+  // the particle box differ, a gas cell is smaller than a particle's footprint, a
+  // bandwidth above 0 is narrower than the largest particle needs, or the mobility rate
+  // is too fast for the DEM step (|r| dt above 0.1).
   CfdDem(DemSystem dem, const GasConfig& gas, const CouplingConfig& coupling);
 
   void step();  // exchange, gas step, DEM sub-steps
@@ -160,6 +165,9 @@ class CfdDem {
   GasForce force_;
   FaceCoupling faces_;
   Filters filters_;
+  // Joins the DEM's external forces at the first gas step from mobility.from on.
+  std::optional<FluctuationRelaxation> relaxation_;
+  bool relaxing_ = false;
   std::vector<double> u_avg_, v_avg_;  // the gas velocity on the faces, averaged (m/s)
   std::vector<PressureSample> pressure_history_;
   std::vector<Weights> weights_;  // by particle index, valid from exchange to interpolate_gas

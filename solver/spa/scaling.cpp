@@ -29,20 +29,22 @@ BridgeGap parse_bridge_gap(std::string_view name, const std::string& origin) {
   }
 }
 
-WallBridges parse_wall_bridges(std::string_view name, const std::string& origin) {
+BridgeStress parse_bridge_stress(std::string_view name, const std::string& origin) {
   try {
-    return find_by_name(kWallBridges, name, "wall bridge rule").rule;
+    return find_by_name(kBridgeStress, name, "bridge stress rule").rule;
   } catch (const ParameterError& e) {
     throw ParameterError(origin + ": " + e.what());
   }
 }
 
 CohesionConfig SpaScaling::cohesion(const std::string& model, const cohesion::CohesionParams& params,
-                                    BridgeGap gap, WallBridges walls) const {
+                                    BridgeGap gap, BridgeStress walls, BridgeStress pairs) const {
   const double gap_ratio = gap == BridgeGap::scaled ? law_diameter(1.0) : 1.0;
-  const double wall_factor = mode == SpaMode::spa && walls == WallBridges::m2 ? force_factor() / m : force_factor();
-  return {.model = model, .params = params, .radius_ratio = law_diameter(1.0), .force_factor = force_factor(),
-          .wall_force_factor = wall_factor, .gap_ratio = gap_ratio};
+  const auto factor = [&](BridgeStress rule) {
+    return mode == SpaMode::spa && rule == BridgeStress::m2 ? force_factor() / m : force_factor();
+  };
+  return {.model = model, .params = params, .radius_ratio = law_diameter(1.0), .force_factor = factor(pairs),
+          .wall_force_factor = factor(walls), .gap_ratio = gap_ratio};
 }
 
 ParticleSpec SpaScaling::particle(double x, double y, double d, double rho_p) const {

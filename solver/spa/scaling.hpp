@@ -22,7 +22,7 @@
 //            contact time equals the original's (t_c ∝ sqrt(M/k));
 //   drag:    F' = m³ · β(d) V_p(d) (u − v)/(1 − ε), i.e. β with the original d and the
 //            representative volume V_p' = m³ V_p(d);
-//   cohesion: m³ F(r = d/2, h), h per BridgeGap below; wall bridges per WallBridges.
+//   cohesion: m³ F(r = d/2, h), h per BridgeGap below (m² F per BridgeStress, for pairs or walls).
 //
 // The gap a cohesion law sees (the paper does not say; SPEC §7), for a representative pair
 // whose surfaces are h' apart:
@@ -81,27 +81,30 @@ inline constexpr std::array kBridgeGaps{
 // The row named `name` (registry.hpp's lookup); ParameterError naming `origin` and the known names otherwise.
 BridgeGap parse_bridge_gap(std::string_view name, const std::string& origin);
 
-// How a representative particle's wall bridges scale, when walls are wet (SPEC §7; the paper
-// keeps its walls dry). A wall of area A touches A / d'² representatives, m² fewer than
-// originals, in 3D and in the pseudo-2D bed (one layer d' deep) alike.
-//   m3 — as its pair bridges, m³ the law: the wall's adhesion stress is m times the
-//        original's, and so is its pull relative to the bed's weight (the weight per wall
-//        area is the same at every m). Measured: the wet plug's rise slows with m
-//        (studies/findings.md, section 5).
-//   m2 — m² the law: the wall's adhesion stress equals the original's, so a wall holds the
-//        SPA bed as it holds the original; the single bridge is then m times weaker than a
-//        pair's of the same particles.
-enum class WallBridges { m3, m2 };
-struct WallBridgesRow {
+// How a representative particle's bridges scale against the stress they carry across a
+// plane (SPEC §7; the paper scales every force by m³ and keeps its walls dry). A plane of
+// area A cuts A / d'² representative bridges, m² fewer than original ones, in 3D and in
+// the pseudo-2D bed (one layer d' deep) alike; so does a wall. For the pairs
+// (cohesion.pair_bridges) and the wet walls (cohesion.wall_bridges) apart:
+//   m3 — m³ the law (eq 13, the particle's acceleration kept): the adhesion stress, the
+//        bed's tensile strength or the wall's hold, is m times the original's, and so is
+//        its pull relative to the bed's weight (the weight per area is the same at every
+//        m). Measured: the wet plug's rise slows with m under wet walls, and the SPA plugs
+//        do not break where the original's does (studies/findings.md, section 5).
+//   m2 — m² the law: the adhesion stress equals the original's, so a plane or a wall holds
+//        the SPA bed as it holds the original; a single bridge is m times weaker on m³ the
+//        mass, so a pair's capture velocity is 1/√m the original's.
+enum class BridgeStress { m3, m2 };
+struct BridgeStressRow {
   std::string_view name;
-  WallBridges rule;
+  BridgeStress rule;
   std::string_view description;
 };
-inline constexpr std::array kWallBridges{
-    WallBridgesRow{"m3", WallBridges::m3, "m^3 the law, as the pairs: the wall's adhesion stress m times the original's"},
-    WallBridgesRow{"m2", WallBridges::m2, "m^2 the law: the wall's adhesion stress equal to the original's"},
+inline constexpr std::array kBridgeStress{
+    BridgeStressRow{"m3", BridgeStress::m3, "m^3 the law (eq 13): the adhesion stress across a plane m times the original's"},
+    BridgeStressRow{"m2", BridgeStress::m2, "m^2 the law: the adhesion stress across a plane equal to the original's"},
 };
-WallBridges parse_wall_bridges(std::string_view name, const std::string& origin);
+BridgeStress parse_bridge_stress(std::string_view name, const std::string& origin);
 
 struct SpaScaling {
   int m = 1;                                    // magnification, integer >= 1
@@ -121,10 +124,11 @@ struct SpaScaling {
   // The contact law of the representative particles from the original material.
   ContactMaterial contact(const ContactMaterial& original) const;
   // The cohesion of the representative particles: the named law with the original radius
-  // (r'/m), the gap per `gap`, m³ its force and the wall's per `walls`, or the big
-  // particles' own in naive mode.
+  // (r'/m), the gap per `gap`, its force scaled per `pairs` and the wall's per `walls`, or
+  // the big particles' own in naive mode.
   CohesionConfig cohesion(const std::string& model, const cohesion::CohesionParams& params,
-                          BridgeGap gap = BridgeGap::representative, WallBridges walls = WallBridges::m3) const;
+                          BridgeGap gap = BridgeGap::representative, BridgeStress walls = BridgeStress::m3,
+                          BridgeStress pairs = BridgeStress::m3) const;
   // A representative particle at (x, y) standing for originals of diameter d (m) and density
   // rho_p: diameter m d, mass m³ M (both modes), rotation radius per `rotation`.
   ParticleSpec particle(double x, double y, double d, double rho_p) const;

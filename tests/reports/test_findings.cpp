@@ -61,6 +61,7 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
   for (int k = 0; k < 3; ++k) {
     st.runs.push_back(run("group_d_dry", 1, k + 1, u1[k], w1[k]));
     st.runs.push_back(run("group_d_dry", 3, k + 1, u1[k] * (1.0 + err[k]), w1[k] * (1.0 + err_w[k])));
+    st.runs.back().inputs += "[mobility]\nrate = -300\n";  // the SPA beds forced (mobility experiment)
   }
   RunAnalysis homogeneous = run("group_a_homogeneous", 1, 1, 0.0, 0.0);
   homogeneous.defluidization.clear();
@@ -86,6 +87,8 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
   EXPECT_EQ(m1.gas_cells, 20) << "0.14 m in the scenario's 7 mm cells";
   EXPECT_EQ(m3.gas_cells, 20) << "the same mesh at every m";
   EXPECT_EQ(m3.bandwidth, 0.015) << "the scenario's averaging length, recorded";
+  EXPECT_EQ(m3.mobility_rate, -300.0) << "the mobility experiment's rate, recorded";
+  EXPECT_EQ(m1.mobility_rate, 0.0);
   EXPECT_NEAR(m3.eps_0.mean, 0.451, 1e-12);
   // Ergun at zero slip: rho_p eps d² / (150 (1 − eps) μ_f) = 0.78238 s at eps_0 = 0.451, over
   // sqrt(d'/g) = 17.487 ms at m = 3; at m = 1 (eps_0 = 0.445), 0.76362 s over 10.096 ms.
@@ -97,7 +100,7 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
                             " | +10.0 ± 2.5% | ",
                             "| group_d_dry | 1 | 3 | 140 | 20 | 15 | 0.7 ± 0.04969 | - | ",
                             " | 0.02 / 0.01 | n/a | n/a | 0.4450",
-                            "| n/a | n/a | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | n/a | n/a | n/a | 44.74 ± 0.00 |"})
+                            "| n/a | n/a | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | n/a | n/a | n/a | 44.74 ± 0.00 | -300 |"})
     EXPECT_NE(md.find(piece), std::string::npos) << piece << "\n" << md;
 }
 
@@ -212,6 +215,46 @@ TEST(Findings, TheBulkOnTheWayDownIsReadFromEverySnapshotAfterTheHold) {
             std::string::npos)
       << md;
   EXPECT_NE(md.find(" v' (mm/s) m = 6 |"), std::string::npos) << md;
+  fs::remove_all(dir);
+}
+
+TEST(Findings, AStepsBulkOnTheWayDownIsReadAtEachHoldsLastSteadySnapshot) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("spa_collapse_steps_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const double loose = 1.0 - 2.0 / 3.0 * std::numbers::pi / 8.0, dense = 1.0 - 2.0 / 3.0 * std::numbers::pi / 4.0;
+  // Two holds, 0.02 m/s over 1-2 s (steady from 1.5 s) and 0.01 m/s over 2-3.5 s at m = 1,
+  // 2-2.6 s at m = 3: the same step at other times, so one row per step, not per time.
+  const auto bed = [&](int m, double t_end_2) {
+    RunAnalysis r = run("group_a_bubbling", m, 1, 0.004, 0.004);
+    r.bed_width = 0.03;
+    r.d = 1e-4;
+    r.t = {0.0, 1.0, 2.0, t_end_2};
+    r.u0 = {0.03, 0.02, 0.01, 0.01};
+    r.u0_max = 0.03;
+    r.holds = {{.u0 = 0.02, .t_start = 1.0, .t_end = 2.0, .t_steady = 1.5},
+               {.u0 = 0.01, .t_start = 2.0, .t_end = t_end_2, .t_steady = 0.5 * (2.0 + t_end_2)}};
+    const std::string name = std::to_string(m) + "_";
+    // Before the steady half (1.2 s), in it (1.6 s: dense, then 1.9 s: loose, the last), in the second hold's.
+    r.particle_snapshots = {lattice(dir / (name + "a.vtk"), 1.2, 1), lattice(dir / (name + "b.vtk"), 1.6, 1),
+                            lattice(dir / (name + "c.vtk"), 1.9, 2), lattice(dir / (name + "d.vtk"), t_end_2, 1)};
+    return r;
+  };
+  Study st;
+  st.dir = "constructed";
+  st.runs = {bed(1, 3.5), bed(3, 2.6)};
+  const std::vector<CollapsePoint> rows = collapse_findings(st);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_TRUE(std::isnan(rows[0].t));
+  EXPECT_DOUBLE_EQ(rows[0].u0, 0.02);
+  EXPECT_DOUBLE_EQ(rows[1].u0, 0.01);
+  for (std::size_t j = 0; j < 2; ++j) {
+    EXPECT_EQ(rows[0].eps[j].n, 1) << "one snapshot per hold and run";
+    EXPECT_NEAR(rows[0].eps[j].mean, loose, 1e-12) << "the hold's last snapshot, not its first steady one";
+    EXPECT_NEAR(rows[1].eps[j].mean, dense, 1e-12) << "m = 1 and m = 3 in one row at their own times";
+  }
+  const std::string md = collapse_markdown(st, rows);
+  EXPECT_NE(md.find("| group_a_bubbling | hold | 0.02 |"), std::string::npos) << md;
   fs::remove_all(dir);
 }
 

@@ -107,10 +107,14 @@ TEST(SteppedDefluidization, HoldsFollowTheRuleAndTheRunEndsWithTheLastOne) {
     EXPECT_EQ(h.u0, steps[k]);
     EXPECT_GE(h.t_end - h.t_start, 0.005 - 1e-9) << "hold " << k << " at least T";
     EXPECT_LE(h.t_end - h.t_start, 0.015 + dt_gas) << "hold " << k << " at most 3 T";
-    if (h.t_end - h.t_start < 0.015 - 1e-9) EXPECT_TRUE(h.steady) << "hold " << k << " ended before its limit";
+    if (h.t_end - h.t_start < 0.015 - 1e-9) {
+      EXPECT_TRUE(h.steady) << "hold " << k << " ended before its limit";
+    }
     EXPECT_NEAR(h.t_steady, 0.5 * (h.t_start + h.t_end), 1e-10) << "holds.csv keeps 10 digits";
     EXPECT_GT(h.n, 10u);
-    if (k > 0) EXPECT_NEAR(h.t_start, holds[k - 1].t_end + dt_gas, 1e-10) << "the next step follows at once";
+    if (k > 0) {
+      EXPECT_NEAR(h.t_start, holds[k - 1].t_end + dt_gas, 1e-10) << "the next step follows at once";
+    }
   }
   // The time series: the inlet's ramp until 10 ms, then only the steps; it ends with the last hold.
   const std::vector<analysis::TimeseriesRow> rows = analysis::read_timeseries((dir / "timeseries.csv").string());
@@ -118,7 +122,9 @@ TEST(SteppedDefluidization, HoldsFollowTheRuleAndTheRunEndsWithTheLastOne) {
   EXPECT_LT(holds.back().t_end, 0.1) << "not run on to t_end";
   const std::set<double> allowed(steps.begin(), steps.end());
   for (const analysis::TimeseriesRow& row : rows)
-    if (row.t > 0.01 + 2 * dt_gas) EXPECT_TRUE(allowed.count(row.u0)) << "u0 = " << row.u0 << " at t = " << row.t;
+    if (row.t > 0.01 + 2 * dt_gas) {
+      EXPECT_TRUE(allowed.count(row.u0)) << "u0 = " << row.u0 << " at t = " << row.t;
+    }
 
   // Stopped in the middle of the third hold, resumed: the same holds and rows, to the byte.
   RunRequest interrupted = tiny_stepped(base / "resumed");

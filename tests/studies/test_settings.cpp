@@ -209,6 +209,18 @@ TEST(RunSetup, OneBandwidthForEveryMagnificationWideEnoughForTheLargest) {
 
 // The time step is not something the comparison varies: every m and arm of a scenario
 // steps with the original pair's dt (a naive m = 6 pair's own t_c is 6^1.5 = 15 times longer).
+TEST(RunSetup, TheMobilityExperimentIsOffUnlessItsRateIsSet) {
+  Settings s(scenario_schema());
+  s.load_file((kScenarios / "group_a_bubbling.ini").string());
+  EXPECT_FALSE(make_run_setup(s, SpaScaling{.m = 1}, 1).coupling.mobility.active());
+  s.set("mobility.rate=4000");
+  s.set("mobility.from=0.5");
+  const RunSetup r = make_run_setup(s, SpaScaling{.m = 1}, 1);
+  EXPECT_EQ(r.coupling.mobility.rate, 4000.0);
+  EXPECT_EQ(r.coupling.mobility.from, 0.5);
+  EXPECT_THROW(s.set("mobility.from=-1"), ParameterError);
+}
+
 TEST(RunSetup, EveryBedOfAScenarioStepsWithTheOriginalTimeStep) {
   Settings s(scenario_schema());
   s.load_file((kScenarios / "group_d_dry.ini").string());
@@ -241,6 +253,16 @@ TEST(RunSetup, TheBridgeGapAndWetWallsAreScenarioKeys) {
   EXPECT_NE(error_of([&] { make_run_setup(s, SpaScaling{.m = 3}, 1); })
                 .find("wet.ini:9: cohesion.gap: unknown bridge gap 'similar'; known: representative, scaled"),
             std::string::npos);
+  s.set("cohesion.gap=representative");
+  EXPECT_EQ(make_run_setup(s, SpaScaling{.m = 3}, 1).dem.cohesion.force_factor, 27.0) << "default: m3 pairs";
+  s.set("cohesion.pair_bridges=m2");
+  EXPECT_EQ(make_run_setup(s, SpaScaling{.m = 3}, 1).dem.cohesion.force_factor, 9.0);
+  EXPECT_EQ(make_run_setup(s, SpaScaling{.m = 3}, 1).dem.cohesion.wall_force_factor, 27.0) << "the walls' rule is their own";
+  s.set("cohesion.pair_bridges=m1", "wet.ini:11");
+  EXPECT_NE(error_of([&] { make_run_setup(s, SpaScaling{.m = 3}, 1); })
+                .find("wet.ini:11: cohesion.pair_bridges: unknown bridge stress rule 'm1'; known: m3, m2"),
+            std::string::npos)
+      << error_of([&] { make_run_setup(s, SpaScaling{.m = 3}, 1); });
 }
 
 TEST(RunSetup, InletTableAndBadValuesAreNamed) {

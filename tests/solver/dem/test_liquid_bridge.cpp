@@ -95,26 +95,30 @@ TEST(LiquidBridge, WetPileKeepsAFaceThatADryPileCannot) {
 }
 
 // Every cohesion law seen through the SPA layer: a pair of representative particles at
-// m = 3 just touching feels m³ times the law at the original radius.
-TEST(LiquidBridge, EveryCohesionLawSeesTheOriginalRadiusAndMCubed) {
-  for (const cohesion::CohesionModel& law : cohesion::cohesion_models()) {
-    const SpaScaling spa{.m = 3};
-    DemConfig c = wet_config(std::string(law.name), 0.05, 0.05);
-    c.cohesion = spa.cohesion(std::string(law.name), cohesion::CohesionParams{});
-    c.material = spa.contact(c.material);
-    DemSystem s(c);
-    const double d_rep = 3 * kD1, overlap = 1e-12;
-    ParticleSpec a = spa.particle(0.025 - 0.5 * d_rep + 0.5 * overlap, 0.025, kD1, kRho1);
-    ParticleSpec b = spa.particle(0.025 + 0.5 * d_rep - 0.5 * overlap, 0.025, kD1, kRho1);
-    s.add_particle(a);
-    s.add_particle(b);
-    s.prepare();  // forces at rest: spring and bridge only
-    const std::size_t left = s.particles().x[0] < s.particles().x[1] ? 0 : 1;
-    const double pull = s.forces().fx[left] + c.material.k_n * overlap;  // remove the spring's push
-    const double expected = 27.0 * law.make(c.cohesion.params)->force(0.5 * kD1, 0.0);
-    // Tolerance: round-off of the spring term k' δ (δ = 1e-12 m from positions of 0.025 m).
-    EXPECT_NEAR(pull, expected, 1e-9 * expected + 1e-5 * c.material.k_n * overlap) << law.name;
-  }
+// m = 3 just touching feels m³ times the law at the original radius, or m² under the
+// pair rule that keeps the bed's adhesion stress (spa/scaling.hpp's BridgeStress).
+TEST(LiquidBridge, EveryCohesionLawSeesTheOriginalRadiusAndMCubedOrMSquaredByThePairRule) {
+  for (const cohesion::CohesionModel& law : cohesion::cohesion_models())
+    for (const auto& [rule, factor] : {std::pair{BridgeStress::m3, 27.0}, std::pair{BridgeStress::m2, 9.0}}) {
+      const SpaScaling spa{.m = 3};
+      DemConfig c = wet_config(std::string(law.name), 0.05, 0.05);
+      c.cohesion = spa.cohesion(std::string(law.name), cohesion::CohesionParams{}, BridgeGap::representative,
+                                BridgeStress::m3, rule);
+      c.material = spa.contact(c.material);
+      DemSystem s(c);
+      const double d_rep = 3 * kD1, overlap = 1e-12;
+      ParticleSpec a = spa.particle(0.025 - 0.5 * d_rep + 0.5 * overlap, 0.025, kD1, kRho1);
+      ParticleSpec b = spa.particle(0.025 + 0.5 * d_rep - 0.5 * overlap, 0.025, kD1, kRho1);
+      s.add_particle(a);
+      s.add_particle(b);
+      s.prepare();  // forces at rest: spring and bridge only
+      const std::size_t left = s.particles().x[0] < s.particles().x[1] ? 0 : 1;
+      const double pull = s.forces().fx[left] + c.material.k_n * overlap;  // remove the spring's push
+      const double expected = factor * law.make(c.cohesion.params)->force(0.5 * kD1, 0.0);
+      // Tolerance: round-off of the spring term k' δ (δ = 1e-12 m from positions of 0.025 m).
+      EXPECT_NEAR(pull, expected, 1e-9 * expected + 1e-5 * c.material.k_n * overlap)
+          << law.name << (rule == BridgeStress::m2 ? " m2" : " m3");
+    }
 }
 
 // The bridge-gap switch (spa/scaling.hpp's BridgeGap), on a representative pair at m = 3
@@ -193,7 +197,7 @@ TEST(LiquidBridge, AWetWallPullsAParticleInAndHoldsItUntilTheBridgeRuptures) {
   EXPECT_LT(s.particles().vx[0], 0.3) << "the bridge slowed the particle";
 }
 
-// The wall rule (spa/scaling.hpp's WallBridges) on a representative at m = 3 just touching
+// The wall rule (spa/scaling.hpp's BridgeStress) on a representative at m = 3 just touching
 // a wet wall: pulled by m³ the wall law at the original radius under m3, by m² under m2,
 // which keeps the wall's adhesion stress (A / d'² contacts, m² fewer than originals) equal
 // to the original's. A naive bed keeps its own law whatever the rule.
@@ -201,9 +205,9 @@ TEST(LiquidBridge, AWetWallPullsARepresentativeByMCubedOrMSquaredAsTheRuleSays) 
   const int m = 3;
   const cohesion::CohesionModel& mikami = cohesion::find_cohesion_model("liquid_bridge_mikami");
   const double f_wall = mikami.make(mikami.wall_params(cohesion::CohesionParams{}))->force(kD1, 0.0);
-  for (const auto& [mode, rule, factor] : {std::tuple{SpaMode::spa, WallBridges::m3, 27.0},
-                                           std::tuple{SpaMode::spa, WallBridges::m2, 9.0},
-                                           std::tuple{SpaMode::naive, WallBridges::m2, 1.0}}) {
+  for (const auto& [mode, rule, factor] : {std::tuple{SpaMode::spa, BridgeStress::m3, 27.0},
+                                           std::tuple{SpaMode::spa, BridgeStress::m2, 9.0},
+                                           std::tuple{SpaMode::naive, BridgeStress::m2, 1.0}}) {
     const SpaScaling spa{.m = m, .mode = mode};
     DemConfig c = wet_config("liquid_bridge_mikami", 0.05, 0.05);
     c.cohesion = spa.cohesion("liquid_bridge_mikami", cohesion::CohesionParams{}, BridgeGap::representative, rule);
@@ -219,10 +223,10 @@ TEST(LiquidBridge, AWetWallPullsARepresentativeByMCubedOrMSquaredAsTheRuleSays) 
         mode == SpaMode::naive ? mikami.make(mikami.wall_params(cohesion::CohesionParams{}))->force(2.0 * r_rep, 0.0)
                                : factor * f_wall;
     EXPECT_NEAR(pull, expected, 1e-9 * expected + 1e-5 * c.material.k_n * overlap)
-        << mode_name(mode) << " " << (rule == WallBridges::m2 ? "m2" : "m3");
+        << mode_name(mode) << " " << (rule == BridgeStress::m2 ? "m2" : "m3");
   }
-  EXPECT_EQ(parse_wall_bridges("m2", "test"), WallBridges::m2);
-  EXPECT_THROW(parse_wall_bridges("m4", "test"), ParameterError);
+  EXPECT_EQ(parse_bridge_stress("m2", "test"), BridgeStress::m2);
+  EXPECT_THROW(parse_bridge_stress("m4", "test"), ParameterError);
 }
 
 TEST(LiquidBridge, ABridgeGapIsNamedFromItsTable) {

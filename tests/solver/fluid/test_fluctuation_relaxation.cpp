@@ -1,0 +1,129 @@
+// The mobility experiment's force (solver/coupling/fluctuation_relaxation.hpp): it sums to
+// zero in every gas cell, pulls toward the cell's mass-weighted mean, and alone makes a
+// fluctuation go as exp(-r t) for either sign of r; in a coupled bed it starts at its time
+// and a checkpointed run continues through it bitwise.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <unistd.h>
+
+#include "../dem/fixtures.hpp"
+#include "solver/coupling/cfd_dem.hpp"
+#include "solver/params.hpp"
+
+namespace spa::test {
+namespace {
+
+TEST(Mobility, TheForcePullsTowardTheCellsMeanAndSumsToZeroInEveryCell) {
+  // A 2 x 1 grid over 0.1 x 0.05 m: masses 1 and 3 kg at +-1 m/s in the left cell (mean
+  // -0.5 m/s), one particle alone in the right one.
+  Particles p;
+  p.push_back({.x = 0.01, .y = 0.02, .d = 1e-3, .mass = 1.0, .vx = 1.0, .vy = 0.2});
+  p.push_back({.x = 0.04, .y = 0.03, .d = 1e-3, .mass = 3.0, .vx = -1.0, .vy = 0.2});
+  p.push_back({.x = 0.09, .y = 0.01, .d = 1e-3, .mass = 2.0, .vx = 5.0, .vy = -3.0});
+  Forces f;
+  f.resize(p.size());
+  const double r = 40.0;
+  FluctuationRelaxation(r, 0.1, 0.05, 2, 1).add_to(p, f);
+  EXPECT_DOUBLE_EQ(f.fx[0], -r * 1.0 * 1.5);
+  EXPECT_DOUBLE_EQ(f.fx[1], r * 3.0 * 0.5);
+  EXPECT_DOUBLE_EQ(f.fx[0] + f.fx[1], 0.0);
+  EXPECT_DOUBLE_EQ(f.fy[0], 0.0) << "no fluctuation in y";
+  EXPECT_DOUBLE_EQ(f.fy[1], 0.0);
+  EXPECT_EQ(f.fx[2], 0.0) << "a lone particle is its cell's mean";
+  EXPECT_EQ(f.fy[2], 0.0);
+  EXPECT_EQ(f.torque[0], 0.0);
+}
+
+// Four free particles in one cell, no gravity, no contact: the velocity about their mean
+// goes as exp(-r t), to the explicit step's first-order lag (|r| dt relative over a time
+// 1/|r|), and the total momentum stays.
+void expect_exponential(double r) {
+  const DemConfig cfg = config_for(0.9, 0.3, 0.05, 0.1, 0.1);
+  DemSystem s(cfg);
+  const double v[4][2] = {{1e-3, 0.0}, {-2e-3, 5e-4}, {5e-4, -1e-3}, {0.0, 2e-3}};
+  const double mass[4] = {1.0, 2.0, 1.5, 0.5};
+  for (int k = 0; k < 4; ++k)
+    s.add_particle({.x = 0.02 + 0.02 * k, .y = 0.05, .d = kD, .mass = mass[k] * kMass(), .vx = v[k][0], .vy = v[k][1]});
+  double px = 0.0, py = 0.0, m_sum = 0.0;
+  for (int k = 0; k < 4; ++k) px += mass[k] * v[k][0], py += mass[k] * v[k][1], m_sum += mass[k];
+  FluctuationRelaxation relax(r, 0.1, 0.1, 1, 1);
+  s.add_external_force(relax);
+  const auto steps = static_cast<std::int64_t>(std::round(1.0 / std::abs(r) / cfg.dt));
+  s.run(steps);
+  const double t = s.time(), decay = std::exp(-r * t), tol = std::abs(r) * cfg.dt;
+  const Particles& p = s.particles();
+  double qx = 0.0, qy = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) qx += p.mass[i] * p.vx[i], qy += p.mass[i] * p.vy[i];
+  EXPECT_NEAR(qx / kMass(), px, 1e-15) << "r = " << r;
+  EXPECT_NEAR(qy / kMass(), py, 1e-15) << "r = " << r;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const int k = p.id[i];
+    const double fluct_x = p.vx[i] - px / m_sum, fluct_y = p.vy[i] - py / m_sum;
+    EXPECT_NEAR(fluct_x, (v[k][0] - px / m_sum) * decay, tol * std::abs(v[k][0] - px / m_sum) * decay) << "r = " << r << ", id " << k;
+    EXPECT_NEAR(fluct_y, (v[k][1] - py / m_sum) * decay, tol * std::abs(v[k][1] - py / m_sum) * decay) << "r = " << r << ", id " << k;
+  }
+}
+
+TEST(Mobility, AloneAFluctuationDecaysAsExpMinusRt) { expect_exponential(200.0); }
+TEST(Mobility, ANegativeRateAmplifiesItAsExpPlusRt) { expect_exponential(-200.0); }
+
+DemConfig coupled_config(double d) {
+  DemConfig c;
+  c.width = 0.06;
+  c.height = 0.12;
+  c.dt = 0.05 * HookeContact(c.material).contact_time(0.5 * sphere_mass(2650.0, d));
+  return c;
+}
+
+GasConfig coupled_gas(double d) {
+  GasConfig g;
+  g.width = 0.06;
+  g.height = 0.12;
+  g.nx = 12;
+  g.ny = 24;
+  g.depth = d;
+  g.inlet = {{{0.0, 2.0}}};
+  return g;
+}
+
+TEST(Mobility, ACoupledBedIsUntouchedBeforeTheStartAndResumesThroughItBitwise) {
+  const double d = 2e-3;
+  const DemSystem bed = pour_bed(coupled_config(d), {.n = 400, .d = d, .rho_p = 2650.0});
+  const GasConfig gas = coupled_gas(d);
+  CfdDem plain(bed, gas, {});
+  const CouplingConfig damped{.mobility = {.rate = 500.0, .from = 10.5 * plain.fluid_dt()}};
+  CfdDem straight(bed, gas, damped);
+  for (int k = 0; k < 10; ++k) plain.step(), straight.step();
+  EXPECT_TRUE(same_state_bitwise(plain.dem().particles(), straight.dem().particles())) << "before mobility.from";
+  plain.step(), straight.step();
+  EXPECT_FALSE(same_state_bitwise(plain.dem().particles(), straight.dem().particles())) << "from mobility.from on";
+
+  CfdDem first(bed, gas, damped);
+  for (int k = 0; k < 6; ++k) first.step();
+  const std::string path = (std::filesystem::temp_directory_path() / ("spa_mobility_ckpt_" + std::to_string(::getpid()))).string();
+  first.save_checkpoint(path);
+  const std::unique_ptr<CfdDem> resumed = CfdDem::load_checkpoint(path, gas, damped);
+  std::filesystem::remove(path);
+  for (int k = 0; k < 14; ++k) resumed->step();
+  for (int k = 0; k < 9; ++k) straight.step();
+  EXPECT_TRUE(same_state_bitwise(resumed->dem().particles(), straight.dem().particles()));
+}
+
+TEST(Mobility, ARateTooFastForTheStepIsRefused) {
+  const double d = 2e-3;
+  const DemSystem bed = pour_bed(coupled_config(d), {.n = 40, .d = d, .rho_p = 2650.0});
+  const double too_fast = 0.2 / bed.config().dt;
+  try {
+    CfdDem s(bed, coupled_gas(d), {.mobility = {.rate = -too_fast}});
+    FAIL() << "accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("too fast for the DEM step"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(CfdDem(bed, coupled_gas(d), {.mobility = {.rate = 1.0, .from = -1.0}}), ParameterError);
+}
+
+}  // namespace
+}  // namespace spa::test
