@@ -114,7 +114,7 @@ namespace {
 void check_track_input(const std::vector<std::vector<Bubble>>& snapshots, const std::vector<double>& times,
                        const TrackOptions& options) {
   if (times.size() != snapshots.size())
-    throw ParameterError("track: " + std::to_string(snapshots.size()) + " snapshots but " +
+    throw ParameterError("bubble tracking: " + std::to_string(snapshots.size()) + " snapshots but " +
                          std::to_string(times.size()) + " times");
   for (std::size_t s = 0; s < times.size(); ++s) {
     require_in("t", times[s], "s", finite());

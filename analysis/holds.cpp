@@ -10,7 +10,7 @@ namespace {
 // Times are sums of steps: a hold of T that ends on T's last sample is at T.
 constexpr double kTimeSlack = 1e-9;
 
-[[noreturn]] void fail(const std::string& what) { throw ParameterError("summarize_hold: " + what); }
+[[noreturn]] void fail(const std::string& what) { throw ParameterError("hold summary: " + what); }
 
 void check_samples(std::span<const UmfSample> s) {
   if (s.empty()) fail("no samples");

@@ -28,7 +28,7 @@ void require_sample(std::string_view fn, std::string_view name, std::span<const 
 
 void require_series(std::string_view name, std::span<const double> t, std::span<const double> v) {
   std::ostringstream s;
-  s << "mean_relative_error: series '" << name << "': ";
+  s << "mean relative error: the " << name << " series ";
   if (t.empty()) fail(s.str() + "is empty");
   if (t.size() != v.size()) {
     s << t.size() << " times but " << v.size() << " values";
@@ -77,17 +77,17 @@ void walk_steps(const std::vector<double>& a, const std::vector<double>& b, F&& 
 double relative_error(double a, double ref) {
   if (!std::isfinite(a) || !std::isfinite(ref)) {
     std::ostringstream s;
-    s << "relative_error: non-finite argument (a = " << a << ", ref = " << ref << ")";
+    s << "relative error: a value is not finite (value " << a << ", reference " << ref << ")";
     fail(s.str());
   }
-  if (ref == 0.0) fail("relative_error: the reference value is 0, so a relative error is undefined");
+  if (ref == 0.0) fail("relative error: the reference value is 0, so a relative error is undefined");
   return (a - ref) / ref;
 }
 
 double mean_relative_error(std::span<const double> t_a, std::span<const double> a,
                            std::span<const double> t_ref, std::span<const double> ref) {
-  require_series("a", t_a, a);
-  require_series("ref", t_ref, ref);
+  require_series("compared", t_a, a);
+  require_series("reference", t_ref, ref);
   const double lo = std::max(t_a.front(), t_ref.front());
   const double hi = std::min(t_a.back(), t_ref.back());
   double sum = 0.0;
@@ -103,7 +103,7 @@ double mean_relative_error(std::span<const double> t_a, std::span<const double> 
     }
     if (ref[i] == 0.0) {
       std::ostringstream s;
-      s << "mean_relative_error: the reference is 0 at t = " << t << " s (index " << i
+      s << "mean relative error: the reference is 0 at t = " << t << " s (index " << i
         << "), so a relative error is undefined";
       fail(s.str());
     }
@@ -112,7 +112,7 @@ double mean_relative_error(std::span<const double> t_a, std::span<const double> 
   }
   if (n == 0) {
     std::ostringstream s;
-    s << "mean_relative_error: no reference sample lies in the common time range [" << lo << ", "
+    s << "mean relative error: no reference sample lies in the common time range [" << lo << ", "
       << hi << "] s";
     fail(s.str());
   }
@@ -156,7 +156,7 @@ double ks_p_value(std::span<const double> a, std::span<const double> b) {
 }
 
 double count_ratio(std::size_t n_a, std::size_t n_b) {
-  if (n_b == 0) fail("count_ratio: the reference count n_b is 0");
+  if (n_b == 0) fail("count ratio: the reference count is 0");
   return static_cast<double>(n_a) / static_cast<double>(n_b);
 }
 

@@ -11,7 +11,7 @@ namespace spa::analysis {
 double lower_half_mean_height(std::span<const double> y, std::span<const std::int32_t> tag) {
   if (y.size() != tag.size()) {
     std::ostringstream s;
-    s << "lower_half_mean_height: " << y.size() << " heights but " << tag.size() << " tags";
+    s << "H_L (mean height of the lower half): " << y.size() << " heights but " << tag.size() << " tags";
     throw ParameterError(s.str());
   }
   double sum = 0.0;
@@ -19,13 +19,13 @@ double lower_half_mean_height(std::span<const double> y, std::span<const std::in
   for (std::size_t i = 0; i < y.size(); ++i) {
     if (tag[i] != 0 && tag[i] != 1) {
       std::ostringstream s;
-      s << "lower_half_mean_height: particle " << i << " has tag " << tag[i]
+      s << "H_L (mean height of the lower half): particle " << i << " has tag " << tag[i]
         << " (expected 0 = lower or 1 = upper)";
       throw ParameterError(s.str());
     }
     if (!std::isfinite(y[i])) {
       std::ostringstream s;
-      s << "lower_half_mean_height: particle " << i << " has a non-finite height " << y[i];
+      s << "H_L (mean height of the lower half): particle " << i << " has a non-finite height " << y[i];
       throw ParameterError(s.str());
     }
     if (tag[i] == 0) {
@@ -33,7 +33,7 @@ double lower_half_mean_height(std::span<const double> y, std::span<const std::in
       ++n;
     }
   }
-  if (n == 0) throw ParameterError("lower_half_mean_height: no particle is tagged lower half (tag 0)");
+  if (n == 0) throw ParameterError("H_L (mean height of the lower half): no particle is tagged lower half (tag 0)");
   return sum / static_cast<double>(n);
 }
 
@@ -46,16 +46,16 @@ MixingTimes mixing_times_to_level(std::span<const MixingSample> series, double m
                                   double mixed_level) {
   require_in("margin", margin, "m", positive());
   require_in("mixed_level", mixed_level, "m", finite());
-  if (series.empty()) throw ParameterError("mixing_times: the H_L(t) series is empty");
+  if (series.empty()) throw ParameterError("mixing times: the H_L(t) series is empty");
   for (std::size_t i = 0; i < series.size(); ++i) {
     if (!std::isfinite(series[i].t) || !std::isfinite(series[i].H_L)) {
       std::ostringstream s;
-      s << "mixing_times: non-finite t or H_L at sample " << i;
+      s << "mixing times: non-finite t or H_L at sample " << i;
       throw ParameterError(s.str());
     }
     if (i > 0 && !(series[i].t > series[i - 1].t)) {
       std::ostringstream s;
-      s << "mixing_times: times are not strictly increasing at sample " << i << " ("
+      s << "mixing times: times are not strictly increasing at sample " << i << " ("
         << series[i - 1].t << " s, then " << series[i].t << " s)";
       throw ParameterError(s.str());
     }

@@ -73,21 +73,21 @@ std::optional<std::pair<double, double>> ergun_fit(const std::vector<UmfSample>&
 // The points sorted by u0, once they are shown to be enough for m on each branch and to
 // span a positive u0 range.
 std::vector<UmfSample> fit_points(std::span<const UmfSample> points, std::size_t m) {
-  if (m < 2) fail("fit_umf: min_branch_points must be at least 2");
-  check_values(points, "fit_umf");
+  if (m < 2) fail("u_mf fit: at least 2 points per branch are needed (min_branch_points)");
+  check_values(points, "u_mf fit");
   std::vector<UmfSample> pts(points.begin(), points.end());
   sort_by_u0(pts);
   const std::size_t n = pts.size();
   if (n < 2 * m) {
     std::ostringstream s;
-    s << "fit_umf: " << n << " points (after branch selection and binning), at least " << 2 * m
+    s << "u_mf fit: " << n << " points (after branch selection and binning), at least " << 2 * m
       << " needed (" << m << " on the fixed bed and " << m << " on the plateau)";
     fail(s.str());
   }
   const double umin = pts.front().u0, umax = pts.back().u0;
   if (!(umax > 0.0) || !(umax > umin)) {
     std::ostringstream s;
-    s << "fit_umf: u0 spans [" << umin << ", " << umax
+    s << "u_mf fit: u0 spans [" << umin << ", " << umax
       << "] m/s; a pressure-drop curve needs a positive u0 range";
     fail(s.str());
   }
@@ -117,7 +117,7 @@ Split best_split(const std::vector<UmfSample>& pts, std::size_t m, bool inertial
     if (sf + sp < best.ssr) best = {sf + sp, k, ab->first, ab->second, P, sf, sp};
   }
   if (!std::isfinite(best.ssr))
-    fail("fit_umf: no split leaves at least two distinct non-zero u0 on the fixed-bed branch");
+    fail("u_mf fit: no split leaves at least two distinct non-zero u0 on the fixed-bed branch");
   return best;
 }
 
@@ -162,7 +162,7 @@ UmfFit split_fit(const Split& best, const std::vector<UmfSample>& pts) {
 // rising fixed bed and a flat plateau that meet below umax.
 double checked_umf(const UmfFit& f, double umax, double max_plateau_slope_ratio) {
   std::ostringstream why;
-  why << "fit_umf: no plateau: best split has " << f.n_fixed_bed << " fixed-bed points (dP = "
+  why << "u_mf fit: no plateau: the best split has " << f.n_fixed_bed << " fixed-bed points (dP = "
       << f.a << " u0 + " << f.b << " u0^2 Pa) and " << f.n_plateau << " plateau points (dP = "
       << f.plateau_dP << " Pa, slope " << f.plateau_slope << " Pa s/m); ";
   const double disc = f.a * f.a + 4.0 * f.b * f.plateau_dP;
@@ -201,11 +201,11 @@ double checked_umf(const UmfFit& f, double umax, double max_plateau_slope_ratio)
 }  // namespace
 
 std::vector<UmfSample> defluidization_branch(std::span<const UmfSample> run) {
-  check_values(run, "defluidization_branch");
+  check_values(run, "defluidization branch");
   for (std::size_t i = 1; i < run.size(); ++i)
     if (run[i].t < run[i - 1].t) {
       std::ostringstream m;
-      m << "defluidization_branch: samples are not in time order at sample " << i << " (t = "
+      m << "defluidization branch: samples are not in time order at sample " << i << " (t = "
         << run[i - 1].t << " s, then " << run[i].t << " s)";
       fail(m.str());
     }
@@ -264,7 +264,7 @@ UmfFit fit_umf_curve(std::span<const UmfSample> points, const UmfOptions& opt) {
 UmfFit fit_umf_weight_line(std::span<const UmfSample> points, double dP_weight, const UmfOptions& opt) {
   if (!(dP_weight > 0.0) || !std::isfinite(dP_weight)) {
     std::ostringstream s;
-    s << "fit_umf_weight_line: the bed's weight per area is " << dP_weight << " Pa; it must be positive";
+    s << "u_mf by the weight line: the bed's weight per area is " << dP_weight << " Pa; it must be positive";
     fail(s.str());
   }
   const std::vector<UmfSample> pts = fit_points(points, opt.min_branch_points);
@@ -274,7 +274,7 @@ UmfFit fit_umf_weight_line(std::span<const UmfSample> points, double dP_weight, 
 }
 
 FixedBedLine fixed_bed_line(std::span<const UmfSample> branch, double u_max) {
-  check_values(branch, "fixed_bed_line");
+  check_values(branch, "fixed-bed line");
   std::vector<UmfSample> pts;
   for (const UmfSample& p : branch)
     if (p.u0 > 0.0 && p.u0 <= u_max) pts.push_back(p);
@@ -285,7 +285,7 @@ FixedBedLine fixed_bed_line(std::span<const UmfSample> branch, double u_max) {
   };
   if (pts.size() < 3 || !distinct()) {
     std::ostringstream s;
-    s << "fixed_bed_line: " << pts.size() << " point(s) with 0 < u0 <= " << u_max
+    s << "fixed-bed line: " << pts.size() << " point(s) with 0 < u0 <= " << u_max
       << " m/s; a line needs at least three, at two or more u0";
     fail(s.str());
   }

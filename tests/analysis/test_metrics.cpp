@@ -23,6 +23,24 @@ TEST(RelativeError, HandValues) {
   EXPECT_THROW(relative_error(NAN, 1.0), ParameterError);
 }
 
+// Issue 32: the errors a user reads name the quantity, not the function.
+TEST(RelativeError, ErrorsSayWhatIsWrongWithoutInternalNames) {
+  const auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const ParameterError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string zero = message([] { relative_error(1.0, 0.0); });
+  EXPECT_EQ(zero.find("relative error: the reference value is 0"), 0u) << zero;
+  const std::string series = message([] { mean_relative_error(V{0.0, 1.0}, V{1.0, 1.0}, V{5.0, 6.0}, V{1.0, 1.0}); });
+  EXPECT_EQ(series.find("mean relative error: no reference sample"), 0u) << series;
+  const std::string empty = message([] { mean_relative_error(V{}, V{}, V{0.0}, V{1.0}); });
+  EXPECT_EQ(empty.find("mean relative error: the compared series is empty"), 0u) << empty;
+}
+
 TEST(Wasserstein1, TwoPointSamples) {
   // F_a = 1/2 on [0,1), F_b = 1/2 on [1,2): |F_a − F_b| = 1/2 over a length 2.
   EXPECT_NEAR(wasserstein1(V{0, 1}, V{1, 2}), 1.0, 1e-15);

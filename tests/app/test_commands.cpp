@@ -63,6 +63,23 @@ TEST(UmfCommand, MissingFileIsNamed) {
   }
 }
 
+// Issue 32: what is wrong, in the user's words, not the function's name.
+TEST(UmfCommand, AFitThatCannotBeMadeSaysWhyWithoutInternalNames) {
+  const fs::path dir = scratch("umf_short");
+  std::ofstream csv(dir / "run.csv");
+  csv << "t,u0,dP,H_L\n0,0.3,10,0.1\n1,0.2,8,0.1\n2,0.1,4,0.1\n";
+  csv.close();
+  try {
+    run_umf({(dir / "run.csv").string()});
+    FAIL() << "three points fitted";
+  } catch (const ParameterError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("u_mf fit: 3 points"), std::string::npos) << what;
+    EXPECT_EQ(what.find("fit_umf"), std::string::npos) << what;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(BubblesCommand, WritesBubblesAndHistogramFromSnapshots) {
   // A 40 x 120 field, 5 mm cells: dense phase 0.4 below y = 0.45 m, freeboard above, and a
   // bubble of diameter 50 mm rising at 0.5 m/s over three snapshots 0.02 s apart.
