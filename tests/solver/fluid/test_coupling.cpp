@@ -8,7 +8,7 @@
 #include <unistd.h>
 #include <numbers>
 
-#include "../dem/fixtures.hpp"
+#include "fixtures.hpp"
 #include "solver/coupling/cfd_dem.hpp"
 #include "solver/drag/ergun_wen_yu.hpp"
 
@@ -16,25 +16,6 @@ namespace spa::test {
 namespace {
 
 constexpr double kMuF = 1.75e-5, kRhoF = 1.15;  // air, Pa s and kg/m^3
-
-DemConfig dem_config(double width, double height, double d, double rho_p) {
-  DemConfig c;
-  c.width = width;
-  c.height = height;
-  c.dt = 0.05 * HookeContact(c.material).contact_time(0.5 * sphere_mass(rho_p, d));
-  return c;
-}
-
-GasConfig gas_config(double width, double height, int nx, int ny, double depth, double u0) {
-  GasConfig g;
-  g.width = width;
-  g.height = height;
-  g.nx = nx;
-  g.ny = ny;
-  g.depth = depth;
-  g.inlet = {{{0.0, u0}}};
-  return g;
-}
 
 // With and without the averaging kernel (b = 6 mm: 1.2 cells, 3 d).
 class Momentum : public ::testing::TestWithParam<double> {};

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <unistd.h>
 
-#include "../dem/fixtures.hpp"
+#include "fixtures.hpp"
 #include "solver/coupling/cfd_dem.hpp"
 #include "solver/params.hpp"
 
@@ -70,29 +70,10 @@ void expect_exponential(double r) {
 TEST(Mobility, AloneAFluctuationDecaysAsExpMinusRt) { expect_exponential(200.0); }
 TEST(Mobility, ANegativeRateAmplifiesItAsExpPlusRt) { expect_exponential(-200.0); }
 
-DemConfig coupled_config(double d) {
-  DemConfig c;
-  c.width = 0.06;
-  c.height = 0.12;
-  c.dt = 0.05 * HookeContact(c.material).contact_time(0.5 * sphere_mass(2650.0, d));
-  return c;
-}
-
-GasConfig coupled_gas(double d) {
-  GasConfig g;
-  g.width = 0.06;
-  g.height = 0.12;
-  g.nx = 12;
-  g.ny = 24;
-  g.depth = d;
-  g.inlet = {{{0.0, 2.0}}};
-  return g;
-}
-
 TEST(Mobility, ACoupledBedIsUntouchedBeforeTheStartAndResumesThroughItBitwise) {
   const double d = 2e-3;
-  const DemSystem bed = pour_bed(coupled_config(d), {.n = 400, .d = d, .rho_p = 2650.0});
-  const GasConfig gas = coupled_gas(d);
+  const DemSystem bed = pour_bed(dem_config(0.06, 0.12, d, 2650.0), {.n = 400, .d = d, .rho_p = 2650.0});
+  const GasConfig gas = gas_config(0.06, 0.12, 12, 24, d, 2.0);
   CfdDem plain(bed, gas, {});
   const CouplingConfig damped{.mobility = {.rate = 500.0, .from = 10.5 * plain.fluid_dt()}};
   CfdDem straight(bed, gas, damped);
@@ -114,15 +95,15 @@ TEST(Mobility, ACoupledBedIsUntouchedBeforeTheStartAndResumesThroughItBitwise) {
 
 TEST(Mobility, ARateTooFastForTheStepIsRefused) {
   const double d = 2e-3;
-  const DemSystem bed = pour_bed(coupled_config(d), {.n = 40, .d = d, .rho_p = 2650.0});
+  const DemSystem bed = pour_bed(dem_config(0.06, 0.12, d, 2650.0), {.n = 40, .d = d, .rho_p = 2650.0});
   const double too_fast = 0.2 / bed.config().dt;
   try {
-    CfdDem s(bed, coupled_gas(d), {.mobility = {.rate = -too_fast}});
+    CfdDem s(bed, gas_config(0.06, 0.12, 12, 24, d, 2.0), {.mobility = {.rate = -too_fast}});
     FAIL() << "accepted";
   } catch (const ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("too fast for the DEM step"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(CfdDem(bed, coupled_gas(d), {.mobility = {.rate = 1.0, .from = -1.0}}), ParameterError);
+  EXPECT_THROW(CfdDem(bed, gas_config(0.06, 0.12, 12, 24, d, 2.0), {.mobility = {.rate = 1.0, .from = -1.0}}), ParameterError);
 }
 
 }  // namespace
