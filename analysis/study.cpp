@@ -16,6 +16,7 @@
 #include "metrics.hpp"
 #include "run_record.hpp"
 #include "solver/bed.hpp"
+#include "solver/drag/drag_model.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/params.hpp"
 #include "vtk.hpp"
@@ -95,6 +96,7 @@ namespace {
 struct RecordedInputs {
   double d = 0.0, rho_p = 0.0, rho_f = 0.0, mu_f = 0.0, bed_width = 0.0;
   std::vector<double> eps_bcl;
+  std::string drag;  // coupling.drag; empty in a record that does not name it
 };
 
 RecordedInputs recorded_inputs(const std::string& inputs, const std::string& origin) {
@@ -113,7 +115,8 @@ RecordedInputs recorded_inputs(const std::string& inputs, const std::string& ori
       throw ParameterError(v.origin + ": " + key + " = '" + v.value + "' is not a number");
     return x;
   };
-  RecordedInputs r{number("bed.d"), number("bed.rho_p"), number("gas.rho_f"), number("gas.mu_f"), number("bed.width"), {}};
+  RecordedInputs r{number("bed.d"), number("bed.rho_p"), number("gas.rho_f"), number("gas.mu_f"), number("bed.width"), {},
+                   by_key.count("coupling.drag") ? text("coupling.drag").value : ""};
   std::stringstream eps(text("analysis.eps_bcl").value);
   for (std::string item; std::getline(eps, item, ',');) r.eps_bcl.push_back(std::stod(item));
   return r;
@@ -174,10 +177,36 @@ std::map<std::string, double> original_umf(const std::vector<RunAnalysis>& runs)
   return u;
 }
 
+// The fit's fixed-bed slope at u_mf over the drag law's for the poured bed at rest (the
+// law at the diameter it sees: the original d under SPA, d' for a naive bed); NaN without
+// a recorded law or packing.
+double fixed_bed_over_law(const RunAnalysis& r, const UmfFit& f, const drag::DragModel* drag) {
+  if (!drag || !(r.packing.height > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const double d_law = r.id.mode == SpaMode::spa ? r.d : r.m * r.d;
+  const double h = 1e-3 * f.u_mf;
+  const auto dP = [&](double u0) {
+    return r.packing.height * drag::static_bed_gradient(*drag, r.packing.voidage, d_law, r.mu_f, r.rho_f, u0);
+  };
+  return fixed_bed_slope(f, f.u_mf) / ((dP(f.u_mf + h) - dP(f.u_mf - h)) / (2.0 * h));
+}
+
+// Refuses a fixed-bed branch that is not a bed at rest (umf.hpp, kMaxFixedBedSlopeOverLaw).
+void require_bed_at_rest(const RunAnalysis& r, double over_law, const char* what) {
+  if (!std::isfinite(over_law) || (over_law <= kMaxFixedBedSlopeOverLaw && over_law >= 1.0 / kMaxFixedBedSlopeOverLaw))
+    return;
+  char why[400];
+  std::snprintf(why, sizeof why,
+                "%s: below u_mf dP rises %.3g times as steeply as the drag law gives this bed at rest (voidage %.3f, "
+                "%.3g m high); a bed at rest lies within %g times of it, so these points are not a fixed bed "
+                "(a plug falling back, or a bed still moving)",
+                what, over_law, r.packing.voidage, r.packing.height, kMaxFixedBedSlopeOverLaw);
+  throw ParameterError(why);
+}
+
 // u_mf only where u0 falls after its maximum: a run that never defluidizes has no branch.
 // A stepped run's branch is its holds (holds.csv), one point each; a ramp's is the
 // time series' falling part, binned.
-void fit_defluidization(RunAnalysis& r, const fs::path& dir) {
+void fit_defluidization(RunAnalysis& r, const fs::path& dir, const drag::DragModel* drag) {
   std::vector<UmfSample> series(r.t.size());
   for (std::size_t k = 0; k < r.t.size(); ++k) series[k] = {r.t[k], r.u0[k], r.dP[k]};
   if (r.u0.back() >= 0.5 * r.u0_max) return;
@@ -197,13 +226,18 @@ void fit_defluidization(RunAnalysis& r, const fs::path& dir) {
     return;
   }
   try {
-    r.umf = fit_umf_curve(r.defluidization);
+    const UmfFit f = fit_umf_curve(r.defluidization);
+    r.fixed_bed_over_law = fixed_bed_over_law(r, f, drag);
+    require_bed_at_rest(r, r.fixed_bed_over_law, "u_mf fit");
+    r.umf = f;
   } catch (const ParameterError& e) {
     r.umf_error = e.what();
   }
   if (r.dP_weight <= 0.0) return;
   try {
-    r.umf_weight_line = fit_umf_weight_line(r.defluidization, r.dP_weight);
+    const UmfFit f = fit_umf_weight_line(r.defluidization, r.dP_weight);
+    require_bed_at_rest(r, fixed_bed_over_law(r, f, drag), "u_mf by the weight line");
+    r.umf_weight_line = f;
   } catch (const ParameterError& e) {
     r.umf_weight_line_error = e.what();
   }
@@ -259,7 +293,7 @@ RunAnalysis analyse_run(const fs::path& dir, const RunId& id, const RunMeta& met
   for (const std::string& f : snapshot_files(dir.string(), "voidage")) r.voidage.push_back({f, 0.0});
   for (const std::string& f : snapshot_files(dir.string(), "particles")) r.particle_snapshots.push_back({f, particles_vtk_time(f)});
   check_fluidized(r);
-  fit_defluidization(r, dir);
+  fit_defluidization(r, dir, in.drag.empty() ? nullptr : &drag::find_drag_model(in.drag));
   // Mixing on H_L / H_bed: an expanding bed lifts H_L and H_bed together, which is not
   // mixing; the ratio starts near 1/4 and reaches 1/2 when the lower half is spread over the bed.
   std::vector<MixingSample> mixing(r.t.size());
@@ -349,6 +383,7 @@ std::vector<MetricRow> study_metrics(const Study& st) {
         add("psi6_end", "-", r.psi6_end);
         add("six-neighbour share (end)", "-", r.six_end);
       }
+      if (std::isfinite(r.fixed_bed_over_law)) add("fixed-bed slope / drag law's at rest", "-", r.fixed_bed_over_law);
       add("u_mf/Wen-Yu", "-", r.umf ? r.umf->u_mf / r.umf_wen_yu : nan);
       if (ref) add("u_mf error vs m=1", "-", r.umf && ref->umf ? relative_error(r.umf->u_mf, ref->umf->u_mf) : nan);
     }

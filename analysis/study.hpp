@@ -77,6 +77,10 @@ struct RunAnalysis {
   // then there is no fit and u_mf > u0_max.
   double dP_weight = 0.0, dP_hold = 0.0, u0_max = 0.0;
   bool never_fluidized = false;
+  // The fit's fixed-bed slope at u_mf (a + 2 b u_mf) over the slope the run's own drag law
+  // gives its poured bed at rest (voidage and height from `packing`) at the same u0
+  // (umf.hpp, kMaxFixedBedSlopeOverLaw); NaN without a fit or a recorded packing.
+  double fixed_bed_over_law = std::numeric_limits<double>::quiet_NaN();
   // The settled bed it started from (meta.json), and its voidage on the way down at one u0
   // for every m of the scenario, u0_ref: the original's u_mf (the fit's mean over the study's
   // m = 1 seeds). The same solids over the bed height then: eps_mf = 1 − (1 − eps_0) H_0 / H,

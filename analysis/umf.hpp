@@ -84,6 +84,19 @@ struct UmfFit {
   double plateau_slope = 0.0;  // least-squares slope of dP over the plateau points, Pa s/m
 };
 
+// The fitted fixed-bed curve's slope at u0, d(dP)/du0 = a + 2 b u0, Pa s/m.
+inline double fixed_bed_slope(const UmfFit& f, double u0) { return f.a + 2.0 * f.b * u0; }
+
+// A fit whose fixed-bed points are a bed at rest: its slope at u_mf lies within this factor
+// (either way) of the slope the run's own drag law gives its poured bed at rest, at the same
+// u0 (drag::static_bed_gradient times the bed height; checked by the study, which knows the
+// bed: analysis/study.cpp). Why a factor 3: a bed at rest feels the law itself, and its
+// voidage between 0.40 and 0.48 moves Ergun's viscous term (1 − ε)/ε³ at a fixed inventory
+// by a factor 2. Measured (issue 28 §7, 54 fitted runs of eleven studies at m = 1, 3 and 6,
+// ramps and steps, dry and wet): fits read 0.60–1.61 times the law; the three SPA wet plugs
+// that fell back instead of defluidizing "fitted" u_mf 0.012–0.017 m/s at 33–76 times.
+inline constexpr double kMaxFixedBedSlopeOverLaw = 3.0;
+
 // The decreasing-u0 samples of a run in time order, as described above, sorted by u0.
 std::vector<UmfSample> defluidization_branch(std::span<const UmfSample> run);
 

@@ -144,7 +144,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       UmfFinding f;
       f.scenario = scenario;
       f.m = m;
-      std::vector<double> fit, weight, slope, intercept, err_fit, err_weight, eps_0, eps_mf, eps_half, eps_end, psi6, six, tau;
+      std::vector<double> fit, weight, slope, intercept, over_law, err_fit, err_weight, eps_0, eps_mf, eps_half, eps_end, psi6, six, tau;
       const auto u = [](const std::optional<analysis::UmfFit>& x) { return x ? x->u_mf : kNaN; };
       bool has_branch = false;
       for (int seed : study.seeds_of(scenario, m)) {
@@ -161,6 +161,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
         const std::optional<analysis::FixedBedLine> line = static_line(*r);
         slope.push_back(line ? line->slope : kNaN);
         intercept.push_back(line ? line->intercept : kNaN);
+        over_law.push_back(r->fixed_bed_over_law);
         eps_0.push_back(r->packing.voidage > 0.0 ? r->packing.voidage : kNaN);
         eps_mf.push_back(r->eps_mf);
         eps_half.push_back(r->eps_half);
@@ -177,6 +178,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
       f.umf_weight = seed_mean(weight);
       f.static_slope = seed_mean(slope);
       f.static_intercept = seed_mean(intercept);
+      f.fixed_bed_over_law = seed_mean(over_law);
       f.error_fit = seed_mean(err_fit);
       f.error_weight = seed_mean(err_weight);
       f.eps_0 = seed_mean(eps_0);
@@ -269,9 +271,9 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
   s << "### " << study.dir << " (preset " << study.record.preset << ", revision " << study.record.revision << ")\n\n"
     << "Means over the seeds ± the half-width of their 95% interval; errors against the same seed's m = 1.\n\n"
     << "| scenario | m | seeds | W/d' | gas cells across | bandwidth (mm) | u_mf fit (m/s) | SPA error (fit) | u_mf weight line (m/s) "
-       "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | static slope (Pa s/m) | static intercept (Pa) | eps_0 | eps_mf | eps at u_mf/2 | eps_end "
+       "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | static slope (Pa s/m) | static intercept (Pa) | fixed-bed slope / drag law's | eps_0 | eps_mf | eps at u_mf/2 | eps_end "
        "| psi6_end | six neighbours (end) | tau/t_g' | mobility rate (1/s) |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const UmfFinding& f : rows) {
     char sd[64];
     std::snprintf(sd, sizeof sd, "%.3g / %.3g", f.umf_fit.sd, f.umf_weight.sd);
@@ -279,7 +281,8 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
       << " | " << f.gas_cells << " | " << f.bandwidth * 1e3 << " | " << cell(f.umf_fit, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_fit))
       << " | " << cell(f.umf_weight, "%.4g", "%.4g") << " | " << (f.m == 1 ? "-" : percent(f.error_weight)) << " | "
       << (f.seeds > 1 ? sd : "-") << " | " << cell(f.static_slope, "%.0f", "%.0f") << " | "
-      << cell(f.static_intercept, "%.2f", "%.2f") << " | " << cell(f.eps_0, "%.4f", "%.4f")
+      << cell(f.static_intercept, "%.2f", "%.2f") << " | " << cell(f.fixed_bed_over_law, "%.3g", "%.2g") << " | "
+      << cell(f.eps_0, "%.4f", "%.4f")
       << " | " << cell(f.eps_mf, "%.3f", "%.3f") << " | " << cell(f.eps_half, "%.3f", "%.3f") << " | "
       << cell(f.eps_end, "%.4f", "%.4f") << " | " << cell(f.psi6_end, "%.3f", "%.3f") << " | "
       << cell(f.six_end, "%.3f", "%.3f") << " | "

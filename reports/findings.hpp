@@ -46,6 +46,9 @@ struct UmfFinding {
   // law is viscous at u_mf: its slope is the defluidized bed's permeability (Pa s/m), its
   // intercept the gas a compacting bed pushes out (Pa). NaN for an inertial bed.
   SeedMean static_slope, static_intercept;
+  // The fit's fixed-bed slope at u_mf over the drag law's for the poured bed at rest
+  // (analysis::RunAnalysis::fixed_bed_over_law), -.
+  SeedMean fixed_bed_over_law;
   SeedMean error_fit, error_weight;  // (u_mf(m) − u_mf(1)) / u_mf(1), same seed; none at m = 1
   SeedMean eps_0, eps_mf, eps_half, eps_end;  // eps_mf, eps_half at the original's u_mf and half of it
   SeedMean psi6_end, six_end;  // the defluidized bulk's hexagonal order (analysis::Bulk::psi6)

@@ -43,4 +43,10 @@ double relaxation_time(const DragModel& law, double eps, double d_p, double rho_
   return rho_p * (1.0 - eps) / law.beta(in);
 }
 
+double static_bed_gradient(const DragModel& law, double eps, double d_p, double mu_f, double rho_f, double u0) {
+  const DragInput in{.eps = eps, .d_p = d_p, .mu_f = mu_f, .rho_f = rho_f, .slip = u0 / eps};
+  validate(in);
+  return law.beta(in) * in.slip / eps;
+}
+
 }  // namespace spa::drag

@@ -59,4 +59,10 @@ const DragModel& find_drag_model(std::string_view name);
 // as sqrt(m): their ratio is one thing SPA does not keep (studies/findings.md, section 7).
 double relaxation_time(const DragModel& law, double eps, double d_p, double rho_p, double mu_f, double rho_f);
 
+// The pressure gradient across a uniform bed at rest of voidage eps with gas at superficial
+// velocity u0 >= 0 through it, Pa/m: the gas's momentum equation carries −ε∇p, so at rest
+// ε (−dp/dy) = β u with the interstitial u = u0 / ε. On Ergun's branch this is Ergun's
+// equation, 150 μ_f (1 − ε)² u0 / (ε³ d²) + 1.75 ρ_f (1 − ε) u0² / (ε³ d).
+double static_bed_gradient(const DragModel& law, double eps, double d_p, double mu_f, double rho_f, double u0);
+
 }  // namespace spa::drag

@@ -29,13 +29,14 @@ namespace fs = std::filesystem;
 // dP_weight: the weight per area meta.json records (W below: a fluidized bed; 0: unknown).
 // With expands = true the bed's height follows u0 from t = 0.5 s on, H = 0.4 (1 + u0 / 1.2);
 // u_mf moves the curve's kink.
+// drag: the law the record names ("": none, as records the fixed-bed check cannot judge).
 void write_run(const fs::path& dir, double t_mix, double dP_cap = 0.0, double dP_weight = 0.0,
-               BedPacking packing = {}, double u_mf = 0.7, bool expands = false) {
+               BedPacking packing = {}, double u_mf = 0.7, bool expands = false, const std::string& drag = "") {
   fs::create_directories(dir);
   // The inputs the analysis reads, as a run records them (the Group D particle in air).
   RunMeta meta;
   meta.inputs = "[bed]\nwidth = 0.5\nd = 1.0e-3\nrho_p = 2650\n[gas]\nrho_f = 1.15\nmu_f = 1.75e-5\n"
-                "[analysis]\neps_bcl = 0.6,0.7,0.8\n";
+                "[analysis]\neps_bcl = 0.6,0.7,0.8\n" + (drag.empty() ? "" : "[coupling]\ndrag = " + drag + "\n");
   meta.revision = "abc";
   meta.build = "b1";
   meta.threads = 1;
@@ -132,6 +133,39 @@ TEST(Study, ABedThatNeverCarriedItsWeightHasNoFitOnlyABound) {
   EXPECT_TRUE(n6->umf);
   EXPECT_TRUE(std::isnan(n6->eps_mf)) << "no recorded packing";
   EXPECT_TRUE(control_arm(st, SpaMode::spa).find("group_d_dry", 3, 1) == nullptr) << "SPA holds no m = 3 here";
+  fs::remove_all(base);
+}
+
+// A fixed bed must be a bed at rest: its slope at u_mf lies within kMaxFixedBedSlopeOverLaw
+// of what the run's drag law gives its poured bed (eps_0 = 0.45, 0.1 m high, d = 1 mm: Ergun's
+// slope at 0.7 m/s is 0.1 · (150 μ_f 0.55² / (0.45³ d²) + 3.5 ρ_f 0.55 · 0.7 / (0.45³ d)) =
+// 2571.95 Pa s/m, against the curve's 1500 + 2 · 900 · 0.7 = 2760: 1.073). The same weight met
+// at 0.07 m/s rises 27,600 Pa s/m against the law's 1041.45 there (26.5 times): the shape a wet
+// plug falling back onto the distributor drew, a u_mf the nightly would have judged.
+TEST(Study, AFixedBedSteeperThanTheDragLawAllowsIsNoFit) {
+  const fs::path base = fs::temp_directory_path() / ("spa_study_law_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const BedPacking poured{.area_fraction = 0.825, .voidage = 0.45, .height = 0.1};
+  write_run(base / "group_d_wet/spa_m1_seed1", 1.0, 0.0, kPlateau, poured, 0.7, false, "ergun_wen_yu");
+  write_run(base / "group_d_wet/spa_m3_seed1", 1.0, 0.0, kPlateau, poured, 0.07, false, "ergun_wen_yu");
+  const Study st = analyse_study(base.string(), "nightly");
+  const RunAnalysis *m1 = st.find("group_d_wet", 1, 1), *m3 = st.find("group_d_wet", 3, 1);
+  ASSERT_TRUE(m1 && m1->umf) << (m1 ? m1->umf_error : "no run");
+  EXPECT_NEAR(m1->fixed_bed_over_law, 1.0731, 0.003);
+  EXPECT_TRUE(m1->umf_weight_line) << m1->umf_weight_line_error;
+  ASSERT_TRUE(m3);
+  EXPECT_FALSE(m3->umf) << "u_mf " << m3->umf->u_mf;
+  EXPECT_FALSE(m3->umf_weight_line) << "the weight line meets the same branch";
+  EXPECT_NEAR(m3->fixed_bed_over_law, 26.5, 1.0) << "the binned branch's kink lies within a bin of 0.07 m/s";
+  EXPECT_EQ(m3->umf_error.rfind("u_mf fit: below u_mf dP rises ", 0), 0u) << m3->umf_error;
+  EXPECT_NE(m3->umf_error.find(" times as steeply as the drag law gives this bed at rest (voidage 0.450, 0.1 m high)"),
+            std::string::npos)
+      << m3->umf_error;
+  EXPECT_NE(m3->umf_weight_line_error.find("u_mf by the weight line:"), std::string::npos) << m3->umf_weight_line_error;
+  int shown = 0;
+  for (const MetricRow& row : study_metrics(st))
+    if (row.name == "fixed-bed slope / drag law's at rest") shown += row.m;
+  EXPECT_EQ(shown, 1 + 3) << "the report shows the ratio of both, the refused one too";
   fs::remove_all(base);
 }
 

@@ -48,6 +48,7 @@ RunAnalysis run(const std::string& scenario, int m, int seed, double umf_fit, do
   r.umf_weight_line = analysis::UmfFit{.u_mf = umf_weight};
   r.packing.voidage = m == 1 ? 0.445 : 0.451;
   r.eps_mf = 0.44;
+  r.fixed_bed_over_law = 0.9 + 0.1 * seed;
   return r;
 }
 
@@ -99,8 +100,8 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
   for (const char* piece : {"| group_d_dry | 3 | 3 | 47 | 20 | 15 | 0.7699 ± 0.04813 | +10.0 ± 5.0% | ",
                             " | +10.0 ± 2.5% | ",
                             "| group_d_dry | 1 | 3 | 140 | 20 | 15 | 0.7 ± 0.04969 | - | ",
-                            " | 0.02 / 0.01 | n/a | n/a | 0.4450",
-                            "| n/a | n/a | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | n/a | n/a | n/a | 44.74 ± 0.00 | -300 |"})
+                            " | 0.02 / 0.01 | n/a | n/a | 1.1 ± 0.25 | 0.4450",
+                            "| n/a | n/a | 1.1 ± 0.25 | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | n/a | n/a | n/a | 44.74 ± 0.00 | -300 |"})
     EXPECT_NE(md.find(piece), std::string::npos) << piece << "\n" << md;
 }
 

@@ -145,6 +145,16 @@ TEST(RelaxationTime, DenseBedIsErgunsViscousTermAndDiluteIsStokes) {
   EXPECT_THROW(relaxation_time(law, 1.0, 1e-4, 800.0, kMu, kRho), ParameterError);
 }
 
+TEST(StaticBedGradient, IsErgunsEquationOnTheDenseBranch) {
+  const DragModel& law = find_drag_model("ergun_wen_yu");
+  // Group D (d = 1 mm) at eps = 0.43, u0 = 0.5 m/s: (1 − ε) = 0.57, ε³ = 0.079507,
+  //   viscous  150 · 1.75e-5 · 0.57² · 0.5 / (0.079507 · 1e-6) = 5363.44 Pa/m
+  //   inertial 1.75 · 1.15 · 0.57 · 0.25 / (0.079507 · 1e-3)   = 3606.99 Pa/m
+  expect_rel(static_bed_gradient(law, 0.43, 1e-3, kMu, kRho, 0.5), 5363.44 + 3606.99, 1e-5);
+  EXPECT_EQ(static_bed_gradient(law, 0.43, 1e-3, kMu, kRho, 0.0), 0.0);
+  EXPECT_THROW(static_bed_gradient(law, 0.43, 1e-3, kMu, kRho, -0.1), ParameterError);
+}
+
 TEST(DiFelice, MatchesHandValue) {
   // ε = 0.6, d = 1 mm, w = 0.5 m/s:
   //   Re = 0.6 · 1.15 · 0.5 · 1e-3 / 1.75e-5 = 19.714286;  √Re = 4.4400772
