@@ -55,6 +55,9 @@ constexpr KeyDecl kFlowKeys[] = {
      "the mobility experiment (solver/coupling/fluctuation_relaxation.hpp): each particle's velocity relaxed at this "
      "rate toward its gas cell's mean, momentum kept; above 0 damps, below 0 amplifies the fluctuation; 0: off"},
     {"mobility.from", ValueType::real, "s", "0", non_negative(), "when the mobility experiment starts"},
+    {"mobility.noise", ValueType::real, "m/s", "0", non_negative(),
+     "random zero-mean kicks about the gas cell's mean that hold the fluctuation at this value per component "
+     "against mobility.rate (above 0); 0: none"},
     {"cohesion.model", ValueType::text, "", "none", kAny, "cohesion law (spa-validate list)"},
     {"cohesion.gap", ValueType::text, "", "representative", kAny,
      "gap the law sees for a representative pair h' apart: representative (h') or scaled (h'/m); see solver/spa/scaling.hpp"},
@@ -247,7 +250,7 @@ RunSetup make_run_setup(const Settings& s, const SpaScaling& spa, std::uint64_t 
   r.coupling.drag = s.text("coupling.drag");
   r.coupling.dem_substeps = static_cast<int>(s.integer("coupling.dem_substeps"));
   r.coupling.bandwidth = s.real("coupling.bandwidth");
-  r.coupling.mobility = {.rate = s.real("mobility.rate"), .from = s.real("mobility.from")};
+  r.coupling.mobility = {.rate = s.real("mobility.rate"), .from = s.real("mobility.from"), .noise = s.real("mobility.noise")};
   r.coupling.spa = spa;
   r.coupling.probe_height = r.dem.height;
   try {

@@ -78,7 +78,7 @@ CfdDem::CfdDem(DemSystem dem, const GasConfig& gas, const CouplingConfig& coupli
         << " s (|rate| dt at most 0.1; fluctuation_relaxation.hpp)";
       throw ParameterError(s.str());
     }
-    relaxation_.emplace(cfg_.mobility.rate, gas.width, gas.height, gas.nx, gas.ny);
+    relaxation_.emplace(cfg_.mobility.rate, gas.width, gas.height, gas.nx, gas.ny, cfg_.mobility.noise, d.dt);
   }
 }
 
@@ -157,6 +157,7 @@ void CfdDem::step_particles() {
     dem_.add_external_force(*relaxation_);
     relaxing_ = true;
   }
+  if (relaxing_) relaxation_->set_step(dem_.steps());
   dem_.run(cfg_.dem_substeps);
 }
 

@@ -218,7 +218,11 @@ TEST(RunSetup, TheMobilityExperimentIsOffUnlessItsRateIsSet) {
   const RunSetup r = make_run_setup(s, SpaScaling{.m = 1}, 1);
   EXPECT_EQ(r.coupling.mobility.rate, 4000.0);
   EXPECT_EQ(r.coupling.mobility.from, 0.5);
+  EXPECT_EQ(r.coupling.mobility.noise, 0.0);
+  s.set("mobility.noise=0.002");
+  EXPECT_EQ(make_run_setup(s, SpaScaling{.m = 3}, 1).coupling.mobility.noise, 0.002);
   EXPECT_THROW(s.set("mobility.from=-1"), ParameterError);
+  EXPECT_THROW(s.set("mobility.noise=-1"), ParameterError);
 }
 
 TEST(RunSetup, EveryBedOfAScenarioStepsWithTheOriginalTimeStep) {

@@ -1,7 +1,8 @@
 // The mobility experiment's force (solver/coupling/fluctuation_relaxation.hpp): it sums to
 // zero in every gas cell, pulls toward the cell's mass-weighted mean, and alone makes a
-// fluctuation go as exp(-r t) for either sign of r; in a coupled bed it starts at its time
-// and a checkpointed run continues through it bitwise.
+// fluctuation go as exp(-r t) for either sign of r; its kicks hold free particles at the
+// set fluctuation from rest or from above, momentum kept; in a coupled bed it starts at its
+// time and a checkpointed run continues through it bitwise, kicks included.
 
 #include <gtest/gtest.h>
 
@@ -70,6 +71,40 @@ void expect_exponential(double r) {
 TEST(Mobility, AloneAFluctuationDecaysAsExpMinusRt) { expect_exponential(200.0); }
 TEST(Mobility, ANegativeRateAmplifiesItAsExpPlusRt) { expect_exponential(-200.0); }
 
+// 400 free particles of two masses in a 2 x 2 grid, no gravity, no contact, all at rest or
+// all at 3σ in x: after 5/r the fluctuation about each cell's mean settles at σ per
+// component, to the sampling error of 400 particles × 2 components × a few correlation
+// times (about 3% in σ²) and the cell mean's share (1 − m_i / Σ_c m, 1% here); every cell's
+// momentum stays what it was.
+void expect_settles_at_noise(double v0) {
+  const DemConfig cfg = config_for(0.9, 0.3, 0.05, 0.1, 0.1);
+  DemSystem s(cfg);
+  for (int k = 0; k < 400; ++k)
+    s.add_particle({.x = 0.0025 + 0.005 * (k % 20), .y = 0.0025 + 0.005 * (k / 20), .d = 0.1 * kD,
+                    .mass = (k % 2 ? 1.0 : 2.0) * kMass(), .vx = k % 2 ? v0 : -0.5 * v0});
+  const double r = 400.0, sigma = 2e-3;
+  FluctuationRelaxation kicks(r, 0.1, 0.1, 2, 2, sigma, cfg.dt);
+  s.add_external_force(kicks);
+  const auto cell_momentum = [&](int c) {
+    double px = 0.0, py = 0.0;
+    const Particles& p = s.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (static_cast<int>(p.x[i] / 0.05) + 2 * static_cast<int>(p.y[i] / 0.05) == c) px += p.mass[i] * p.vx[i], py += p.mass[i] * p.vy[i];
+    return std::pair{px, py};
+  };
+  const auto before = cell_momentum(0);
+  s.run(static_cast<std::int64_t>(std::round(5.0 / r / cfg.dt)));
+  double sum = 0.0, n = 0.0;
+  const Particles& p = s.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) sum += p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i], n += 2.0;
+  EXPECT_NEAR(std::sqrt(sum / n), sigma, 0.04 * sigma) << "from v0 = " << v0;
+  EXPECT_NEAR(cell_momentum(0).first, before.first, 1e-12 * kMass() * sigma) << "the kicks' cell mean is taken out";
+  EXPECT_NEAR(cell_momentum(0).second, before.second, 1e-12 * kMass() * sigma);
+}
+
+TEST(Mobility, KicksHoldFreeParticlesAtTheNoiseFromRest) { expect_settles_at_noise(0.0); }
+TEST(Mobility, KicksHoldFreeParticlesAtTheNoiseFromAbove) { expect_settles_at_noise(6e-3); }
+
 TEST(Mobility, ACoupledBedIsUntouchedBeforeTheStartAndResumesThroughItBitwise) {
   const double d = 2e-3;
   const DemSystem bed = pour_bed(dem_config(0.06, 0.12, d, 2650.0), {.n = 400, .d = d, .rho_p = 2650.0});
@@ -91,6 +126,20 @@ TEST(Mobility, ACoupledBedIsUntouchedBeforeTheStartAndResumesThroughItBitwise) {
   for (int k = 0; k < 14; ++k) resumed->step();
   for (int k = 0; k < 9; ++k) straight.step();
   EXPECT_TRUE(same_state_bitwise(resumed->dem().particles(), straight.dem().particles()));
+
+  // The kicks too: they follow the DEM step count, which the checkpoint keeps.
+  const CouplingConfig kicked{.mobility = {.rate = 500.0, .from = 2.5 * plain.fluid_dt(), .noise = 0.01}};
+  CfdDem kicked_straight(bed, gas, kicked), kicked_first(bed, gas, kicked);
+  for (int k = 0; k < 6; ++k) kicked_first.step();
+  kicked_first.save_checkpoint(path);
+  const std::unique_ptr<CfdDem> kicked_resumed = CfdDem::load_checkpoint(path, gas, kicked);
+  std::filesystem::remove(path);
+  for (int k = 0; k < 6; ++k) kicked_resumed->step();
+  for (int k = 0; k < 12; ++k) kicked_straight.step();
+  EXPECT_TRUE(same_state_bitwise(kicked_resumed->dem().particles(), kicked_straight.dem().particles()));
+  CfdDem damped_only(bed, gas, {.mobility = {.rate = 500.0, .from = 2.5 * plain.fluid_dt()}});
+  for (int k = 0; k < 12; ++k) damped_only.step();
+  EXPECT_FALSE(same_state_bitwise(kicked_straight.dem().particles(), damped_only.dem().particles())) << "the kicks act";
 }
 
 TEST(Mobility, ARateTooFastForTheStepIsRefused) {
@@ -104,6 +153,8 @@ TEST(Mobility, ARateTooFastForTheStepIsRefused) {
     EXPECT_NE(std::string(e.what()).find("too fast for the DEM step"), std::string::npos) << e.what();
   }
   EXPECT_THROW(CfdDem(bed, gas_config(0.06, 0.12, 12, 24, d, 2.0), {.mobility = {.rate = 1.0, .from = -1.0}}), ParameterError);
+  EXPECT_THROW(CfdDem(bed, gas_config(0.06, 0.12, 12, 24, d, 2.0), {.mobility = {.rate = -1.0, .noise = 0.01}}), ParameterError)
+      << "kicks without a relaxation to settle against";
 }
 
 }  // namespace
