@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "solver/io/atomic_file.hpp"
 #include "solver/params.hpp"
 #include "studies/plan.hpp"
+#include "studies/progress.hpp"
 #include "studies/runner.hpp"
 #include "studies/scenario.hpp"
 #include "studies/settings.hpp"
@@ -260,12 +262,38 @@ int run_run(const std::vector<std::string>& args) {
 
 // The options that say which matrix, shared by `all` and `plan` so that both name the same runs.
 struct MatrixOptions {
-  std::string preset = "paper", controls, scenarios, magnifications;
+  std::string preset, controls, scenarios, magnifications;
 };
+
+// Every preset with what `plan` estimates for its own matrix (one seed, one thread per run,
+// nothing run yet): the choice a missing --preset asks for, with its cost.
+std::string preset_menu() {
+  std::ostringstream s;
+  s << "give --preset: a name from " << SPA_PRESET_DIR << " or an .ini file. Each preset's matrix as `plan` estimates it "
+    << "(one seed, one thread per run, from scratch):";
+  for (const std::string& name : studies::scenario_names(SPA_PRESET_DIR)) {
+    studies::MatrixRequest q;
+    q.scenario_dir = SPA_SCENARIO_DIR;
+    q.out_dir = "";
+    q.preset_file = studies::preset_file(name);
+    const studies::StudyOptions options = studies::read_study_options(q.preset_file);
+    q.controls = options.controls;
+    q.scenarios = options.scenarios;
+    q.magnifications = options.magnifications;
+    const studies::MatrixPlan plan = studies::plan_matrix(q, 1);
+    char line[160];
+    std::snprintf(line, sizeof line, "\n  %-16s %3zu runs, %s", name.c_str(), plan.runs.size(),
+                  studies::format_duration(plan.wall_left_s).c_str());
+    s << line;
+  }
+  return s.str();
+}
 
 void add_matrix_options(po::options_description& opts, studies::MatrixRequest& q, MatrixOptions& m) {
   opts.add_options()
-      ("preset", po::value(&m.preset)->default_value(m.preset), "preset name or .ini file")
+      ("preset", po::value(&m.preset),
+       "preset name or .ini file, required (smoke: minutes; nightly: an hour; paper: weeks; without it the error lists "
+       "every preset with its estimate)")
       ("out", po::value(&q.out_dir)->default_value(q.out_dir), "results folder")
       ("seeds", po::value(&q.n_seeds)->default_value(1), "random initial packings per scenario and m")
       ("drag", po::value(&q.drag), "drag law for every run (spa-validate list)")
@@ -286,6 +314,7 @@ studies::StudyOptions resolve_matrix_options(const po::variables_map& vm, const 
   require_in("--seeds", q.n_seeds, "", Interval{1.0, 100.0, true, true});
   if (!q.drag.empty()) drag::find_drag_model(q.drag);
   if (!q.cohesion.empty()) cohesion::find_cohesion_model(q.cohesion);
+  if (m.preset.empty()) throw ParameterError(preset_menu());
   q.preset_file = studies::preset_file(m.preset);
   const studies::StudyOptions options = studies::read_study_options(q.preset_file);
   q.controls = vm.count("controls") ? studies::parse_controls(m.controls, "--controls") : options.controls;

@@ -134,6 +134,13 @@ spa_add_cli_test(cli.history_refuses_a_folder_without_sets 2
 spa_add_cli_test(cli.plan_lists_the_smoke_matrix 0
                  "group_d_wet/naive_m6_seed1 +75 .*not started.*20 runs, 0 complete; .* left on 1 thread\\(s\\) per run"
                  plan --preset smoke --controls naive --threads 1 --out cli_plan_unused)
+# No preset is a choice to make, not the paper's weeks: each command that starts a matrix
+# refuses and lists every preset with its estimate.
+set(preset_menu "give --preset: .*nightly +20 runs, [0-9]+h.*paper +12 runs, [0-9]+h.*smoke +12 runs, [0-9]+s")
+spa_add_cli_test(cli.all_needs_a_preset_and_lists_them_with_their_cost 2 "${preset_menu}" all --out cli_unused)
+spa_add_cli_test(cli.plan_needs_a_preset_and_lists_them_with_their_cost 2 "${preset_menu}" plan --out cli_unused)
+spa_add_cli_test(cli.submit_needs_a_preset_and_lists_them_with_their_cost 2 "${preset_menu}"
+                 submit --engine slurm --out cli_unused --dry-run)
 spa_add_cli_test(cli.status_needs_a_results_folder_of_all 2 "cli_no_results has no study.json: not a results folder"
                  status cli_no_results)
 spa_add_cli_test(cli.submit_dry_run_prints_the_arrays_and_the_report_after_them 0
