@@ -33,7 +33,7 @@ constexpr Command kCommands[] = {
      &spa::app::run_demo},
     {"list", "the shipped scenarios, presets, drag and cohesion models", &spa::app::run_list},
     {"run", "one scenario at one magnification and seed: pour, fluidize, write outputs", &spa::app::run_run},
-    {"all", "the matrix: every scenario x m = 1, 3, 6 x seeds, then the report\n(--preset paper|nightly|smoke)",
+    {"all", "the matrix: every scenario x m = 1, 3, 6 x seeds, then the report (--preset, below)",
      &spa::app::run_all},
     {"plan", "the runs `all` would start, their cost and how far each is in --out (nothing runs)", &spa::app::run_plan},
     {"submit", "the matrix as Slurm job arrays and a report job after them (--engine slurm)", &spa::app::run_submit},
@@ -59,7 +59,9 @@ std::string usage() {
     for (const char ch : c.summary) u += ch == '\n' ? std::string("\n           ") : std::string(1, ch);
     u += '\n';
   }
-  return u + "\nrun 'spa-validate <command> --help' for the options of a command;\n"
+  u += "\npresets (--preset of all, plan and submit; `spa-validate list` says what each is):\n ";
+  for (const std::string& p : spa::studies::scenario_names(SPA_PRESET_DIR)) u += " " + p;
+  return u + "\n\nrun 'spa-validate <command> --help' for the options of a command;\n"
              "'spa-validate --version' for the build and its libraries.\n";
 }
 

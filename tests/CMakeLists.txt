@@ -141,6 +141,9 @@ spa_add_cli_test(cli.all_needs_a_preset_and_lists_them_with_their_cost 2 "${pres
 spa_add_cli_test(cli.plan_needs_a_preset_and_lists_them_with_their_cost 2 "${preset_menu}" plan --out cli_unused)
 spa_add_cli_test(cli.submit_needs_a_preset_and_lists_them_with_their_cost 2 "${preset_menu}"
                  submit --engine slurm --out cli_unused --dry-run)
+spa_add_cli_test(cli.usage_lists_every_preset 0
+                 "presets \\(--preset of all, plan and submit.*\n +bandwidth-wide mesh-fine nightly paper paper-width smoke spring-2 spring-20 stepped wide\n"
+                 --help)
 spa_add_cli_test(cli.status_needs_a_results_folder_of_all 2 "cli_no_results has no study.json: not a results folder"
                  status cli_no_results)
 spa_add_cli_test(cli.submit_dry_run_prints_the_arrays_and_the_report_after_them 0
