@@ -55,8 +55,7 @@ int run_report(const std::vector<std::string>& args) {
   reports::ReportRequest q;
   po::options_description opts(
       "spa-validate report DIR: rebuild the report of a results folder from its outputs (no run is started):\n"
-      "analysis, verdicts against reference/bands.ini, plots, DIR/report/index.html and verdicts.json.\n"
-      "Exit status: 0 no FAIL, 1 any FAIL (or, strict, any INCONCLUSIVE), 2 error");
+      "analysis, verdicts against reference/bands.ini, plots, DIR/report/index.html and verdicts.json");
   opts.add_options()("help,h", "show this help")
       ("preset", po::value(&q.preset), "preset the runs used, when DIR has no study.json")
       ("junit", po::value(&q.junit_file), "also write the verdicts as a JUnit XML file")

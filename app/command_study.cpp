@@ -141,7 +141,7 @@ int run_demo(const std::vector<std::string>& args) {
 
 int run_list(const std::vector<std::string>& args) {
   std::string dir = SPA_SCENARIO_DIR;
-  po::options_description opts("spa-validate list: scenarios, drag and cohesion models");
+  po::options_description opts("spa-validate list: scenarios, presets, drag and cohesion models");
   opts.add_options()("help,h", "show this help")("scenarios", po::value(&dir)->default_value(dir), "scenario folder");
   po::variables_map vm;
   if (!parse_command(args, opts, vm)) return 0;
@@ -378,9 +378,7 @@ int run_status(const std::vector<std::string>& args) {
   po::options_description opts(
       "spa-validate status DIR: every run of the matrix in DIR, as `all` recorded it (DIR/study.json), and how far it\n"
       "is: complete, partial (simulated time of its checkpoint), failed (the solver's diagnosis), stale (another\n"
-      "build's or other inputs': `all` runs it again), not started; and the time left at the measured rate.\n"
-      "Exit status: 0 when every run is finished (complete, or a control arm that failed: that is its result),\n"
-      "1 otherwise, 2 error");
+      "build's or other inputs': `all` runs it again), not started; and the time left at the measured rate");
   opts.add_options()("help,h", "show this help")("json", po::bool_switch(&json), "the runs as JSON");
   po::variables_map vm;
   if (!parse_command(args, opts, vm, "dir", 1, po::value(&dir))) return 0;
@@ -497,9 +495,8 @@ int run_all(const std::vector<std::string>& args) {
       "spa-validate all: every scenario x m = 1, 3, 6 x seeds, each run as `spa-validate run` (resumable,\n"
       "finished runs skipped), then the analysis, the verdicts against reference/bands.ini, the plots and\n"
       "OUT/report/index.html. Presets: paper (Table 1 as printed; hours per run), nightly (a documented\n"
-      "reduction, under an hour on 2 cores with --jobs 2), smoke (the pipeline in well under a minute, for CI).\n"
-      "Exit status: 0 no FAIL, 1 any FAIL (or, with --strict, any INCONCLUSIVE), 2 error, 130 interrupted\n"
-      "(checkpoints written; rerun to resume)");
+      "reduction, under an hour on 2 cores with --jobs 2), smoke (the pipeline in well under a minute, for CI);\n"
+      "`spa-validate list` shows every preset");
   opts.add_options()("help,h", "show this help");
   MatrixOptions matrix;
   add_matrix_options(opts, q, matrix);

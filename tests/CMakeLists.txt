@@ -144,6 +144,10 @@ spa_add_cli_test(cli.submit_needs_a_preset_and_lists_them_with_their_cost 2 "${p
 spa_add_cli_test(cli.usage_lists_every_preset 0
                  "presets \\(--preset of all, plan and submit.*\n +bandwidth-wide mesh-fine nightly paper paper-width smoke spring-2 spring-20 stepped wide\n"
                  --help)
+foreach(command demo list run all plan submit status report compare history findings umf bubbles mixing metrics)
+  spa_add_cli_test(cli.${command}_help_gives_an_example_and_the_exit_statuses 0
+                   "example:\n  spa-validate ${command}[^\n]*\nexit status: 0" ${command} --help)
+endforeach()
 spa_add_cli_test(cli.status_needs_a_results_folder_of_all 2 "cli_no_results has no study.json: not a results folder"
                  status cli_no_results)
 spa_add_cli_test(cli.submit_dry_run_prints_the_arrays_and_the_report_after_them 0
