@@ -12,6 +12,7 @@
 #include <vtkDataSetReader.h>
 #include <vtkFieldData.h>
 #include <vtkImageData.h>
+#include <vtkLogger.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkRectilinearGrid.h>
@@ -36,6 +37,10 @@ bool is_structured_points(const std::string& path) {
 }
 
 vtkSmartPointer<vtkDataSet> read_dataset(const std::string& path) {
+  // A file VTK cannot read makes its readers log several lines of internals to stderr
+  // before the one this code throws; that line says it for the user.
+  vtkObject::GlobalWarningDisplayOff();
+  vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".vtk") {
     vtkNew<vtkDataSetReader> r;

@@ -1,6 +1,9 @@
 #include "app/cli.hpp"
 
+#include <filesystem>
 #include <iostream>
+
+#include "solver/params.hpp"
 
 namespace po = boost::program_options;
 
@@ -24,6 +27,11 @@ bool parse_command(const std::vector<std::string>& args, const po::options_descr
   }
   po::notify(vm);
   return true;
+}
+
+void check_mesh_option(const std::string& mesh_dir) {
+  if (!mesh_dir.empty() && !std::filesystem::is_directory(mesh_dir))
+    throw ParameterError("--mesh: results folder '" + mesh_dir + "' does not exist (run the mesh study first, see --help)");
 }
 
 }  // namespace spa::app

@@ -15,6 +15,9 @@ bool parse_command(const std::vector<std::string>& args, const boost::program_op
                    boost::program_options::variables_map& vm, const char* positional = nullptr, int count = 0,
                    const boost::program_options::value_semantic* positional_value = nullptr);
 
+// --mesh, where given, must be a folder: says so naming the option (all, report).
+void check_mesh_option(const std::string& mesh_dir);
+
 // A default shown as the user would type it (Boost prints doubles at full precision).
 template <class T>
 boost::program_options::typed_value<T>* with_default(T* v) {

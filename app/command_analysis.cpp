@@ -231,12 +231,19 @@ int run_metrics(const std::vector<std::string>& args) {
     return out;
   };
   const auto d_a = by_level(a, "D_b"), d_r = by_level(r, "D_b"), u_a = by_level(a, "u_b"), u_r = by_level(r, "u_b");
+  std::set<double> levels;  // a level with bubbles on either side
+  for (const auto* side : {&d_a, &d_r})
+    for (const auto& [level, d] : *side) levels.insert(level);
+  if (levels.empty()) throw ParameterError("no bubbles in " + files[0] + " nor in " + files[1] + ": nothing to compare");
+  const auto at = [](const std::map<double, std::vector<double>>& m, double level) {
+    const auto it = m.find(level);
+    return it == m.end() ? std::vector<double>{} : it->second;
+  };
   std::ostringstream js;
   js << "{\"levels\": [";
   bool first = true;
-  for (const auto& [level, ref] : d_r) {
-    const auto it = d_a.find(level);
-    const std::vector<double> test = it == d_a.end() ? std::vector<double>{} : it->second;
+  for (const double level : levels) {
+    const std::vector<double> test = at(d_a, level), ref = at(d_r, level);
     const analysis::SampleComparison d = analysis::compare_samples(test, ref);
     const double ratio = d.count_ratio, w1 = d.wasserstein1, ks = d.ks;
     double w1_u = NAN, ks_u = NAN;

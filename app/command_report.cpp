@@ -66,6 +66,7 @@ int run_report(const std::vector<std::string>& args) {
   if (!parse_command(args, opts, vm, "dir", 1, po::value(&q.results_dir))) return 0;
   if (q.results_dir.empty()) throw ParameterError("give the results folder (see --help)");
   check_preset_option(q.preset);
+  check_mesh_option(q.mesh_dir);
   return report_and_summarize(q);
 }
 

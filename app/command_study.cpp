@@ -511,8 +511,7 @@ int run_all(const std::vector<std::string>& args) {
   if (!parse_command(args, opts, vm)) return 0;
   require_in("--progress-every", progress_every, "s", non_negative());
   require_in("--jobs", q.jobs, "", Interval{1.0, 64.0, true, true});
-  if (!mesh.empty() && !std::filesystem::is_directory(mesh))
-    throw ParameterError("--mesh: results folder '" + mesh + "' does not exist (run the mesh study first, see --help)");
+  check_mesh_option(mesh);
   const studies::StudyOptions options = resolve_matrix_options(vm, matrix, q);
   const std::string& preset = matrix.preset;
   q.strict = q.strict || options.strict;

@@ -154,5 +154,7 @@ spa_add_cli_test(cli.submit_dry_run_prints_the_arrays_and_the_report_after_them 
                  "m1.sbatch \\(4 tasks\\).*#SBATCH --cpus-per-task=16.*--grid-m 6.*m6.sbatch.*sbatch --parsable --dependency=afterany:<m1>:<m3>:<m6> .*report.sbatch.*dry run: 12 runs to submit, 0 complete; nothing submitted"
                  submit --engine slurm --preset smoke --out cli_submit_unused --dry-run)
 spa_add_cli_test(cli.submit_needs_an_engine 2 "--engine: give slurm" submit --preset smoke --out cli_submit_unused)
+spa_add_cli_test(cli.report_refuses_a_missing_mesh_study 2
+                 "--mesh: results folder 'cli_no_mesh' does not exist" report cli_no_results --mesh cli_no_mesh)
 spa_add_cli_test(cli.all_refuses_a_missing_mesh_study 2
                  "--mesh: results folder 'cli_no_mesh' does not exist" all --preset smoke --mesh cli_no_mesh --out cli_unused)

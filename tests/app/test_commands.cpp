@@ -209,5 +209,41 @@ TEST(BubblesCommand, NoTimeAndNoDtIsAnError) {
   fs::remove_all(dir);
 }
 
+// Issue 32: two bubble tables without a bubble are an error that says so, not silence; a
+// level with bubbles on one side only is still a line.
+TEST(MetricsCommand, TablesWithoutBubblesSaySo) {
+  const fs::path dir = scratch("no_bubbles");
+  std::ofstream(dir / "a.csv") << "t,eps_bcl,D_b\n";
+  std::ofstream(dir / "b.csv") << "t,eps_bcl,D_b\n";
+  try {
+    run_metrics({(dir / "a.csv").string(), (dir / "b.csv").string()});
+    FAIL() << "two empty tables accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("no bubbles in " + (dir / "a.csv").string() + " nor in"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "a.csv") << "t,eps_bcl,D_b\n0.1,0.7,0.02\n0.2,0.7,0.03\n";
+  ::testing::internal::CaptureStdout();
+  run_metrics({(dir / "a.csv").string(), (dir / "b.csv").string()});
+  EXPECT_NE(::testing::internal::GetCapturedStdout().find("eps_bcl = 0.70: count ratio nan"), std::string::npos)
+      << "bubbles at 0.7 in the result, none in the reference: no ratio";
+  fs::remove_all(dir);
+}
+
+// Issue 32: a file VTK cannot read gives the one line that says so, not VTK's own log.
+TEST(BubblesCommand, AFileVtkCannotReadSaysSoInOneLine) {
+  const fs::path dir = scratch("unreadable");
+  std::ofstream(dir / "bad.vtk") << "garbage\n";
+  ::testing::internal::CaptureStderr();
+  std::string what;
+  try {
+    run_bubbles({(dir / "bad.vtk").string(), "--dt", "0.01"});
+  } catch (const std::exception& e) {
+    what = e.what();
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << "VTK's messages stay quiet";
+  EXPECT_NE(what.find((dir / "bad.vtk").string()), std::string::npos) << what;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace spa::app
