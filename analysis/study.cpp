@@ -349,7 +349,13 @@ Study analyse_study(const std::string& dir, const std::string& preset) {
   if (found.empty() && st.unfinished.empty() && st.failed.empty()) throw ParameterError(dir + ": no runs found (expected <scenario>/spa_m<m>_seed<s>/)");
   for (const auto& [scenario, m, seed, name, id, meta] : found) {
     const bool spa = id.mode == SpaMode::spa && id.rotation == RotationFrom::original;
-    (spa ? st.runs : st.other_runs).push_back(analyse_run(fs::path(dir) / id.path(), id, meta));
+    // One run whose outputs cannot be read (an emptied timeseries.csv) is that run's
+    // failure, listed with the reason, not the whole study's.
+    try {
+      (spa ? st.runs : st.other_runs).push_back(analyse_run(fs::path(dir) / id.path(), id, meta));
+    } catch (const std::exception& e) {
+      st.failed.push_back({id, (fs::path(dir) / id.path()).string(), std::string("its outputs cannot be read: ") + e.what(), meta.build});
+    }
   }
   const std::map<std::string, double> u0_ref = original_umf(st.runs);
   for (std::vector<RunAnalysis>* arm : {&st.runs, &st.other_runs})

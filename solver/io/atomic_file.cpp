@@ -19,7 +19,8 @@ void write_file_atomically(const std::string& path, std::string_view content) {
   const std::string tmp = temporary_path(path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot open '" + tmp + "' for writing: " + std::strerror(errno));
+    // The user named `path`; the temporary file beside it is this function's business.
+    if (!out) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.close();
     if (!out) {

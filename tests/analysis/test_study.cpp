@@ -300,6 +300,15 @@ TEST(Study, FailedRunsAreListedWithTheirDiagnosisAndTheirArm) {
   ASSERT_NE(naive.failure("group_a_bubbling", 6, 1), nullptr);
   EXPECT_EQ(naive.seeds_of("group_a_bubbling", 6), std::vector<int>{1}) << "so the verdicts can say why it is missing";
   EXPECT_EQ(naive.find("group_a_bubbling", 6, 1), nullptr);
+
+  // A finished run whose time series was emptied (issue 32): listed as failed with the
+  // reason, and the rest of the study is still read.
+  std::ofstream(base / "group_a_bubbling/spa_m6_seed1/timeseries.csv", std::ios::trunc);
+  const Study emptied = analyse_study(base.string(), "nightly");
+  EXPECT_EQ(emptied.runs.size(), 1u) << "m = 1 still read";
+  ASSERT_NE(emptied.failure("group_a_bubbling", 6, 1), nullptr);
+  EXPECT_EQ(emptied.failure("group_a_bubbling", 6, 1)->error.rfind("its outputs cannot be read: ", 0), 0u)
+      << emptied.failure("group_a_bubbling", 6, 1)->error;
   fs::remove_all(base);
 }
 

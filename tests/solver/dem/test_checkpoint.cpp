@@ -118,6 +118,14 @@ TEST(Checkpoint, TemporaryNamesCarryHostAndPid) {
   io::write_file_atomically(path, "x");
   EXPECT_FALSE(std::filesystem::exists(io::temporary_path(path)));
   std::filesystem::remove(path);
+  // A folder that is not there: the error names the file asked for, not its temporary twin
+  // (issue 32: `report --junit` into a missing folder).
+  try {
+    io::write_file_atomically("/nonexistent/dir/j.xml", "x");
+    FAIL() << "written";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write '/nonexistent/dir/j.xml': No such file or directory");
+  }
 }
 
 TEST(Determinism, SameSeedSameBedOtherSeedOtherBed) {
