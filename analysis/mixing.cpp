@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <vector>
 #include <string>
 
 #include "solver/params.hpp"
@@ -70,6 +71,21 @@ MixingTimes mixing_times_to_level(std::span<const MixingSample> series, double m
     if (out.t_breakthrough && out.t_mixed) break;
   }
   return out;
+}
+
+MixingTimes bed_mixing_times(std::span<const double> t, std::span<const double> H_L, std::span<const double> bed_height) {
+  if (t.size() != H_L.size() || t.size() != bed_height.size())
+    throw ParameterError("mixing times: t, H_L and the bed height differ in length");
+  std::vector<MixingSample> ratio(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (!(bed_height[k] > 0.0)) {
+      std::ostringstream s;
+      s << "mixing times: the bed height at t = " << t[k] << " s is " << bed_height[k] << " m; it must be positive";
+      throw ParameterError(s.str());
+    }
+    ratio[k] = {t[k], H_L[k] / bed_height[k]};
+  }
+  return mixing_times_to_level(ratio, kBreakthroughMargin, 0.5);
 }
 
 }  // namespace spa::analysis

@@ -55,4 +55,16 @@ MixingTimes mixing_times(std::span<const MixingSample> series, double margin, do
 MixingTimes mixing_times_to_level(std::span<const MixingSample> series, double margin,
                                   double mixed_level);
 
+// The mixing times of a bed, as the report and `spa-validate mixing` both read them: on
+// H_L / H_bed, with H_bed the bed height at the same instant. The ratio is ≈ 1/4 in the
+// static bed and 1/2 when mixed, and bed expansion alone leaves it alone (H_L itself rises
+// by several % as a Group A bed expands homogeneously, long before any lower-half particle
+// breaks through). Breakthrough: the ratio departs from its static value by
+// kBreakthroughMargin (8% of the way to mixed); fully mixed: it reaches 1/2. H_L0 and
+// mixed_level are then ratios. With a constant H_bed this is mixing_times(H_L, margin H_bed,
+// H_bed). Throws ParameterError for different lengths, a height that is not positive, and
+// what mixing_times_to_level refuses.
+inline constexpr double kBreakthroughMargin = 0.02;
+MixingTimes bed_mixing_times(std::span<const double> t, std::span<const double> H_L, std::span<const double> bed_height);
+
 }  // namespace spa::analysis

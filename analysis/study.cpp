@@ -294,11 +294,7 @@ RunAnalysis analyse_run(const fs::path& dir, const RunId& id, const RunMeta& met
   for (const std::string& f : snapshot_files(dir.string(), "particles")) r.particle_snapshots.push_back({f, particles_vtk_time(f)});
   check_fluidized(r);
   fit_defluidization(r, dir, in.drag.empty() ? nullptr : &drag::find_drag_model(in.drag));
-  // Mixing on H_L / H_bed: an expanding bed lifts H_L and H_bed together, which is not
-  // mixing; the ratio starts near 1/4 and reaches 1/2 when the lower half is spread over the bed.
-  std::vector<MixingSample> mixing(r.t.size());
-  for (std::size_t k = 0; k < r.t.size(); ++k) mixing[k] = {r.t[k], r.H_L[k] / r.bed_height[k]};
-  r.mixing = mixing_times_to_level(mixing, kBreakthroughMargin, 0.5);
+  r.mixing = bed_mixing_times(r.t, r.H_L, r.bed_height);
 
   analyse_bubbles(r, dir, in);
   return r;

@@ -23,13 +23,6 @@
 
 namespace spa::analysis {
 
-// Mixing is measured on H_L / H_bed (H_bed: the bed height at the same instant), which is
-// ≈ 1/4 in the static bed and 1/2 when mixed, and which bed expansion alone leaves alone
-// (H_L itself rises by several % as a Group A bed expands homogeneously, long before any
-// lower-half particle breaks through). Breakthrough: the ratio departs from its static value
-// by this much (8% of the way to mixed); fully mixed: it reaches 1/2.
-constexpr double kBreakthroughMargin = 0.02;
-
 // Histogram bins of D_b: the bed width / 50 (10 mm for the paper's Group D bed, as in its
 // Fig 7; 1 mm for its Group A bed), up to the bed width.
 constexpr double kBubbleBinsPerWidth = 50.0;
@@ -102,7 +95,7 @@ struct RunAnalysis {
   double psi6_end = std::numeric_limits<double>::quiet_NaN();
   double six_end = std::numeric_limits<double>::quiet_NaN();
   double umf_wen_yu = 0.0;   // Wen & Yu (1966) for the original particle (correlations.hpp), m/s
-  MixingTimes mixing;     // of H_L / H_bed (see kBreakthroughMargin)
+  MixingTimes mixing;     // of H_L / H_bed (mixing.hpp, bed_mixing_times)
   std::vector<BubbleLevel> bubbles;  // one per eps_bcl of the run's inputs
   std::vector<Snapshot> voidage, particle_snapshots;
 

@@ -152,38 +152,47 @@ int run_bubbles(const std::vector<std::string>& args) {
 
 int run_mixing(const std::vector<std::string>& args) {
   std::string file;
-  double bed_height = 0.0, margin_fraction = 0.02;
+  double bed_height = 0.0;
   bool json = false;
   po::options_description opts(
-      "spa-validate mixing FILE.csv: H_L(t) mixing breakthrough and fully mixed times\n"
-      "FILE.csv has a header naming t (s) and H_L (m, mean height of the lower-half particles)");
+      "spa-validate mixing FILE.csv: H_L(t) mixing breakthrough and fully mixed times, as the report reads them\n"
+      "(analysis/mixing.hpp, bed_mixing_times): on H_L / H_bed, breakthrough when it departs from its first value by\n"
+      "0.02, fully mixed when it reaches 1/2. FILE.csv has a header naming t (s) and H_L (m, mean height of the\n"
+      "lower-half particles), and H_bed from its bed_height column (m) when it has one (a run's timeseries.csv)");
   opts.add_options()("help,h", "show this help")
-      ("bed-height", po::value(&bed_height), "static bed height H, m (default: 4 H_L(0), a uniform bed's)")
-      ("margin", po::value(&margin_fraction)->default_value(margin_fraction, "0.02"),
-       "breakthrough when |H_L - H_L(0)| exceeds this fraction of H")
+      ("bed-height", po::value(&bed_height),
+       "a constant bed height H_bed, m, instead of the file's bed_height column (without either: 4 H_L(0), a uniform "
+       "static bed's)")
       ("json", po::bool_switch(&json), "print the result as JSON");
   po::variables_map vm;
   if (!parse_command(args, opts, vm, "file", 1, po::value(&file))) return 0;
   if (file.empty()) throw ParameterError("give the CSV file (see --help)");
-  require_in("--margin", margin_fraction, "", Interval{0.0, 1.0, false, false});
 
-  const analysis::CsvColumns c = analysis::read_csv_columns(file, {"t", "H_L"});
-  std::vector<analysis::MixingSample> series(c.rows);
-  for (std::size_t k = 0; k < c.rows; ++k) series[k] = {c.values.at("t")[k], c.values.at("H_L")[k]};
-  if (series.empty()) throw ParameterError(file + ": no data rows");
-  if (!vm.count("bed-height")) bed_height = 4.0 * series.front().H_L;
-  require_in("--bed-height", bed_height, "m", positive());
-  const analysis::MixingTimes m = analysis::mixing_times(series, margin_fraction * bed_height, bed_height);
+  const analysis::CsvColumns c = analysis::read_csv_columns(file, {"t", "H_L"}, {"bed_height"});
+  if (c.rows == 0) throw ParameterError(file + ": no data rows");
+  const std::vector<double>& H_L = c.values.at("H_L");
+  std::string source = "the file's bed_height column";
+  std::vector<double> H_bed;
+  if (vm.count("bed-height")) {
+    require_in("--bed-height", bed_height, "m", positive());
+    H_bed.assign(c.rows, bed_height);
+    source = "--bed-height";
+  } else if (c.has("bed_height")) {
+    H_bed = c.values.at("bed_height");
+  } else {
+    H_bed.assign(c.rows, 4.0 * H_L.front());
+    source = "4 H_L(0): the file has no bed_height column";
+  }
+  const analysis::MixingTimes m = analysis::bed_mixing_times(c.values.at("t"), H_L, H_bed);
   auto show = [](const std::optional<double>& t) { return t ? analysis::json_number(*t) : std::string("null"); };
   if (json) {
-    std::printf("{\"H_L0\": %s, \"mixed_level\": %s, \"t_breakthrough\": %s, \"t_mixed\": %s}\n", analysis::json_number(m.H_L0).c_str(),
-                analysis::json_number(m.mixed_level).c_str(), show(m.t_breakthrough).c_str(), show(m.t_mixed).c_str());
+    std::printf("{\"H_L0\": %s, \"H_bed0\": %s, \"t_breakthrough\": %s, \"t_mixed\": %s}\n", analysis::json_number(H_L.front()).c_str(),
+                analysis::json_number(H_bed.front()).c_str(), show(m.t_breakthrough).c_str(), show(m.t_mixed).c_str());
   } else {
-    std::printf("static H_L        %.5g m (bed height %.5g m, margin %.3g m)\n", m.H_L0, bed_height,
-                margin_fraction * bed_height);
+    std::printf("static H_L        %.5g m, %.4g of the bed height %.5g m (H_bed: %s)\n", H_L.front(), m.H_L0, H_bed.front(),
+                source.c_str());
     std::printf("breakthrough      %s\n", m.t_breakthrough ? (analysis::json_number(*m.t_breakthrough) + " s").c_str() : "not reached");
-    std::printf("fully mixed       %s (level %.5g m)\n", m.t_mixed ? (analysis::json_number(*m.t_mixed) + " s").c_str() : "not reached",
-                m.mixed_level);
+    std::printf("fully mixed       %s (H_L at half the bed height)\n", m.t_mixed ? (analysis::json_number(*m.t_mixed) + " s").c_str() : "not reached");
   }
   return 0;
 }

@@ -3,12 +3,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
 
+#include "analysis/json.hpp"
+#include "analysis/run_record.hpp"
+#include "analysis/study.hpp"
 #include "analysis/vtk.hpp"
 #include "solver/params.hpp"
 #include "app/commands.hpp"
@@ -156,6 +160,35 @@ TEST(MixingCommand, FindsBreakthroughAndMixedTimes) {
   EXPECT_NEAR(std::stod(out.substr(tb + 18)), 0.54, 0.011) << out;
   EXPECT_NEAR(std::stod(out.substr(tm + 11)), 1.0, 0.011) << out;
   fs::remove_all(dir);
+}
+
+// Issue 32: the command and the report read the same mixing times from one run's record, an
+// expanding bed (H_bed doubles from 0.4 to 0.8 m at 0.3 s and H_L with it: no mixing) whose
+// lower half then rises: the old command, at a fixed 4 H_L(0), broke through at the expansion.
+TEST(MixingCommand, GivesTheReportsTimesOnARunsRecord) {
+  const fs::path base = scratch("mixing_run"), run = base / "group_d_dry/spa_m1_seed1";
+  fs::create_directories(run);
+  analysis::RunMeta meta;
+  meta.inputs = "[bed]\nwidth = 0.5\nd = 1.0e-3\nrho_p = 2650\n[gas]\nrho_f = 1.15\nmu_f = 1.75e-5\n[analysis]\neps_bcl = 0.7\n";
+  std::ofstream(run / "meta.json") << analysis::meta_json(meta);
+  std::ofstream csv(run / "timeseries.csv");
+  csv << "t,u0,dP,H_L,bed_height\n";
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.01 * k, H = t < 0.3 ? 0.4 : 0.8;
+    const double ratio = 0.25 + 0.25 * std::clamp(t - 1.0, 0.0, 1.0);
+    csv << t << ",1.2,1000," << ratio * H << ',' << H << '\n';
+  }
+  csv.close();
+  const analysis::Study st = analysis::analyse_study(base.string(), "nightly");
+  const analysis::RunAnalysis* r = st.find("group_d_dry", 1, 1);
+  ASSERT_TRUE(r && r->mixing.t_breakthrough && r->mixing.t_mixed);
+  EXPECT_NEAR(*r->mixing.t_breakthrough, 1.09, 0.011) << "0.02 above 0.25 is 8% of the way";
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(run_mixing({(run / "timeseries.csv").string(), "--json"}), 0);
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(out.find("\"t_breakthrough\": " + analysis::json_number(*r->mixing.t_breakthrough)), std::string::npos) << out;
+  EXPECT_NE(out.find("\"t_mixed\": " + analysis::json_number(*r->mixing.t_mixed)), std::string::npos) << out;
+  fs::remove_all(base);
 }
 
 TEST(MetricsCommand, BubbleTablesAndHLRecordsAgainstAReference) {
