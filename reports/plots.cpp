@@ -440,10 +440,23 @@ const analysis::Snapshot& nearest(const std::vector<analysis::Snapshot>& snapsho
 // would be tens of MB; above this many circles a bed picture is PNG only.
 constexpr std::size_t kMaxSvgCircles = 5000;
 
-// One bed picture: the snapshot of each shown run nearest to t (its last one without t).
+// A snapshot this close to the paper's instant shows that instant: half the nightly's
+// particle interval (0.1 s), so a run with snapshots at that interval always has one.
+constexpr double kNearPaperInstant = 0.05;  // s
+
+// One bed picture: the snapshot of each shown run nearest to t (its last one without t). The
+// title says the paper's instant only where every shown run has a snapshot near it; each
+// panel's title gives the time it shows.
 Figure bed_plot(const std::vector<Source>& sources, const std::vector<Curve>& cs, const std::string& scenario,
                 std::size_t k, std::optional<double> t, const char* figure) {
-  const std::string when = t ? "t = " + num(*t) + " s (" + figure + " of the paper)" : "last snapshot";
+  const bool near = t && std::all_of(cs.begin(), cs.end(), [&](const Curve& c) {
+                      return std::abs(nearest(c.run->particle_snapshots, *t).t - *t) <= kNearPaperInstant;
+                    });
+  const std::string paper = t ? "t = " + num(*t) + " s (" + figure + " of the paper)" : "";
+  const std::string when = !t    ? "last snapshot"
+                           : near ? paper
+                                  : "the snapshot nearest " + paper + ": none within " + num(kNearPaperInstant) +
+                                        " s, each panel says its time";
   Figure f{"bed_" + scenario + "_" + std::to_string(k), scenario + ": bed at " + when + title_suffix(sources),
            scenario};
   std::vector<analysis::ParticleSnapshot> shots;

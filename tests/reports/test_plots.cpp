@@ -192,10 +192,16 @@ TEST(Plots, DrawsEveryPlotOfASyntheticStudy) {
   const std::string script = read_text(dir / "plots" / "defluidization_group_d_dry.gp");
   for (const char* key : {"'m = 1'", "'m = 3'", "'m = 6'", "Wen-Yu", "u_mf = "})
     EXPECT_NE(script.find(key), std::string::npos) << key;
-  // The bed at 2.36 s shows the nearest snapshot, 1.3 s, and says so.
+  // The bed at 2.36 s shows the nearest snapshot, 1.3 s, and says so in the panels and in
+  // the title (issue 32); the bed at 0.79 s has its snapshot at 0.8 s and names the paper's time.
   const std::string bed = read_text(dir / "plots" / "bed_group_d_dry_2.gp");
   EXPECT_NE(bed.find("t = 1.3 s"), std::string::npos);
   EXPECT_NE(bed.find("with circles"), std::string::npos);
+  for (const Plot& p : plots) {
+    if (p.id == "bed_group_d_dry_2")
+      EXPECT_NE(p.title.find("the snapshot nearest t = 2.36 s (Fig 3 of the paper): none within 0.05 s"), std::string::npos) << p.title;
+    if (p.id == "bed_group_d_dry_0") EXPECT_EQ(p.title.find("none within"), std::string::npos) << p.title;
+  }
 }
 
 TEST(Plots, StudyWithoutRunsGivesNoPlots) {
