@@ -328,24 +328,29 @@ studies::StudyOptions resolve_matrix_options(const po::variables_map& vm, const 
 int run_plan(const std::vector<std::string>& args) {
   studies::MatrixRequest q;
   q.scenario_dir = SPA_SCENARIO_DIR;
-  int threads = omp_get_max_threads();
+  int threads = 0, jobs = 1;
   bool json = false;
   po::options_description opts(
       "spa-validate plan: the runs `all` would start with the same options, in its order, one line each: run\n"
-      "folder, particles, particle-steps, estimated wall time on --threads threads, and its state in --out\n"
-      "(complete, partial with its simulated time, failed, stale: of other inputs or another build, not started).\n"
-      "Nothing runs. The rate is measured on the complete one-thread runs in --out, else a default (studies/plan.hpp)");
+      "folder, particles, particle-steps, wall time (measured for a complete run, else estimated on --threads\n"
+      "threads, marked ~), and its state in --out (complete, partial with its simulated time, failed, stale: of\n"
+      "other inputs or another build, not started; running, with the process that holds it). Nothing runs. The\n"
+      "rate is measured on the complete one-thread runs in --out, else a default (studies/plan.hpp). Left out of\n"
+      "the estimate: the pours (each bed not yet in OUT/beds adds its own) and the report");
   opts.add_options()("help,h", "show this help");
   MatrixOptions matrix;
   add_matrix_options(opts, q, matrix);
   opts.add_options()
-      ("threads", po::value(&threads)->default_value(threads), "threads per run for the estimate")
+      ("jobs", po::value(&jobs)->default_value(jobs), "runs at a time, as all --jobs: the wall time left divides by them")
+      ("threads", po::value(&threads), "threads per run for the estimate (default: the cores over --jobs, as all)")
       ("json", po::bool_switch(&json), "the plan as JSON");
   po::variables_map vm;
   if (!parse_command(args, opts, vm)) return 0;
+  require_in("--jobs", jobs, "", Interval{1.0, 64.0, true, true});
+  if (!vm.count("threads")) threads = std::max(1, omp_get_max_threads() / jobs);
   require_in("--threads", threads, "", Interval{1.0, 1024.0, true, true});
   resolve_matrix_options(vm, matrix, q);
-  const studies::MatrixPlan plan = studies::plan_matrix(q, threads);
+  const studies::MatrixPlan plan = studies::plan_matrix(q, threads, jobs);
   std::fputs((json ? studies::plan_json(plan) : studies::plan_table(plan)).c_str(), stdout);
   return 0;
 }
@@ -388,7 +393,8 @@ int run_status(const std::vector<std::string>& args) {
     throw ParameterError(dir + " has no study.json: not a results folder of `spa-validate all` (`spa-validate plan --out " +
                          dir + "` lists the runs of any matrix there)");
   const studies::MatrixPlan plan =
-      studies::plan_matrix(studies::matrix_of_study(dir, *record), std::max(1, record->threads / std::max(1, record->jobs)));
+      studies::plan_matrix(studies::matrix_of_study(dir, *record), std::max(1, record->threads / std::max(1, record->jobs)),
+                           record->jobs);
   // Submitted to Slurm: what the queue says of each task, when squeue is at hand.
   std::map<std::string, std::string> slurm;
   if (std::filesystem::exists(std::filesystem::path(dir) / "slurm/jobs") && std::system("command -v squeue >/dev/null 2>&1") == 0)
@@ -522,12 +528,14 @@ int run_all(const std::vector<std::string>& args) {
   const std::string started = analysis::now_iso();
   write_study_json(q, preset, started, "");
   // What is ahead, from the same list the matrix runs (`spa-validate plan` shows it run by run).
-  const studies::MatrixPlan plan = studies::plan_matrix(q, std::max(1, omp_get_max_threads() / q.jobs));
+  const studies::MatrixPlan plan = studies::plan_matrix(q, std::max(1, omp_get_max_threads() / q.jobs), q.jobs);
   const auto complete_before = std::count_if(plan.runs.begin(), plan.runs.end(), [](const studies::PlannedRun& p) {
     return p.outline.state == studies::FolderState::complete;
   });
-  std::printf("plan: %zu runs, %ld complete; about %s of work left for %d job(s) (estimate: spa-validate plan)\n",
-              plan.runs.size(), static_cast<long>(complete_before), studies::format_duration(plan.wall_left_s).c_str(), q.jobs);
+  std::printf("plan: %zu runs, %ld complete; about %s of work left, about %s wall with %d job(s) (estimate, pours not "
+              "counted: spa-validate plan)\n",
+              plan.runs.size(), static_cast<long>(complete_before), studies::format_duration(plan.wall_left_s).c_str(),
+              studies::format_duration(plan.wall_left_jobs_s).c_str(), q.jobs);
   studies::ProgressBoard board(stdout, q.jobs, live_progress(), progress_every);
   studies::run_matrix(
       q,

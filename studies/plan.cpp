@@ -29,13 +29,16 @@ double left_fraction(const RunOutline& o) {
 
 double amdahl_speedup(int threads) { return 1.0 / (kSerialShare + (1.0 - kSerialShare) / threads); }
 
-MatrixPlan plan_matrix(const MatrixRequest& q, int threads) {
+MatrixPlan plan_matrix(const MatrixRequest& q, int threads, int jobs) {
   MatrixPlan plan;
   plan.threads = threads;
+  plan.jobs = std::max(1, jobs);
   double measured_steps = 0.0, measured_wall = 0.0;
   for (const RunRequest& r : matrix_runs(q)) {
     PlannedRun p{.outline = outline_run(r)};
     p.particle_steps = static_cast<double>(p.outline.particles) * static_cast<double>(p.outline.dem_steps);
+    if (p.outline.state == FolderState::complete)
+      p.wall_s = analysis::read_meta((fs::path(p.outline.dir) / "meta.json").string()).wall_s;
     plan.runs.push_back(p);
     if (p.outline.state != FolderState::complete) continue;
     const analysis::RunMeta meta = analysis::read_meta((fs::path(p.outline.dir) / "meta.json").string());
@@ -45,10 +48,14 @@ MatrixPlan plan_matrix(const MatrixRequest& q, int threads) {
     ++plan.rate_runs;
   }
   if (plan.rate_runs > 0) plan.rate = measured_steps / measured_wall;
+  double longest_left = 0.0;
   for (PlannedRun& p : plan.runs) {
-    p.wall_s = p.particle_steps / (plan.rate * amdahl_speedup(threads));
-    plan.wall_left_s += p.wall_s * left_fraction(p.outline);
+    p.wall_estimate_s = p.particle_steps / (plan.rate * amdahl_speedup(threads));
+    const double left = p.wall_estimate_s * left_fraction(p.outline);
+    plan.wall_left_s += left;
+    longest_left = std::max(longest_left, left);
   }
+  plan.wall_left_jobs_s = std::max(plan.wall_left_s / plan.jobs, longest_left);
   return plan;
 }
 
@@ -78,6 +85,7 @@ std::string state_text(const RunOutline& o) {
     state += done;
   }
   if (o.state == FolderState::failed) state += (o.id.mode == SpaMode::spa ? "" : " (a control: its result)") + (": " + o.error);
+  if (!o.running.empty()) state += ", running (" + o.running + ")";
   return state;
 }
 
@@ -91,22 +99,28 @@ bool all_finished(const MatrixPlan& plan) {
 std::string plan_table(const MatrixPlan& plan, const std::map<std::string, std::string>& notes) {
   std::ostringstream s;
   char line[256];
-  std::snprintf(line, sizeof line, "%-48s %9s %14s %12s  %s\n", "run", "particles", "particle-steps", "wall (est.)", "state");
+  std::snprintf(line, sizeof line, "%-48s %9s %14s %12s  %s\n", "run", "particles", "particle-steps", "wall", "state");
   s << line;
-  int complete = 0;
+  int complete = 0, running = 0;
   for (const PlannedRun& p : plan.runs) {
     const RunOutline& o = p.outline;
     std::string state = state_text(o);
     if (const auto note = notes.find(o.id.path()); note != notes.end()) state += " [" + note->second + "]";
     complete += o.state == FolderState::complete;
-    std::snprintf(line, sizeof line, "%-48s %9ld %14.3g %12s  ", o.id.path().c_str(), o.particles, p.particle_steps,
-                  format_duration(p.wall_s).c_str());
+    running += !o.running.empty();
+    // A complete run shows the wall time it took; the others the estimate, marked ~.
+    const std::string wall = o.state == FolderState::complete && p.wall_s > 0.0 ? format_duration(p.wall_s)
+                                                                                : "~" + format_duration(p.wall_estimate_s);
+    std::snprintf(line, sizeof line, "%-48s %9ld %14.3g %12s  ", o.id.path().c_str(), o.particles, p.particle_steps, wall.c_str());
     s << line << state << '\n';
   }
-  std::snprintf(line, sizeof line,
-                "%zu runs, %d complete; %s left on %d thread(s) per run, one run after another (rate %.3g "
-                "particle-steps/s per thread, ",
-                plan.runs.size(), complete, format_duration(plan.wall_left_s).c_str(), plan.threads, plan.rate);
+  std::snprintf(line, sizeof line, "%zu runs, %d complete, %d running; %s of work left on %d thread(s) per run", plan.runs.size(),
+                complete, running, format_duration(plan.wall_left_s).c_str(), plan.threads);
+  s << line;
+  if (plan.jobs > 1)
+    s << ", about " << format_duration(plan.wall_left_jobs_s) << " with " << plan.jobs << " jobs at a time";
+  std::snprintf(line, sizeof line, "; pours not counted (wall: measured, ~ estimated; rate %.3g particle-steps/s per thread, ",
+                plan.rate);
   s << line
     << (plan.rate_runs ? "measured on " + std::to_string(plan.rate_runs) + " complete one-thread run(s))\n"
                        : std::string("the default: no complete one-thread run to measure it on)\n"));
@@ -116,15 +130,18 @@ std::string plan_table(const MatrixPlan& plan, const std::map<std::string, std::
 std::string plan_json(const MatrixPlan& plan) {
   using analysis::json_escape, analysis::json_number;
   std::ostringstream s;
-  s << "{\"threads\": " << plan.threads << ", \"rate\": " << json_number(plan.rate) << ", \"rate_runs\": " << plan.rate_runs
-    << ", \"wall_left_s\": " << json_number(plan.wall_left_s) << ", \"runs\": [\n";
+  s << "{\"threads\": " << plan.threads << ", \"jobs\": " << plan.jobs << ", \"rate\": " << json_number(plan.rate)
+    << ", \"rate_runs\": " << plan.rate_runs << ", \"wall_left_s\": " << json_number(plan.wall_left_s)
+    << ", \"wall_left_jobs_s\": " << json_number(plan.wall_left_jobs_s) << ", \"runs\": [\n";
   for (std::size_t k = 0; k < plan.runs.size(); ++k) {
     const PlannedRun& p = plan.runs[k];
     const RunOutline& o = p.outline;
     s << "  {\"run\": \"" << json_escape(o.id.path()) << "\", \"dir\": \"" << json_escape(o.dir) << "\", \"input_hash\": \""
       << o.input_hash << "\", \"particles\": " << o.particles << ", \"dem_steps\": " << o.dem_steps
       << ", \"particle_steps\": " << json_number(p.particle_steps) << ", \"t_end\": " << json_number(o.t_end)
-      << ", \"wall_s\": " << json_number(p.wall_s) << ", \"state\": \"" << folder_state_name(o.state)
+      << ", \"wall_estimate_s\": " << json_number(p.wall_estimate_s)
+      << ", \"wall_s\": " << (o.state == FolderState::complete ? json_number(p.wall_s) : std::string("null"))
+      << ", \"state\": \"" << folder_state_name(o.state) << "\", \"running\": \"" << json_escape(o.running)
       << "\", \"t_done\": " << json_number(o.t_done) << ", \"error\": \"" << json_escape(o.error) << "\"}"
       << (k + 1 < plan.runs.size() ? ",\n" : "\n");
   }

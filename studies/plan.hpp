@@ -32,18 +32,23 @@ double amdahl_speedup(int threads);
 struct PlannedRun {
   RunOutline outline;
   double particle_steps = 0.0;  // particles × DEM steps of the fluidization
-  double wall_s = 0.0;          // estimated, on the plan's threads, from scratch
+  double wall_estimate_s = 0.0; // estimated, on the plan's threads, from scratch
+  double wall_s = 0.0;          // measured (meta.json) when complete; 0 otherwise
 };
 
 struct MatrixPlan {
   std::vector<PlannedRun> runs;
   int threads = 1;             // per run
+  int jobs = 1;                // runs at a time
   double rate = kDefaultRate;  // R, particle-steps/s on one thread
   int rate_runs = 0;           // complete one-thread runs R was measured on (0: kDefaultRate)
   double wall_left_s = 0.0;    // the estimates of every run not complete, one after another
+  // With `jobs` runs at a time: the work over the jobs, or the longest run left where that
+  // is longer (a lower bound: the order can leave a job idle at the end).
+  double wall_left_jobs_s = 0.0;
 };
 
-MatrixPlan plan_matrix(const MatrixRequest& request, int threads);
+MatrixPlan plan_matrix(const MatrixRequest& request, int threads, int jobs = 1);
 
 // The matrix a results folder holds, as `all` recorded it in study.json (preset, seeds,
 // sets, models, controls, scenarios, magnifications), with its out_dir the folder: the runs

@@ -410,7 +410,27 @@ RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
 namespace {
 
 // The folder's state for plan p: its meta.json, failed.json or state.ckpt of p's inputs.
+// Who runs the folder now, by the holder its run.lock names ("pid N on HOST"): on this
+// host, while /proc says that pid is a spa-validate process (a lock file outlives its
+// process, and pids are reused); on another host unchecked. Reads only: taking the lock to
+// test it could refuse a run that starts in that instant.
+std::string running_holder(const fs::path& lock) {
+  if (!fs::exists(lock)) return "";
+  const std::string who = io::FileLock::holder(lock.string());
+  long pid = 0;
+  char host[256] = "";
+  if (std::sscanf(who.c_str(), "pid %ld on %255s", &pid, host) != 2) return "";
+  char here[256] = "";
+  ::gethostname(here, sizeof here - 1);
+  if (std::string(host) != here) return who + " (another host: not checked)";
+  std::ifstream cmdline("/proc/" + std::to_string(pid) + "/cmdline");
+  std::string argv0;
+  std::getline(cmdline, argv0, '\0');
+  return argv0.find("spa-validate") != std::string::npos ? who : "";
+}
+
 void read_folder_state(const RunPlan& p, RunOutline& o) {
+  o.running = running_holder(p.dir / "run.lock");
   const fs::path meta = p.dir / "meta.json", failed = p.dir / "failed.json", ckpt = p.dir / "state.ckpt";
   if (analysis::meta_has_input_hash(meta.string(), o.input_hash)) {
     o.state = FolderState::complete;

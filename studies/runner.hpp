@@ -130,6 +130,10 @@ struct RunOutline {
   FolderState state = FolderState::not_started;
   double t_done = 0.0;           // partial: simulated time its checkpoint reached, s
   std::string error;             // failed: the solver's diagnosis (failed.json)
+  // Who runs it now: the holder its run.lock names ("pid N on HOST") while that process is
+  // alive on this host; on another host the lock file is named unchecked ("... (another
+  // host: not checked)"); "" when no process holds it.
+  std::string running;
 };
 RunOutline outline_run(const RunRequest& request);
 const char* folder_state_name(FolderState state);  // "complete", "partial", ...

@@ -132,8 +132,8 @@ spa_add_cli_test(cli.history_refuses_a_folder_without_sets 2
                  "cli_no_history: neither a results folder with report/verdicts.json nor a folder of them"
                  history cli_no_history --out cli_history_unused)
 spa_add_cli_test(cli.plan_lists_the_smoke_matrix 0
-                 "group_d_wet/naive_m6_seed1 +75 .*not started.*20 runs, 0 complete; .* left on 1 thread\\(s\\) per run"
-                 plan --preset smoke --controls naive --threads 1 --out cli_plan_unused)
+                 "group_d_wet/naive_m6_seed1 +75 +[0-9.e+]+ +~[0-9]+s +not started.*20 runs, 0 complete, 0 running; .* of work left on 1 thread\\(s\\) per run, about .* with 2 jobs at a time; pours not counted"
+                 plan --preset smoke --controls naive --threads 1 --jobs 2 --out cli_plan_unused)
 # No preset is a choice to make, not the paper's weeks: each command that starts a matrix
 # refuses and lists every preset with its estimate.
 set(preset_menu "give --preset: .*nightly +20 runs, [0-9]+h.*paper +12 runs, [0-9]+h.*smoke +12 runs, [0-9]+s")

@@ -5,10 +5,14 @@
 
 #include <gtest/gtest.h>
 #include <omp.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <chrono>
 #include <fstream>
+#include <thread>
 
 #include "analysis/run_record.hpp"
 #include "solver/params.hpp"
@@ -48,7 +52,8 @@ TEST(Plan, TheMatrixWithItsCostAndHowFarEachFolderIs) {
     EXPECT_EQ(o.particles, 75);
     EXPECT_NEAR(static_cast<double>(o.dem_steps), 0.02 / o.dt, 1.0);
     EXPECT_DOUBLE_EQ(before.runs[k].particle_steps, 75.0 * static_cast<double>(o.dem_steps));
-    EXPECT_DOUBLE_EQ(before.runs[k].wall_s, before.runs[k].particle_steps / (kDefaultRate * amdahl_speedup(4)));
+    EXPECT_DOUBLE_EQ(before.runs[k].wall_estimate_s, before.runs[k].particle_steps / (kDefaultRate * amdahl_speedup(4)));
+    EXPECT_EQ(before.runs[k].wall_s, 0.0) << "nothing measured before it ran";
   }
   EXPECT_EQ(before.rate_runs, 0) << "nothing measured yet: the default rate";
   EXPECT_NEAR(amdahl_speedup(16), 7.8, 0.05) << "issue 14: a 7% serial share gives 16 threads 7.8x";
@@ -69,11 +74,14 @@ TEST(Plan, TheMatrixWithItsCostAndHowFarEachFolderIs) {
   const analysis::RunMeta meta = analysis::read_meta(during.runs[0].outline.dir + "/meta.json");
   EXPECT_EQ(during.rate_runs, 1);
   EXPECT_DOUBLE_EQ(during.rate, static_cast<double>(meta.particles) * static_cast<double>(meta.dem_steps) / meta.wall_s);
-  EXPECT_NEAR(during.wall_left_s, during.runs[1].wall_s * (1.0 - partial.t_done / partial.t_end), 1e-12);
+  EXPECT_NEAR(during.wall_left_s, during.runs[1].wall_estimate_s * (1.0 - partial.t_done / partial.t_end), 1e-12);
+  EXPECT_DOUBLE_EQ(during.runs[0].wall_s, meta.wall_s) << "a complete run shows what it took";
+  EXPECT_DOUBLE_EQ(plan_matrix(m, 1, 2).wall_left_jobs_s, during.wall_left_s)
+      << "one run left: two jobs cannot share it, the wall time is that run's";
   const std::string table = plan_table(during);
   EXPECT_NE(table.find("group_d_dry/spa_m6_seed2"), std::string::npos) << table;
   EXPECT_NE(table.find("partial ("), std::string::npos) << table;
-  EXPECT_NE(table.find("2 runs, 1 complete"), std::string::npos) << table;
+  EXPECT_NE(table.find("2 runs, 1 complete, 0 running"), std::string::npos) << table;
   EXPECT_NE(plan_json(during).find("\"state\": \"complete\""), std::string::npos);
 
   // A failure of these inputs is named with its diagnosis; one of other inputs is stale.
@@ -114,6 +122,39 @@ TEST(Plan, AFoldersMatrixIsTheOneItsStudyRecordNames) {
   EXPECT_EQ(mesh.scenarios, (std::vector<std::string>{"group_d_dry", "group_a_bubbling"}));
   older.preset = "no_such_preset";
   EXPECT_THROW(matrix_of_study("x", older), ParameterError);
+}
+
+// A run in progress shows who holds it (issue 32): the holder its run.lock names while that
+// pid is a spa-validate process on this host (here a sleeper named so), not a lock file its
+// process left behind, and a holder on another host named unchecked.
+TEST(Plan, ARunHeldByALiveProcessIsShownRunning) {
+  const fs::path base = fs::temp_directory_path() / ("spa_plan_running_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  const MatrixRequest m = tiny_matrix(base);
+  const RunRequest run = matrix_runs(m).front();
+  const fs::path dir = outline_run(run).dir;
+  fs::create_directories(dir);
+  EXPECT_EQ(outline_run(run).running, "") << "no lock file";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sleep", "spa-validate", "30", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  char host[256] = "";
+  ::gethostname(host, sizeof host - 1);
+  const std::string who = "pid " + std::to_string(pid) + " on " + host;
+  std::ofstream(dir / "run.lock") << who << "\n";
+  for (int k = 0; k < 100 && outline_run(run).running.empty(); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(outline_run(run).running, who);
+  EXPECT_NE(plan_table(plan_matrix(m, 1)).find("not started, running (" + who + ")"), std::string::npos) << plan_table(plan_matrix(m, 1));
+  EXPECT_NE(plan_table(plan_matrix(m, 1)).find("1 running"), std::string::npos);
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  EXPECT_EQ(outline_run(run).running, "") << "a lock file its process left";
+  std::ofstream(dir / "run.lock") << "pid 1 on node-elsewhere\n";
+  EXPECT_EQ(outline_run(run).running, "pid 1 on node-elsewhere (another host: not checked)");
+  fs::remove_all(base);
 }
 
 }  // namespace
