@@ -156,6 +156,7 @@ std::vector<UmfFinding> umf_findings(const analysis::Study& study) {
         f.gas_cells = gas_cells_across(*r);
         f.bandwidth = coupling_bandwidth(*r);
         f.mobility_rate = recorded_inputs(*r).real("mobility.rate");
+        f.mobility_noise = recorded_inputs(*r).real("mobility.noise");
         fit.push_back(u(r->umf));
         weight.push_back(u(r->umf_weight_line));
         const std::optional<analysis::FixedBedLine> line = static_line(*r);
@@ -272,8 +273,8 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
     << "Means over the seeds ± the half-width of their 95% interval; errors against the same seed's m = 1.\n\n"
     << "| scenario | m | seeds | W/d' | gas cells across | bandwidth (mm) | u_mf fit (m/s) | SPA error (fit) | u_mf weight line (m/s) "
        "| SPA error (weight line) | sd over seeds (fit / weight line, m/s) | static slope (Pa s/m) | static intercept (Pa) | fixed-bed slope / drag law's | eps_0 | eps_mf | eps at u_mf/2 | eps_end "
-       "| psi6_end | six neighbours (end) | tau/t_g' | mobility rate (1/s) |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "| psi6_end | six neighbours (end) | tau/t_g' | mobility rate (1/s) | mobility noise (mm/s) |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const UmfFinding& f : rows) {
     char sd[64];
     std::snprintf(sd, sizeof sd, "%.3g / %.3g", f.umf_fit.sd, f.umf_weight.sd);
@@ -286,7 +287,7 @@ std::string umf_findings_markdown(const analysis::Study& study, const std::vecto
       << " | " << cell(f.eps_mf, "%.3f", "%.3f") << " | " << cell(f.eps_half, "%.3f", "%.3f") << " | "
       << cell(f.eps_end, "%.4f", "%.4f") << " | " << cell(f.psi6_end, "%.3f", "%.3f") << " | "
       << cell(f.six_end, "%.3f", "%.3f") << " | "
-      << cell(f.tau_over_tg, "%.2f", "%.2f") << " | " << f.mobility_rate << " |\n";
+      << cell(f.tau_over_tg, "%.2f", "%.2f") << " | " << f.mobility_rate << " | " << 1e3 * f.mobility_noise << " |\n";
   }
   return s.str();
 }

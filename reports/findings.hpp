@@ -41,6 +41,7 @@ struct UmfFinding {
   int gas_cells = 0;        // across the width
   double bandwidth = 0.0;   // the coupling's averaging length, m
   double mobility_rate = 0.0;  // the mobility experiment's rate (mobility.rate), 1/s; 0: off
+  double mobility_noise = 0.0;  // its kicks' target fluctuation (mobility.noise), m/s; 0: none
   SeedMean umf_fit, umf_weight;  // m/s
   // The static bed's line below u_mf / 2 (analysis/umf.hpp fixed_bed_line), where the drag
   // law is viscous at u_mf: its slope is the defluidized bed's permeability (Pa s/m), its

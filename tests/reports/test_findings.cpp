@@ -62,7 +62,7 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
   for (int k = 0; k < 3; ++k) {
     st.runs.push_back(run("group_d_dry", 1, k + 1, u1[k], w1[k]));
     st.runs.push_back(run("group_d_dry", 3, k + 1, u1[k] * (1.0 + err[k]), w1[k] * (1.0 + err_w[k])));
-    st.runs.back().inputs += "[mobility]\nrate = -300\n";  // the SPA beds forced (mobility experiment)
+    st.runs.back().inputs += "[mobility]\nrate = 300\nnoise = 0.002\n";  // the SPA beds kicked (mobility experiment)
   }
   RunAnalysis homogeneous = run("group_a_homogeneous", 1, 1, 0.0, 0.0);
   homogeneous.defluidization.clear();
@@ -88,8 +88,10 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
   EXPECT_EQ(m1.gas_cells, 20) << "0.14 m in the scenario's 7 mm cells";
   EXPECT_EQ(m3.gas_cells, 20) << "the same mesh at every m";
   EXPECT_EQ(m3.bandwidth, 0.015) << "the scenario's averaging length, recorded";
-  EXPECT_EQ(m3.mobility_rate, -300.0) << "the mobility experiment's rate, recorded";
+  EXPECT_EQ(m3.mobility_rate, 300.0) << "the mobility experiment's rate, recorded";
   EXPECT_EQ(m1.mobility_rate, 0.0);
+  EXPECT_EQ(m3.mobility_noise, 0.002);
+  EXPECT_EQ(m1.mobility_noise, 0.0);
   EXPECT_NEAR(m3.eps_0.mean, 0.451, 1e-12);
   // Ergun at zero slip: rho_p eps d² / (150 (1 − eps) μ_f) = 0.78238 s at eps_0 = 0.451, over
   // sqrt(d'/g) = 17.487 ms at m = 3; at m = 1 (eps_0 = 0.445), 0.76362 s over 10.096 ms.
@@ -101,7 +103,7 @@ TEST(Findings, TheUmfTableHasTheSpaErrorWithItsIntervalOverTheSeeds) {
                             " | +10.0 ± 2.5% | ",
                             "| group_d_dry | 1 | 3 | 140 | 20 | 15 | 0.7 ± 0.04969 | - | ",
                             " | 0.02 / 0.01 | n/a | n/a | 1.1 ± 0.25 | 0.4450",
-                            "| n/a | n/a | 1.1 ± 0.25 | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | n/a | n/a | n/a | 44.74 ± 0.00 | -300 |"})
+                            "| n/a | n/a | 1.1 ± 0.25 | 0.4510 ± 0.0000 | 0.440 ± 0.000 | n/a | n/a | n/a | n/a | 44.74 ± 0.00 | 300 | 2 |"})
     EXPECT_NE(md.find(piece), std::string::npos) << piece << "\n" << md;
 }
 
