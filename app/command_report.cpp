@@ -94,7 +94,7 @@ int run_compare(const std::vector<std::string>& args) {
       "spa-validate compare DIR_A DIR_B: two result sets side by side (say, the default drag and a new\n"
       "one): every verdict, every metric, the plots overlaid (A solid, B dashed), in OUT/index.html");
   opts.add_options()("help,h", "show this help")
-      ("out", po::value(&q.out_dir), "output folder (default: DIR_A/compare_<name of DIR_B>)")
+      ("out", po::value(&q.out_dir), "output folder (default: compare_<name of DIR_A>_<name of DIR_B> beside DIR_A)")
       ("preset", po::value(&q.preset), "preset of folders without study.json")
       ("bands", po::value(&q.bands_file), "band file (default: reference/bands.ini)");
   po::variables_map vm;
@@ -104,20 +104,14 @@ int run_compare(const std::vector<std::string>& args) {
   q.dir_a = dirs[0];
   q.dir_b = dirs[1];
   const reports::CompareResult r = reports::build_comparison(q);
-  // A verdict differs when its status or its measured value (as printed) does: a new model
-  // that moves a value inside the same band is a difference a user wants to see.
   std::printf("%-30s %-20s %-9s %-12s %-14s %-12s %-14s\n", "band", "scenario", "m", "A", "A value", "B", "B value");
-  int differ = 0;
   for (std::size_t k = 0; k < r.a.size() && k < r.b.size(); ++k) {
     const reports::Verdict &a = r.a[k], &b = r.b[k];
-    const std::string value_a = reports::value_text(a), value_b = reports::value_text(b);
-    const bool differs = a.status != b.status || value_a != value_b;
-    differ += differs;
     std::printf("%-30s %-20s %-9s %-12s %-14s %-12s %-14s%s\n", a.band.id.c_str(), a.band.scenario.c_str(), reports::arm_label(a).c_str(),
-                reports::status_name(a.status), value_a.c_str(), reports::status_name(b.status), value_b.c_str(),
-                differs ? "  <- differs" : "");
+                reports::status_name(a.status), reports::value_text(a).c_str(), reports::status_name(b.status),
+                reports::value_text(b).c_str(), reports::verdicts_differ(a, b) ? "  <- differs" : "");
   }
-  std::printf("%d of %zu verdicts differ in status or value\n", differ, std::min(r.a.size(), r.b.size()));
+  std::printf("%d of %zu verdicts differ in status or value\n", r.differ, std::min(r.a.size(), r.b.size()));
   std::printf("comparison: %s\n", r.html.c_str());
   return 0;
 }

@@ -452,6 +452,8 @@ HistoryResult build_history(const std::vector<std::string>& dirs, const std::str
   return out;
 }
 
+bool verdicts_differ(const Verdict& a, const Verdict& b) { return a.status != b.status || value_text(a) != value_text(b); }
+
 CompareResult build_comparison(const CompareRequest& q) {
   const analysis::Study a = analysis::analyse_study(q.dir_a, q.preset), b = analysis::analyse_study(q.dir_b, q.preset);
   const std::vector<Band> bands = load_bands(q.bands_file.empty() ? default_bands_file() : q.bands_file);
@@ -461,7 +463,19 @@ CompareResult build_comparison(const CompareRequest& q) {
   out.metrics_b = analysis::study_metrics(b);
   const std::string name_a = fs::path(q.dir_a).lexically_normal().filename().string(),
                     name_b = fs::path(q.dir_b).lexically_normal().filename().string();
-  const fs::path dir = q.out_dir.empty() ? fs::path(q.dir_a) / ("compare_" + name_b) : fs::path(q.out_dir);
+  // Beside the compared folders, not inside one: a results folder holds its own runs and report.
+  const fs::path dir = q.out_dir.empty()
+                           ? fs::absolute(q.dir_a).lexically_normal().parent_path() / ("compare_" + name_a + "_" + name_b)
+                           : fs::path(q.out_dir);
+  const std::size_t pairs = std::min(out.a.size(), out.b.size());
+  for (std::size_t k = 0; k < pairs; ++k) out.differ += verdicts_differ(out.a[k], out.b[k]);
+  const auto counts = [](const std::vector<Verdict>& v) {
+    std::map<Status, int> n;
+    for (const Verdict& x : v)
+      if (!x.control()) ++n[x.status];
+    return std::to_string(n[Status::pass]) + " PASS, " + std::to_string(n[Status::fail]) + " FAIL, " +
+           std::to_string(n[Status::inconclusive]) + " INCONCLUSIVE, " + std::to_string(n[Status::not_run]) + " NOT-RUN";
+  };
   const fs::path plot_dir = dir / "plots";
   fs::create_directories(plot_dir);
   const std::vector<Plot> plots = draw_comparison_plots(a, b, "A: " + name_a, "B: " + name_b, plot_dir.string());
@@ -473,11 +487,13 @@ CompareResult build_comparison(const CompareRequest& q) {
     << ", revision " << escape_markup(a.record.revision) << ")</td></tr><tr><td>B</td><td>" << escape_markup(fs::absolute(q.dir_b).string())
     << " (preset " << escape_markup(b.record.preset) << ", " << escape_markup(models_of(b)) << ", revision " << escape_markup(b.record.revision)
     << ")</td></tr><tr><td>written</td><td>" << analysis::now_iso() << "</td></tr></table>\n";
-  h << "<h2>Verdicts</h2>\n<table><tr><th>band</th><th>scenario</th><th>m</th><th>A</th><th>A value</th><th>B</th>"
+  h << "<p id=\"summary\"><b>" << out.differ << " of " << pairs << " verdicts differ in status or value</b> (marked ≠ below). "
+    << "SPA arm, A: " << counts(out.a) << "; B: " << counts(out.b) << ".</p>\n";
+  h << "<h2>Verdicts</h2>\n<table><tr><th></th><th>band</th><th>scenario</th><th>m</th><th>A</th><th>A value</th><th>B</th>"
        "<th>B value</th><th>band</th><th>paper</th></tr>\n";
-  for (std::size_t k = 0; k < out.a.size() && k < out.b.size(); ++k) {
+  for (std::size_t k = 0; k < pairs; ++k) {
     const Verdict &va = out.a[k], &vb = out.b[k];
-    h << "<tr><td>" << escape_markup(va.band.id) << "</td><td>" << escape_markup(va.band.scenario) << "</td><td>"
+    h << "<tr><td>" << (verdicts_differ(va, vb) ? "≠" : "") << "</td><td>" << escape_markup(va.band.id) << "</td><td>" << escape_markup(va.band.scenario) << "</td><td>"
       << escape_markup(arm_label(va)) << "</td><td class=\"" << status_name(va.status) << "\">" << status_name(va.status)
       << "</td><td>" << escape_markup(value_text(va)) << "</td><td class=\"" << status_name(vb.status) << "\">"
       << status_name(vb.status) << "</td><td>" << escape_markup(value_text(vb)) << "</td><td>"

@@ -34,16 +34,21 @@ struct ReportResult {
 ReportResult build_report(const ReportRequest& request);
 
 struct CompareRequest {
-  std::string dir_a, dir_b, out_dir;  // out_dir "" = DIR_A/compare_<name of B>
+  std::string dir_a, dir_b, out_dir;  // out_dir "" = compare_<name of A>_<name of B> beside DIR_A
   std::string preset;                 // for folders without study.json
   std::string bands_file;
 };
 
 struct CompareResult {
   std::string html;
-  std::vector<Verdict> a, b;
+  std::vector<Verdict> a, b;  // aligned: a[k] and b[k] are one band, scenario and arm
   std::vector<analysis::MetricRow> metrics_a, metrics_b;
+  int differ = 0;  // pairs that verdicts_differ
 };
+
+// A verdict differs when its status or its measured value (as printed) does: a new model
+// that moves a value inside the same band is a difference a user wants to see.
+bool verdicts_differ(const Verdict& a, const Verdict& b);
 
 CompareResult build_comparison(const CompareRequest& request);
 

@@ -185,10 +185,15 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
                                        (base / "all_di_felice.log").string()));
   ASSERT_TRUE(di_felice == 0 || di_felice == 1) << read(base / "all_di_felice.log");
   ASSERT_NE(read(base / "all_di_felice.log").find("summary: "), std::string::npos) << read(base / "all_di_felice.log");
-  ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "compare", out.string(), other.string(), "--out", (base / "cmp2").string()},
-                           (base / "compare2.log").string())),
-            0);
+  // Without --out the page goes beside the two folders, not into one of them (issue 32), and
+  // says first how many verdicts differ.
+  ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "compare", out.string(), other.string()}, (base / "compare2.log").string())), 0);
   const std::string cmp2 = read(base / "compare2.log");
+  const fs::path beside = base / ("compare_" + out.filename().string() + "_results_di_felice");
+  EXPECT_TRUE(fs::is_regular_file(beside / "index.html")) << cmp2;
+  for (const auto& e : fs::directory_iterator(out)) EXPECT_EQ(e.path().filename().string().rfind("compare_", 0), std::string::npos);
+  const std::string page = read(beside / "index.html");
+  EXPECT_LT(page.find("verdicts differ in status or value</b>"), page.find("<h2>Verdicts</h2>")) << "the summary first";
   EXPECT_NE(cmp2.find("H_L_group_d_dry"), std::string::npos) << cmp2;
   EXPECT_NE(cmp2.find("<- differs"), std::string::npos) << "the H_L errors move with the drag law\n" << cmp2;
   EXPECT_EQ(cmp2.find("0 of 66 verdicts differ"), std::string::npos) << cmp2;
