@@ -436,6 +436,11 @@ int run_submit(const std::vector<std::string>& args) {
        "--time of any array at most this many hours (the partition's limit, say): longer runs continue in segments")
       ("signal-margin", po::value(&o.signal_margin_s)->default_value(o.signal_margin_s),
        "s before the time limit at which a run is told to checkpoint and stop")
+      ("sbatch-line", po::value(&o.sbatch_lines)->composing(),
+       "an sbatch option for every script, repeatable: --sbatch-line=--qos=long becomes #SBATCH --qos=long")
+      ("setup", po::value(&o.setup)->composing(),
+       "a shell line every script runs first, repeatable: --setup 'module load gcc/12'")
+      ("junit", po::value(&o.junit), "the report job also writes its verdicts as a JUnit XML file")
       ("dry-run", po::bool_switch(&dry_run), "print the scripts and the sbatch commands; submit and write nothing");
   po::variables_map vm;
   if (!parse_command(args, opts, vm)) return 0;
@@ -445,6 +450,7 @@ int run_submit(const std::vector<std::string>& args) {
   require_in("--signal-margin", o.signal_margin_s, "s", Interval{10.0, 86400.0, true, true});
   require_in("--max-time", max_time_h, "h", Interval{0.25, 10000.0, true, true});
   o.max_time_s = 3600.0 * max_time_h;
+  check_site_lines(o);
   if (o.signal_margin_s * 2.0 > o.max_time_s)
     throw ParameterError("--signal-margin: at most half of --max-time, or a segment has no time to run");
   resolve_matrix_options(vm, matrix, q);

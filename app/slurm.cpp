@@ -1,5 +1,7 @@
 #include "slurm.hpp"
 
+#include "solver/params.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -46,7 +48,15 @@ std::string header(const std::string& name, const SlurmOptions& o, const fs::pat
     << "#SBATCH --job-name=spa-" << name << "\n#SBATCH --output=" << log.string() << "\n#SBATCH --open-mode=append\n";
   if (!o.partition.empty()) s << "#SBATCH --partition=" << o.partition << "\n";
   if (!o.account.empty()) s << "#SBATCH --account=" << o.account << "\n";
+  for (const std::string& line : o.sbatch_lines) s << "#SBATCH " << line << "\n";
   return s.str();
+}
+
+// The site's setup lines, after the script's last #SBATCH line.
+std::string setup_block(const SlurmOptions& o) {
+  std::string s;
+  for (const std::string& line : o.setup) s += line + "\n";
+  return s;
 }
 
 // The task: its line of the .runs file, run in the background so that the shell can pass
@@ -55,7 +65,7 @@ std::string array_script(const SlurmArray& a, const SlurmOptions& o, const fs::p
   std::ostringstream s;
   s << header(a.name, o, slurm_dir / (a.name + "_%a.log")) << "#SBATCH --array=0-" << a.tasks - 1
     << "\n#SBATCH --cpus-per-task=" << a.cpus << "\n#SBATCH --time=" << slurm_time(a.time_limit_s)
-    << "\n#SBATCH --signal=B:TERM@" << o.signal_margin_s << "\n#SBATCH --requeue\n"
+    << "\n#SBATCH --signal=B:TERM@" << o.signal_margin_s << "\n#SBATCH --requeue\n" << setup_block(o)
     << "set -u\nexport OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n"
     << "line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " << shell_quote(a.runs_file) << ")\n"
     << "eval \"set -- $line\"\n"
@@ -113,6 +123,14 @@ std::string slurm_time(double seconds) {
   return text;
 }
 
+void check_site_lines(const SlurmOptions& o) {
+  for (const std::string& line : o.sbatch_lines)
+    if (line.empty() || line[0] != '-' || line.find('\n') != std::string::npos)
+      throw ParameterError("--sbatch-line '" + line + "': give one sbatch option, such as --qos=long (it becomes #SBATCH --qos=long)");
+  for (const std::string& line : o.setup)
+    if (line.find('\n') != std::string::npos) throw ParameterError("--setup: one shell line each, without a newline");
+}
+
 SlurmSubmission slurm_submission(const studies::MatrixRequest& q, const SlurmOptions& o) {
   const studies::MatrixPlan plan = studies::plan_matrix(q, 1);
   const fs::path slurm_dir = fs::absolute(q.out_dir) / "slurm";
@@ -143,7 +161,8 @@ SlurmSubmission slurm_submission(const studies::MatrixRequest& q, const SlurmOpt
   }
   out.report_file = (slurm_dir / "report.sbatch").string();
   out.report_script = header("report", o, slurm_dir / "report.log") + "#SBATCH --cpus-per-task=1\n#SBATCH --time=01:00:00\n" +
-                      shell_quote(o.executable) + " report " + shell_quote(fs::absolute(q.out_dir).string()) + "\n";
+                      setup_block(o) + shell_quote(o.executable) + " report " + shell_quote(fs::absolute(q.out_dir).string()) +
+                      (o.junit.empty() ? "" : " --junit " + shell_quote(fs::absolute(o.junit).string())) + "\n";
   return out;
 }
 

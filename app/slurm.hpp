@@ -35,7 +35,16 @@ struct SlurmOptions {
   int signal_margin_s = 300;       // SIGTERM this long before the time limit
   std::string executable;          // spa-validate, as an absolute path the nodes can run
   std::string preset;              // the preset name or file the matrix was asked with
+  // The site's own lines: sbatch options written as #SBATCH lines of every script
+  // ("--qos=long"; each must start with '-'), and shell lines run before the command in
+  // every script ("module load gcc/12"), after the #SBATCH block, where sbatch stops
+  // reading options.
+  std::vector<std::string> sbatch_lines, setup;
+  std::string junit;               // the report job's --junit file ("" = none)
 };
+
+// Throws ParameterError for an sbatch line that is not an option or a line with a newline.
+void check_site_lines(const SlurmOptions& options);
 
 struct SlurmArray {
   std::string name;                 // "m1", "m3", "m6"

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "app/slurm.hpp"
+#include "solver/params.hpp"
 #include "spawn.hpp"
 
 namespace spa::app {
@@ -149,6 +150,36 @@ TEST(Slurm, TheBatchScriptStopsTheRunAtTheLimitAndRequeuesItsTask) {
   EXPECT_NE(read(base / "task.log").find("interrupted; checkpoint written"), std::string::npos) << read(base / "task.log");
   EXPECT_EQ(studies::plan_matrix(q, 1).runs[0].outline.state, studies::FolderState::partial)
       << "the checkpoint the requeued task resumes from";
+  fs::remove_all(base);
+}
+
+// A site's own lines (issue 32): sbatch options as #SBATCH lines of every script, setup
+// lines after the last #SBATCH line (sbatch reads none after the first command) and before
+// the run; the report job passes --junit; a line that is not an option is refused.
+TEST(Slurm, TheSitesLinesGoWhereSbatchReadsThem) {
+  const fs::path base = fs::temp_directory_path() / ("spa_slurm_site_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  fs::create_directories(base);
+  SlurmOptions o;
+  o.executable = SPA_CLI_PATH;
+  o.sbatch_lines = {"--qos=long", "--mem=4G"};
+  o.setup = {"module load gcc/12"};
+  o.junit = (base / "junit.xml").string();
+  const SlurmSubmission sub = slurm_submission(smoke_matrix(base), o);
+  ASSERT_FALSE(sub.arrays.empty());
+  for (const std::string* script : {&sub.arrays.front().script, &sub.report_script}) {
+    const std::size_t qos = script->find("#SBATCH --qos=long\n#SBATCH --mem=4G\n"), setup = script->find("\nmodule load gcc/12\n");
+    ASSERT_NE(qos, std::string::npos) << *script;
+    ASSERT_NE(setup, std::string::npos) << *script;
+    EXPECT_GT(setup, script->rfind("#SBATCH")) << "after every #SBATCH line\n" << *script;
+    EXPECT_LT(setup, script->find(SPA_CLI_PATH)) << "before the run\n" << *script;
+  }
+  EXPECT_NE(sub.report_script.find(" --junit " + (base / "junit.xml").string()), std::string::npos) << sub.report_script;
+  o.sbatch_lines = {"qos=long"};
+  EXPECT_THROW(check_site_lines(o), ParameterError);
+  o.sbatch_lines = {};
+  o.setup = {"a\nb"};
+  EXPECT_THROW(check_site_lines(o), ParameterError);
   fs::remove_all(base);
 }
 
