@@ -40,8 +40,9 @@
 // means 0.00556 m/s both, each seed within 2.3%; the weight line +0.5%), and the same
 // Group D u_mf by the weight line (-0.4%); the Group D fit moves -3.1% (one seed -6.5%),
 // its slugging plateau averaged over less than a slug period per hold. At 0.1 s Group A
-// reads 5.5% lower. At m = 1 (seed 1) 0.1 s to 0.2 s moves Group A +3.3% and Group D
-// +0.4%; three seeds at 0.2 s agree within 2.3% and 3.0%; 0.4 s at m = 1 is not yet run.
+// reads 5.5% lower. At m = 1 (seeds 1-2) 0.1 s to 0.2 s moves Group A +3.3% and +2.2% and
+// Group D +0.4% and -1.9%: Group D converges at 0.1 s, Group A needs 0.2 s; three seeds at
+// 0.2 s agree within 2.3% and 3.0%; 0.4 s at m = 1 is not yet run.
 // The nightly's ramp read Group A m = 3 19% below the stepped value. In steps of 0.2 s,
 // three seeds on each side, the SPA error at m = 3 is +17.0 ± 12.1% (Group A) and
 // +4.8 ± 3.4% (Group D) by this fit.
