@@ -362,6 +362,20 @@ Study analyse_study(const std::string& dir, const std::string& preset) {
   return st;
 }
 
+std::string packing_flag(const RunAnalysis& r) {
+  const double phi = r.packing.area_fraction;
+  if (!(phi > kHexagonalAreaFraction)) return "";
+  const double d_rep = r.id.m * r.d, d_w = spa::window_diameter(r.d);
+  const double window = r.packing.height - 6.0 * d_w;  // 3 d_w above the floor and below the surface
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "area fraction %.4f is above the hexagonal limit %.4f: equal discs reach it only overlapping every "
+                "neighbour by %.1f%% of d'. Its bulk window is %.2g d' tall (%.3g mm), where discs counted whole by their "
+                "centres over-count: eps_0 of this bed is not measured",
+                phi, kHexagonalAreaFraction, 100.0 * (1.0 - std::sqrt(kHexagonalAreaFraction / phi)), window / d_rep, 1e3 * window);
+  return text;
+}
+
 std::vector<MetricRow> study_metrics(const Study& st) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   std::vector<MetricRow> rows;

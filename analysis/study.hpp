@@ -142,6 +142,16 @@ Study control_arm(const Study& study, SpaMode mode);
 // metrics are against the same seed's m = 1 run. Names: u_mf, u_mf (weight line), eps_mf, eps at u_mf/2, eps_end, u_mf/Wen-Yu,
 // u_mf error vs m=1, t_breakthrough, t_mixed, H_L error vs m=1, and per eps_bcl: bubbles, bubble count
 // ratio vs m=1, D_b W1 vs m=1, D_b KS vs m=1, mean u_b; wall time.
+// The densest packing of equal discs, the triangular lattice's area fraction π / (2√3).
+inline constexpr double kHexagonalAreaFraction = 0.90689968211710892;
+
+// Why a settled bed's area fraction (packing) above kHexagonalAreaFraction is not a packing:
+// discs would have to overlap every neighbour by 1 − sqrt(0.9069 / φ) of d' to reach it,
+// where SPA's overlap is the original's (a small share of d); what reaches it is the bulk
+// window counting discs whole by their centres when it is a few d' tall (3 window
+// diameters above the floor and below the surface, solver/bed.hpp). "" when φ is not above.
+std::string packing_flag(const RunAnalysis& r);
+
 struct MetricRow {
   std::string scenario;
   int m = 1, seed = 1;

@@ -122,7 +122,8 @@ std::string run_line(const analysis::RunAnalysis& r, double particle_steps) {
   } catch (const ParameterError&) {  // inputs that do not make a run (hand-made studies): no mesh to state
   }
   return r.scenario + ", m = " + std::to_string(r.m) + ", seed " + std::to_string(r.seed) + ": " +
-         std::to_string(r.particles) + " particles; φ " + num(r.packing.area_fraction, "%.4f") + ", ε_0 " +
+         std::to_string(r.particles) + " particles; φ " + num(r.packing.area_fraction, "%.4f") +
+         (analysis::packing_flag(r).empty() ? "" : " (above the hexagonal limit: not measured, see the top)") + ", ε_0 " +
          num(r.packing.voidage, "%.4f") + ", ε_mf " + num(r.eps_mf, "%.4f") + "; W/d' " +
          num(r.bed_width / (r.m * r.d), "%.0f") + "; " + cells + " gas cells across; " +
          num(r.wall_s, "%.0f") + " s on " + std::to_string(r.threads) + " thread(s), " +
@@ -358,6 +359,11 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
   for (const std::string& s : st.record.sets) sets += s + " ";
   if (!sets.empty()) h << "<tr><td>--set</td><td>" << escape_markup(sets) << "</td></tr>";
   h << "</table>\n";
+  std::string flags;
+  for (const std::vector<analysis::RunAnalysis>* arm : {&st.runs, &st.other_runs})
+    for (const analysis::RunAnalysis& r : *arm)
+      if (const std::string f = analysis::packing_flag(r); !f.empty()) flags += escape_markup(r.id.path() + ": " + f) + "<br>";
+  if (!flags.empty()) h << "<p class=\"INCONCLUSIVE\" id=\"packing-flags\">Settled beds whose packing is not measured: " << flags << "</p>\n";
   if (!st.failed.empty()) {
     h << "<p class=\"INCONCLUSIVE\">Runs the solver could not go on with (failed.json): ";
     for (const analysis::FailedRun& f : st.failed) h << escape_markup(f.dir + ": " + f.error) << "<br>";

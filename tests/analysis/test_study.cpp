@@ -169,6 +169,25 @@ TEST(Study, AFixedBedSteeperThanTheDragLawAllowsIsNoFit) {
   fs::remove_all(base);
 }
 
+// Issue 32: the smoke preset's Group A m = 6 bed, 75 discs of 0.6 mm in a bed 5.26 mm
+// high, read an area fraction of 1.0941. Equal discs pass the hexagonal 0.9069 only by
+// overlapping every neighbour by 1 − sqrt(0.9069 / 1.0941) = 9.0% of d'; its window, 3 × 6 d
+// above the floor and below the surface, is 5.26 − 3.6 = 1.66 mm, 2.8 d' tall.
+TEST(Study, AnAreaFractionAboveTheHexagonalLimitIsFlaggedWithItsCause) {
+  RunAnalysis r;
+  r.id.m = r.m = 6;
+  r.d = 1e-4;
+  r.packing = {.area_fraction = 1.0941, .voidage = 0.2706, .coordination = 3.0, .height = 5.26e-3};
+  const std::string flag = packing_flag(r);
+  for (const char* piece : {"area fraction 1.0941 is above the hexagonal limit 0.9069", "overlapping every neighbour by 9.0% of d'",
+                            "window is 2.8 d' tall (1.66 mm)", "eps_0 of this bed is not measured"})
+    EXPECT_NE(flag.find(piece), std::string::npos) << piece << "\n" << flag;
+  r.packing.area_fraction = 0.8586;
+  EXPECT_EQ(packing_flag(r), "");
+  r.packing.area_fraction = kHexagonalAreaFraction;
+  EXPECT_EQ(packing_flag(r), "") << "the limit itself is a packing";
+}
+
 // A snapshot of discs of d' = 2 mm on a square lattice filling the 0.5 m wide bed, 30 rows:
 // its bulk window (18 mm from walls, bottom and surface: 3 window_diameter(1 mm), the same
 // for every m) holds whole lattice cells, and the profile's surface is the lattice's top
