@@ -14,9 +14,11 @@
 #include "reports/history.hpp"
 #include "reports/markup.hpp"
 #include "reports/mesh_effect.hpp"
+#include "reports/quantities.hpp"
 #include "reports/sensitivity.hpp"
 #include "solver/params.hpp"
 #include "studies/plan.hpp"
+#include "studies/settings.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "analysis/run_record.hpp"
 
@@ -181,8 +183,11 @@ std::string summary_grid(const std::vector<Verdict>& verdicts, const std::set<st
   h << "</tr>\n";
   for (const Band* band : bands) {
     const Band& b = *band;
-    h << "<tr><th><details><summary>" << escape_markup(b.id) << "</summary>" << escape_markup(b.quantity)
-      << (b.eps_bcl ? " at ε_bcl = " + format_value(*b.eps_bcl, "-") : "") << "; band " << escape_markup(b.describe())
+    // The band in words first (what is measured, where); its id on hover and when opened.
+    const std::string words = b.scenario + ": " + std::string(find_quantity(b.quantity).description) +
+                              (b.eps_bcl ? " at ε_bcl = " + format_value(*b.eps_bcl, "-") : "");
+    h << "<tr><th title=\"" << escape_markup(b.id) << "\"><details><summary>" << escape_markup(words) << "</summary>"
+      << escape_markup(b.id) << ": " << escape_markup(b.quantity) << "; band " << escape_markup(b.describe())
       << (b.units == "-" ? "" : " " + escape_markup(b.units)) << "; paper: " << escape_markup(b.paper) << " ("
       << escape_markup(b.source) << ")</details></th>";
     for (const auto& column : columns) {
@@ -338,6 +343,7 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
     << "</title>\n" << kStyle << "</head><body>\n<h1>spa-validate: does SPA at m = 3 and 6 reproduce m = 1?</h1>\n";
   if (const std::string w = mixed_builds_warning(st); !w.empty())
     h << "<p class=\"FAIL\" id=\"mixed-builds\"><b>" << escape_markup(w) << "</b></p>\n";
+  if (!sections.banner.empty()) h << "<p class=\"INCONCLUSIVE\" id=\"banner\"><b>" << escape_markup(sections.banner) << "</b></p>\n";
   h << "<p><b>" << count[Status::pass] << " PASS, " << count[Status::fail] << " FAIL, "
     << count[Status::inconclusive] << " INCONCLUSIVE, " << count[Status::not_run] << " NOT-RUN</b> of "
     << spa.size() << " verdicts (bands: reference/bands.ini; a verdict per band and m)"
@@ -405,7 +411,11 @@ ReportResult build_report(const ReportRequest& q) {
   io::write_file_atomically(out.verdicts_json, verdicts_json(out.verdicts, st, out.strict));
   if (!q.junit_file.empty())
     io::write_file_atomically(q.junit_file, junit_xml(out.verdicts, "spa-validate " + st.record.preset, out.strict));
-  PageSections sections{.status = matrix_status_html(st), .mesh = ""};
+  PageSections sections{.status = matrix_status_html(st), .mesh = "", .banner = ""};
+  try {
+    sections.banner = studies::read_study_options(studies::preset_file(st.record.preset)).banner;
+  } catch (const ParameterError&) {  // a preset this tree does not have: no banner to say
+  }
   if (!q.mesh_dir.empty()) {
     const analysis::Study mesh = analysis::analyse_study(q.mesh_dir, q.preset);
     sections.mesh = mesh_effect_html(mesh, mesh_effects(st, mesh));

@@ -69,6 +69,7 @@ std::string mixed_builds_warning(const analysis::Study& study);
 // matrix is (matrix_status_html) and the mesh effect (mesh_effect_html; "" without --mesh).
 struct PageSections {
   std::string status, mesh;
+  std::string banner;  // the preset's [study] banner, said first
 };
 std::string report_html(const analysis::Study& study, const std::vector<Verdict>& verdicts, const std::vector<Plot>& plots,
                         const std::vector<analysis::MetricRow>& metrics, const std::string& plot_dir,

@@ -215,13 +215,14 @@ StudyOptions study_options_of(const std::string& preset_path, int depth) {
     if (v.key == "study.controls") o.controls = parse_controls(v.value, origin);
     else if (v.key == "study.magnifications") o.magnifications = parse_magnifications(v.value, origin);
     else if (v.key == "study.scenarios") o.scenarios = split_list(v.value);  // the matrix checks them against its folder
+    else if (v.key == "study.banner") o.banner = v.value;
     else if (v.key == "study.strict") {
       if (v.value != "true" && v.value != "false")
         throw ParameterError(origin + " = '" + v.value + "'; allowed: true, false");
       o.strict = v.value == "true";
     } else {
       throw ParameterError(v.origin + ": unknown key '" + v.key +
-                           "'; known in [study]: base, strict, controls, scenarios, magnifications");
+                           "'; known in [study]: base, strict, controls, scenarios, magnifications, banner");
     }
   }
   return o;

@@ -83,6 +83,7 @@ struct StudyOptions {
   std::vector<SpaMode> controls;
   std::vector<std::string> scenarios;  // empty: every scenario of the folder
   std::vector<int> magnifications{kPaperMagnifications.begin(), kPaperMagnifications.end()};
+  std::string banner;  // what the report says first of a study on this preset ("" = nothing)
 };
 StudyOptions read_study_options(const std::string& preset_path);
 

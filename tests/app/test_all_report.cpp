@@ -46,6 +46,11 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
     EXPECT_NE(verdicts.find("\"band\": \"" + b.id + "\""), std::string::npos) << b.id;
   }
   EXPECT_NE(verdicts.find("\"preset\": \"smoke\""), std::string::npos);
+  // Issue 32: the smoke page says first that it tests the pipeline, and the grid names each
+  // band in words, its id on hover.
+  EXPECT_LT(html.find("id=\"banner\"><b>The smoke preset tests the pipeline, not the physics"), html.find("id=\"grid\""));
+  EXPECT_NE(html.find("<th title=\"umf_spa_group_d_dry\"><details><summary>group_d_dry: (u_mf(m) - u_mf(1)) / u_mf(1), same seed"),
+            std::string::npos);
   EXPECT_NE(html.find("; liquid-bridge gap: representative ; walls: dry"), std::string::npos)
       << "the page names the gap the wet beds used, and their walls";
   // Every verdict of the smoke matrix as it stands: 50 ms of fluidization has no plateau
