@@ -37,12 +37,6 @@ std::string cell(const SeedMean& v, const char* format, const char* half_format)
   return out;
 }
 
-studies::Settings recorded_inputs(const analysis::RunAnalysis& r) {
-  studies::Settings s(studies::scenario_schema());
-  s.load_text(r.inputs, r.dir + "/meta.json inputs");
-  return s;
-}
-
 const drag::DragModel& drag_law(const analysis::RunAnalysis& r) {
   return drag::find_drag_model(recorded_inputs(r).text("coupling.drag"));
 }
@@ -109,6 +103,12 @@ std::vector<std::pair<long, const analysis::Snapshot*>> collapse_snapshots(const
 }
 
 }  // namespace
+
+studies::Settings recorded_inputs(const analysis::RunAnalysis& r) {
+  studies::Settings s(studies::scenario_schema());
+  s.load_text(r.inputs, r.dir + "/meta.json inputs");
+  return s;
+}
 
 int gas_cells_across(const analysis::RunAnalysis& r) {
   return studies::make_run_setup(recorded_inputs(r), SpaScaling{.m = r.m}, static_cast<std::uint64_t>(r.seed), r.m).gas.nx;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "analysis/study.hpp"
+#include "studies/settings.hpp"
 
 namespace spa::reports {
 
@@ -28,6 +29,10 @@ SeedMean seed_mean(const std::vector<double>& values);
 std::string percent(const SeedMean& v);
 
 // Gas cells across the width, as the run set it up from its recorded inputs.
+// The inputs a run recorded (meta.json), read against today's scenario schema (keys it
+// did not record take their defaults). Throws ParameterError for text the schema refuses.
+studies::Settings recorded_inputs(const analysis::RunAnalysis& r);
+
 int gas_cells_across(const analysis::RunAnalysis& r);
 // The coupling's averaging length the run recorded, m (0: the gas cell; also a run recorded
 // before the bandwidth existed).

@@ -18,6 +18,7 @@
 #include "reports/sensitivity.hpp"
 #include "solver/params.hpp"
 #include "studies/plan.hpp"
+#include "studies/scenario.hpp"
 #include "studies/settings.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "analysis/run_record.hpp"
@@ -74,20 +75,29 @@ pre { background: #f6f6f6; padding: 0.5em; font-size: 0.8em; overflow-x: auto; }
 // The models the runs used, from their recorded inputs; for the wet runs also the gap their
 // bridges saw (solver/spa/scaling.hpp's BridgeGap), which the paper leaves open.
 std::string models_of(const analysis::Study& st) {
-  std::set<std::string> drag, cohesion, gap, walls;
+  std::set<std::string> drag, cohesion, gap, walls, pairs, mobility;
   for (const analysis::RunAnalysis& r : st.runs) {
-    std::istringstream in(r.inputs);
-    std::string section, model, run_gap, run_walls;
-    for (std::string line; std::getline(in, line);) {
-      if (line.rfind('[', 0) == 0) section = line;
-      if (line.rfind("drag = ", 0) == 0) drag.insert(line.substr(7));
-      if (section == "[cohesion]" && line.rfind("model = ", 0) == 0) model = line.substr(8);
-      if (section == "[cohesion]" && line.rfind("gap = ", 0) == 0) run_gap = line.substr(6);
-      if (section == "[cohesion]" && line.rfind("walls = ", 0) == 0) run_walls = line.substr(8);
+    studies::Settings in(studies::scenario_schema());
+    try {
+      in = recorded_inputs(r);
+    } catch (const ParameterError&) {  // a record today's schema refuses: its models are not stated
+      continue;
     }
-    if (!model.empty()) cohesion.insert(model);
-    if (model != "none" && !run_gap.empty()) gap.insert(run_gap);
-    if (model != "none" && !run_walls.empty()) walls.insert(run_walls);
+    drag.insert(in.text("coupling.drag"));
+    const std::string model = in.text("cohesion.model");
+    cohesion.insert(model);
+    if (model != "none") {
+      gap.insert(in.text("cohesion.gap"));
+      walls.insert(in.text("cohesion.walls"));
+      pairs.insert(in.text("cohesion.pair_bridges"));
+    }
+    // The mobility experiment, where a run has it on (issue 28 §5).
+    if (in.real("mobility.rate") != 0.0) {
+      char m[96];
+      std::snprintf(m, sizeof m, "rate %g 1/s, noise %g m/s, from %g s", in.real("mobility.rate"), in.real("mobility.noise"),
+                    in.real("mobility.from"));
+      mobility.insert(m);
+    }
   }
   const auto list = [](const std::set<std::string>& names) {
     std::string out;
@@ -95,7 +105,8 @@ std::string models_of(const analysis::Study& st) {
     return out;
   };
   return "drag: " + list(drag) + "; cohesion: " + list(cohesion) +
-         (gap.empty() ? "" : "; liquid-bridge gap: " + list(gap)) + (walls.empty() ? "" : "; walls: " + list(walls));
+         (gap.empty() ? "" : "; liquid-bridge gap: " + list(gap)) + (walls.empty() ? "" : "; walls: " + list(walls)) +
+         (pairs.empty() ? "" : "; pair bridges: " + list(pairs)) + (mobility.empty() ? "" : "; mobility: " + list(mobility));
 }
 
 // Particle-steps of each run of the study's matrix (studies/plan.hpp), by run folder;

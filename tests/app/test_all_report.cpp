@@ -51,7 +51,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   EXPECT_LT(html.find("id=\"banner\"><b>The smoke preset tests the pipeline, not the physics"), html.find("id=\"grid\""));
   EXPECT_NE(html.find("<th title=\"umf_spa_group_d_dry\"><details><summary>group_d_dry: (u_mf(m) - u_mf(1)) / u_mf(1), same seed"),
             std::string::npos);
-  EXPECT_NE(html.find("; liquid-bridge gap: representative ; walls: dry"), std::string::npos)
+  EXPECT_NE(html.find("; liquid-bridge gap: representative ; walls: dry ; pair bridges: m3 "), std::string::npos)
       << "the page names the gap the wet beds used, and their walls";
   // Every verdict of the smoke matrix as it stands: 50 ms of fluidization has no plateau
   // and no mixing to measure (INCONCLUSIVE), the paper-scale bands are NOT-RUN, and what
