@@ -56,7 +56,8 @@ std::vector<Bubble> find_bubbles(const ScalarField& eps, double eps_bcl, const B
   cv::Mat labels;
   const int n = cv::connectedComponents(mask, labels, options.connectivity, CV_32S);
 
-  // Per label: freeboard or not, its cells, and the sums of the centroid's weights ε − ε_bcl.
+  // Per label: freeboard or a distributor jet (not a bubble either way), its cells, and the
+  // sums of the centroid's weights ε − ε_bcl.
   struct Region {
     bool freeboard = false;
     int cells = 0;
@@ -68,7 +69,7 @@ std::vector<Bubble> find_bubbles(const ScalarField& eps, double eps_bcl, const B
       const int l = labels.at<int>(j, i);
       if (l == 0) continue;
       Region& r = regions[static_cast<std::size_t>(l)];
-      if (j == ny - 1 || freeboard.at<unsigned char>(j, i)) r.freeboard = true;
+      if (j == 0 || j == ny - 1 || freeboard.at<unsigned char>(j, i)) r.freeboard = true;
       const double w = eps.at(i, j) - eps_bcl;  // > 0 in every cell of a bubble
       ++r.cells, r.w += w, r.wi += w * i, r.wj += w * j;
     }

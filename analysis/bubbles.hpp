@@ -24,8 +24,11 @@
 //    ≥ freeboard_eps up to the top. Cells above it are freeboard. They are added to the
 //    thresholded mask, and any region that holds a freeboard cell or a cell of the top row
 //    is freeboard, not a bubble — so a bubble erupting through the surface, or a gas
-//    channel reaching the top, is never reported. Regions at the side walls or the bottom
-//    are bubbles (wall bubbles, jets at the distributor count in the paper's sense).
+//    channel reaching the top, is never reported. Regions at the side walls are bubbles
+//    (wall bubbles). A region holding a cell of the bottom row is a jet at the
+//    distributor, not a bubble, and is not reported either: the paper counts the bubbles
+//    in the bed, and a jet's size is the distributor's, whose gas enters uniformly here
+//    (issue 32: in the smoke beds every D_b of one band was such a four-cell jet).
 //  * Regions of fewer than min_cells cells are dropped (default 4: one cell or a pair of
 //    cells above ε_bcl is noise of the coarse-grained field, not a resolved bubble).
 //

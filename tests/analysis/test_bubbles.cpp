@@ -92,6 +92,19 @@ TEST(FindBubbles, FreeboardRuleUsesColumnSurfaceNotAFixedHeight) {
   EXPECT_TRUE(find_bubbles(f, kEpsBcl).empty());
 }
 
+// Issue 32: a region holding a cell of the bottom row is a jet at the distributor, not a
+// bubble; one a row above it is a bubble, and so is one at a side wall.
+TEST(FindBubbles, AJetAtTheDistributorIsNotABubble) {
+  ScalarField f = bed();
+  disc(f, 0.030, 0.004, 0.010);  // reaches the bottom row (centres at 0.5 mm)
+  disc(f, 0.070, 0.007, 0.010);  // its lowest cells in the third row: two dense rows below it
+  disc(f, 0.003, 0.120, 0.010);  // at the left wall
+  const auto bubbles = find_bubbles(f, kEpsBcl);
+  ASSERT_EQ(bubbles.size(), 2u);
+  EXPECT_NEAR(bubbles[0].x, 0.070, 0.5 * kDx);
+  EXPECT_NEAR(bubbles[1].y, 0.120, 0.5 * kDx);
+}
+
 TEST(FindBubbles, TouchingDiscsAreOneBubbleWithTheUnionArea) {
   ScalarField f = bed();
   disc(f, 0.040, 0.100, 0.020);
