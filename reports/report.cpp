@@ -220,7 +220,7 @@ std::string summary_grid(const std::vector<Verdict>& verdicts, const std::set<st
 }
 
 constexpr const char* kVerdictHeader =
-    "<tr><th>verdict</th><th>band</th><th>scenario</th><th>m</th><th>quantity</th><th>ours</th><th>band</th>"
+    "<tr><th>verdict</th><th>band</th><th>scenario</th><th>m</th><th>quantity</th><th>ours</th><th>passes within</th>"
     "<th>paper</th><th>source</th><th>note</th><th></th></tr>\n";
 
 // The negative control: every control verdict beside SPA's, with what the pair shows.
@@ -517,7 +517,7 @@ CompareResult build_comparison(const CompareRequest& q) {
   h << "<p id=\"summary\"><b>" << out.differ << " of " << pairs << " verdicts differ in status or value</b> (marked ≠ below). "
     << "SPA arm, A: " << counts(out.a) << "; B: " << counts(out.b) << ".</p>\n";
   h << "<h2>Verdicts</h2>\n<table><tr><th></th><th>band</th><th>scenario</th><th>m</th><th>A</th><th>A value</th><th>B</th>"
-       "<th>B value</th><th>band</th><th>paper</th></tr>\n";
+       "<th>B value</th><th>passes within</th><th>paper</th></tr>\n";
   for (std::size_t k = 0; k < pairs; ++k) {
     const Verdict &va = out.a[k], &vb = out.b[k];
     h << "<tr><td>" << (verdicts_differ(va, vb) ? "≠" : "") << "</td><td>" << escape_markup(va.band.id) << "</td><td>" << escape_markup(va.band.scenario) << "</td><td>"

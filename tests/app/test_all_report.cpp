@@ -46,6 +46,11 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
     EXPECT_NE(verdicts.find("\"band\": \"" + b.id + "\""), std::string::npos) << b.id;
   }
   EXPECT_NE(verdicts.find("\"preset\": \"smoke\""), std::string::npos);
+  // Issue 32: one column headed "band" in the verdict table, the interval is "passes within".
+  const std::size_t table = html.find("<h2>Verdicts</h2>"), row_end = html.find("</tr>", table);
+  const std::string header = html.substr(table, row_end - table);
+  EXPECT_EQ(header.find("<th>band</th>"), header.rfind("<th>band</th>")) << header;
+  EXPECT_NE(header.find("<th>passes within</th>"), std::string::npos) << header;
   // Issue 32: the smoke page says first that it tests the pipeline, and the grid names each
   // band in words, its id on hover.
   EXPECT_LT(html.find("id=\"banner\"><b>The smoke preset tests the pipeline, not the physics"), html.find("id=\"grid\""));
