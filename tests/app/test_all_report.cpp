@@ -121,10 +121,12 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   EXPECT_NE(xml.find("</testsuites>"), std::string::npos);
   EXPECT_NE(xml.find("H_L_group_d_dry m=3 control=naive\">\n      <skipped message=\"control, not counted: PASS"),
             std::string::npos) << xml;
-  // The bubble plot of Group A: the smoke Group D beds, 50 d wide under the 15 d averaging
-  // length, hold no bubble in their 50 ms.
+  // No bubble plot: the smoke Group D beds, 50 d wide under the 15 d averaging length, hold
+  // no bubble in their 50 ms, and the Group A beds' only regions were jets at the
+  // distributor, which are not bubbles (analysis/bubbles.hpp). The plots of bubbles are
+  // tests/reports/test_plots.cpp's.
   for (const char* plot : {"defluidization_group_d_dry", "H_L_group_d_dry", "H_L_group_a_homogeneous",
-                           "bubble_sizes_group_a_bubbling", "bed_group_d_dry_0", "voidage_group_d_dry"}) {
+                           "bed_group_d_dry_0", "voidage_group_d_dry"}) {
     const std::string png = read(out / "report/plots" / (std::string(plot) + ".png"));
     EXPECT_GT(png.size(), 1000u) << plot;
     EXPECT_EQ(png.rfind("\x89PNG", 0), 0u) << plot;
@@ -179,7 +181,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
       << read(base / "compare.log");
   EXPECT_NE(read(base / "cmp/index.html").find("A against B"), std::string::npos);
   EXPECT_EQ(read(base / "compare.log").find("<- differs"), std::string::npos) << "a set against itself";
-  EXPECT_NE(read(base / "compare.log").find("0 of 66 verdicts differ"), std::string::npos) << read(base / "compare.log");
+  EXPECT_NE(read(base / "compare.log").find("\n0 of 66 verdicts differ"), std::string::npos) << read(base / "compare.log");
 
   // Strict: the same verdicts, and every INCONCLUSIVE band now fails the run.
   ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string(), "--strict"}, (base / "strict.log").string())), 1)
@@ -208,7 +210,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   EXPECT_LT(page.find("verdicts differ in status or value</b>"), page.find("<h2>Verdicts</h2>")) << "the summary first";
   EXPECT_NE(cmp2.find("H_L_group_d_dry"), std::string::npos) << cmp2;
   EXPECT_NE(cmp2.find("<- differs"), std::string::npos) << "the H_L errors move with the drag law\n" << cmp2;
-  EXPECT_EQ(cmp2.find("0 of 66 verdicts differ"), std::string::npos) << cmp2;
+  EXPECT_EQ(cmp2.find("\n0 of 66 verdicts differ"), std::string::npos) << cmp2;
 
   // SIGTERM in the analysis after the matrix (every run skipped) ends `all` at once, and the
   // report of the last night stays whole.
