@@ -352,6 +352,13 @@ int run_plan(const std::vector<std::string>& args) {
   resolve_matrix_options(vm, matrix, q);
   const studies::MatrixPlan plan = studies::plan_matrix(q, threads, jobs);
   std::fputs((json ? studies::plan_json(plan) : studies::plan_table(plan)).c_str(), stdout);
+  // A folder that holds another preset's study: `all` there would rewrite its study.json
+  // and judge its runs as this preset's (they are stale for it, and rerun).
+  if (const std::optional<analysis::StudyRecord> held = analysis::read_study_record(q.out_dir);
+      held && !json && studies::preset_file(held->preset) != q.preset_file)
+    std::printf("warning: %s holds a study of preset '%s'; `all --preset %s` there would rerun its runs as this preset's and "
+                "replace its study.json (give another --out)\n",
+                q.out_dir.c_str(), held->preset.c_str(), matrix.preset.c_str());
   return 0;
 }
 

@@ -242,6 +242,24 @@ TEST(BubblesCommand, NoTimeAndNoDtIsAnError) {
   fs::remove_all(dir);
 }
 
+// Issue 32: plan warns when --out holds another preset's study, which `all` would rerun
+// and re-record; not when it holds this preset's.
+TEST(PlanCommand, WarnsWhenTheFolderHoldsAnotherPresetsStudy) {
+  const fs::path dir = scratch("other_preset");
+  analysis::StudyRecord record;
+  record.preset = "nightly";
+  std::ofstream(dir / "study.json") << analysis::study_json(record);
+  const auto plan_out = [&](const char* preset) {
+    ::testing::internal::CaptureStdout();
+    run_plan({"--preset", preset, "--out", dir.string(), "--threads", "1"});
+    return ::testing::internal::GetCapturedStdout();
+  };
+  EXPECT_NE(plan_out("smoke").find("warning: " + dir.string() + " holds a study of preset 'nightly'; `all --preset smoke` there"),
+            std::string::npos);
+  EXPECT_EQ(plan_out("nightly").find("warning:"), std::string::npos) << "its own preset";
+  fs::remove_all(dir);
+}
+
 // Issue 32: two bubble tables without a bubble are an error that says so, not silence; a
 // level with bubbles on one side only is still a line.
 TEST(MetricsCommand, TablesWithoutBubblesSaySo) {
