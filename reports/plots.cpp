@@ -251,7 +251,9 @@ std::optional<Figure> defluidization_plot(const std::vector<Source>& sources, co
       f.data.row({s.u0, s.dP * scale});
       max_u0 = std::max(max_u0, s.u0);
     }
-    elements.push_back(element(points, "1:2", "with points " + point_style(c, colour), label(sources, c, m_text(c))));
+    // A branch without a fit says so in its legend entry (issue 32); the verdict's note says why.
+    const std::string no_fit = c.run->umf ? "" : ", no u_mf fit (the verdict's note says why)";
+    elements.push_back(element(points, "1:2", "with points " + point_style(c, colour), label(sources, c, m_text(c) + no_fit)));
     // The weight-line estimator (analysis/umf.hpp): where the fixed-bed fit meets the weight.
     if (const auto& w = c.run->umf_weight_line) {
       const int mark = f.data.block(label(sources, c, m_text(c)) + ": weight-line u_mf (m/s), weight per area");

@@ -204,6 +204,18 @@ TEST(Plots, DrawsEveryPlotOfASyntheticStudy) {
   }
 }
 
+// Issue 32: a branch whose fit failed says so on the plot.
+TEST(Plots, ABranchWithoutAFitSaysSo) {
+  const fs::path dir = temp_dir("nofit");
+  Study s = study(dir / "results", "group_d_dry", true);
+  s.runs[1].umf.reset();
+  s.runs[1].umf_error = "u_mf fit: no plateau";
+  draw_plots(s, (dir / "plots").string());
+  const std::string script = read_text(dir / "plots" / "defluidization_group_d_dry.gp");
+  EXPECT_NE(script.find("'m = 3, no u_mf fit (the verdict''s note says why)'"), std::string::npos) << script;
+  EXPECT_EQ(script.find("'m = 1, no u_mf fit"), std::string::npos) << "m = 1 has its fit";
+}
+
 TEST(Plots, StudyWithoutRunsGivesNoPlots) {
   const fs::path dir = temp_dir("empty");
   EXPECT_TRUE(draw_plots(Study{}, (dir / "plots").string()).empty());
