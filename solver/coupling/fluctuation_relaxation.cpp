@@ -45,9 +45,12 @@ std::pair<double, double> normals(std::int32_t id, std::int64_t step) {
 // thread count, and O(N) beside the contact forces' O(N · neighbours).
 void FluctuationRelaxation::add_to(const Particles& p, Forces& f) {
   const std::size_t n = p.size(), cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
-  for (auto* a : {&mass_, &mvx_, &mvy_, &max_, &may_}) a->assign(cells, 0.0);
+  for (auto* a : {&mass_, &mvx_, &mvy_}) a->assign(cells, 0.0);
   cell_.resize(n);
-  if (kick_ > 0.0) ax_.resize(n), ay_.resize(n);
+  if (kick_ > 0.0) {  // the kicks' arrays only where there are kicks
+    max_.assign(cells, 0.0), may_.assign(cells, 0.0);
+    ax_.resize(n), ay_.resize(n);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const int ci = std::clamp(static_cast<int>(std::floor(p.x[i] / dx_)), 0, nx_ - 1);
     const int cj = std::clamp(static_cast<int>(std::floor(p.y[i] / dy_)), 0, ny_ - 1);

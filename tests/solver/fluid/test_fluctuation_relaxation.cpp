@@ -105,6 +105,18 @@ void expect_settles_at_noise(double v0) {
 TEST(Mobility, KicksHoldFreeParticlesAtTheNoiseFromRest) { expect_settles_at_noise(0.0); }
 TEST(Mobility, KicksHoldFreeParticlesAtTheNoiseFromAbove) { expect_settles_at_noise(6e-3); }
 
+// A run of `before` gas steps, checkpointed, loaded back and run `after` more.
+std::unique_ptr<CfdDem> resumed_after(const DemSystem& bed, const GasConfig& gas, const CouplingConfig& cfg, int before, int after) {
+  CfdDem first(bed, gas, cfg);
+  for (int k = 0; k < before; ++k) first.step();
+  const std::string path = (std::filesystem::temp_directory_path() / ("spa_mobility_ckpt_" + std::to_string(::getpid()))).string();
+  first.save_checkpoint(path);
+  std::unique_ptr<CfdDem> resumed = CfdDem::load_checkpoint(path, gas, cfg);
+  std::filesystem::remove(path);
+  for (int k = 0; k < after; ++k) resumed->step();
+  return resumed;
+}
+
 TEST(Mobility, ACoupledBedIsUntouchedBeforeTheStartAndResumesThroughItBitwise) {
   const double d = 2e-3;
   const DemSystem bed = pour_bed(dem_config(0.06, 0.12, d, 2650.0), {.n = 400, .d = d, .rho_p = 2650.0});
@@ -117,24 +129,14 @@ TEST(Mobility, ACoupledBedIsUntouchedBeforeTheStartAndResumesThroughItBitwise) {
   plain.step(), straight.step();
   EXPECT_FALSE(same_state_bitwise(plain.dem().particles(), straight.dem().particles())) << "from mobility.from on";
 
-  CfdDem first(bed, gas, damped);
-  for (int k = 0; k < 6; ++k) first.step();
-  const std::string path = (std::filesystem::temp_directory_path() / ("spa_mobility_ckpt_" + std::to_string(::getpid()))).string();
-  first.save_checkpoint(path);
-  const std::unique_ptr<CfdDem> resumed = CfdDem::load_checkpoint(path, gas, damped);
-  std::filesystem::remove(path);
-  for (int k = 0; k < 14; ++k) resumed->step();
+  const std::unique_ptr<CfdDem> resumed = resumed_after(bed, gas, damped, 6, 14);
   for (int k = 0; k < 9; ++k) straight.step();
   EXPECT_TRUE(same_state_bitwise(resumed->dem().particles(), straight.dem().particles()));
 
   // The kicks too: they follow the DEM step count, which the checkpoint keeps.
   const CouplingConfig kicked{.mobility = {.rate = 500.0, .from = 2.5 * plain.fluid_dt(), .noise = 0.01}};
-  CfdDem kicked_straight(bed, gas, kicked), kicked_first(bed, gas, kicked);
-  for (int k = 0; k < 6; ++k) kicked_first.step();
-  kicked_first.save_checkpoint(path);
-  const std::unique_ptr<CfdDem> kicked_resumed = CfdDem::load_checkpoint(path, gas, kicked);
-  std::filesystem::remove(path);
-  for (int k = 0; k < 6; ++k) kicked_resumed->step();
+  CfdDem kicked_straight(bed, gas, kicked);
+  const std::unique_ptr<CfdDem> kicked_resumed = resumed_after(bed, gas, kicked, 6, 6);
   for (int k = 0; k < 12; ++k) kicked_straight.step();
   EXPECT_TRUE(same_state_bitwise(kicked_resumed->dem().particles(), kicked_straight.dem().particles()));
   CfdDem damped_only(bed, gas, {.mobility = {.rate = 500.0, .from = 2.5 * plain.fluid_dt()}});
