@@ -10,6 +10,7 @@ add_library(spa_analysis
   holds.cpp
   mixing.cpp
   metrics.cpp
+  seed_statistics.cpp
   vtk.cpp
   vtk_particles.cpp
   bubbles.cpp

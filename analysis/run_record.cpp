@@ -224,7 +224,7 @@ RunFailure read_failure(const std::string& path) {
 
 std::string study_json(const StudyRecord& q) {
   json j = {{"schema", q.schema}, {"preset", q.preset},     {"drag", q.drag},   {"cohesion", q.cohesion},
-                  {"sets", q.sets},     {"jobs", q.jobs},         {"seeds", q.seeds}, {"threads", q.threads},
+                  {"sets", q.sets},     {"jobs", q.jobs},         {"seeds", q.seeds}, {"control_seeds", q.control_seeds}, {"threads", q.threads},
                   {"host", q.host},     {"revision", q.revision}, {"build", q.build}, {"started", q.started},
                   {"finished", q.finished}, {"strict", q.strict}};
   j["controls"] = json::array();
@@ -232,6 +232,16 @@ std::string study_json(const StudyRecord& q) {
   j["scenarios"] = q.scenarios;
   j["magnifications"] = q.magnifications;
   return j.dump(2) + "\n";
+}
+
+std::string seeds_text(const std::vector<int>& seeds) {
+  if (seeds.empty()) return "-";
+  bool consecutive = true;
+  for (std::size_t k = 1; k < seeds.size(); ++k) consecutive = consecutive && seeds[k] == seeds[k - 1] + 1;
+  if (consecutive && seeds.size() > 2) return std::to_string(seeds.front()) + "-" + std::to_string(seeds.back());
+  std::string s;
+  for (int seed : seeds) s += (s.empty() ? "" : ", ") + std::to_string(seed);
+  return s;
 }
 
 std::optional<StudyRecord> read_study_record(const std::string& dir) {
@@ -245,7 +255,10 @@ std::optional<StudyRecord> read_study_record(const std::string& dir) {
   q.cohesion = field<std::string>(j, "cohesion", path);
   q.sets = field<std::vector<std::string>>(j, "sets", path);
   q.jobs = field<int>(j, "jobs", path);
-  q.seeds = field<int>(j, "seeds", path);
+  if (j.contains("seeds") && j.at("seeds").is_number_integer())
+    for (int s = 1; s <= j.at("seeds").get<int>(); ++s) q.seeds.push_back(s);
+  else q.seeds = field<std::vector<int>>(j, "seeds", path);
+  q.control_seeds = optional_field(j, "control_seeds", std::vector<int>{});
   q.threads = field<int>(j, "threads", path);
   q.host = field<std::string>(j, "host", path);
   q.revision = field<std::string>(j, "revision", path);

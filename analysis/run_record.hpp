@@ -101,7 +101,11 @@ struct StudyRecord {
   int schema = kRunRecordSchema;
   std::string preset, drag, cohesion, host, revision, build, started, finished;
   std::vector<std::string> sets;
-  int jobs = 0, seeds = 0, threads = 0;
+  int jobs = 0;
+  // The seeds of the SPA runs, and of the control arms (empty: the same); a record written
+  // when seeds were a count N holds 1..N.
+  std::vector<int> seeds, control_seeds;
+  int threads = 0;
   bool strict = false;
   std::vector<SpaMode> controls;  // the control arms asked for (json: their mode names)
   // The matrix's scenarios and magnifications as `all` resolved them; empty in a record
@@ -110,6 +114,8 @@ struct StudyRecord {
   std::vector<int> magnifications;
 };
 std::string study_json(const StudyRecord& study);
+// "1-3", "1, 4, 7", "-" for none: seeds as `--seeds` takes them.
+std::string seeds_text(const std::vector<int>& seeds);
 // nullopt: no DIR/study.json. Throws ParameterError for one that cannot be read.
 std::optional<StudyRecord> read_study_record(const std::string& dir);
 

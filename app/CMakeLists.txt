@@ -1,6 +1,6 @@
 # The executables: the one place that may include every layer.
 # The commands as a library, so the app tests call them in-process; main.cpp is the table.
-add_library(spa_app STATIC cli.cpp command_study.cpp command_analysis.cpp command_report.cpp slurm.cpp)
+add_library(spa_app STATIC cli.cpp threads.cpp command_study.cpp command_analysis.cpp command_report.cpp slurm.cpp)
 target_link_libraries(spa_app PUBLIC spa_reports Boost::program_options)
 
 add_executable(spa-validate main.cpp)

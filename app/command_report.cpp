@@ -92,7 +92,11 @@ int run_compare(const std::vector<std::string>& args) {
   reports::CompareRequest q;
   po::options_description opts(
       "spa-validate compare DIR_A DIR_B: two result sets side by side (say, the default drag and a new\n"
-      "one): every verdict, every metric, the plots overlaid (A solid, B dashed), in OUT/index.html");
+      "one): every verdict, every metric, the plots overlaid (A solid, B dashed), in OUT/index.html. Per band\n"
+      "and metric, B - A over the seeds with its 95% interval: changed (the interval excludes 0), no change\n"
+      "detected (with the smallest change these seeds would find), or cannot tell (fewer than 2 seeds a side).\n"
+      "A band's value is SPA's accuracy; the metrics at m = 1 say whether the original bed changed.\n"
+      "Exit status 1 when a band that PASSed in A FAILs in B");
   opts.add_options()("help,h", "show this help")
       ("out", po::value(&q.out_dir), "output folder (default: compare_<name of DIR_A>_<name of DIR_B> beside DIR_A)")
       ("preset", po::value(&q.preset), "preset of folders without study.json")
@@ -104,16 +108,23 @@ int run_compare(const std::vector<std::string>& args) {
   q.dir_a = dirs[0];
   q.dir_b = dirs[1];
   const reports::CompareResult r = reports::build_comparison(q);
-  std::printf("%-30s %-20s %-9s %-12s %-14s %-12s %-14s\n", "band", "scenario", "m", "A", "A value", "B", "B value");
-  for (std::size_t k = 0; k < r.a.size() && k < r.b.size(); ++k) {
-    const reports::Verdict &a = r.a[k], &b = r.b[k];
-    std::printf("%-30s %-20s %-9s %-12s %-14s %-12s %-14s%s\n", a.band.id.c_str(), a.band.scenario.c_str(), reports::arm_label(a).c_str(),
+  std::printf("%-42s %-9s %-12s %-14s %-12s %-14s %s\n", "band", "m", "A", "A value", "B", "B value", "B - A over the seeds");
+  int lost = 0;
+  for (const reports::BandChange& c : r.bands) {
+    const reports::Verdict &a = *c.a, &b = *c.b;
+    lost += c.lost_pass;
+    std::printf("%-42s %-9s %-12s %-14s %-12s %-14s %s%s%s\n", a.band.id.c_str(), reports::arm_label(a).c_str(),
                 reports::status_name(a.status), reports::value_text(a).c_str(), reports::status_name(b.status),
-                reports::value_text(b).c_str(), reports::verdicts_differ(a, b) ? "  <- differs" : "");
+                reports::value_text(b).c_str(), c.lost_pass ? "LOST ITS PASS; " : "", reports::change_text(c.value).c_str(),
+                reports::verdicts_differ(a, b) ? "  <- differs" : "");
   }
-  std::printf("%d of %zu verdicts differ in status or value\n", r.differ, std::min(r.a.size(), r.b.size()));
+  std::printf("\n%-20s %2s  %-32s %s\n", "scenario", "m", "metric", "B - A over the seeds (m = 1: the original bed)");
+  for (const reports::QuantityChange& c : r.metrics)
+    std::printf("%-20s %2d  %-32s %s\n", c.scenario.c_str(), c.m, c.name.c_str(), reports::change_text(c).c_str());
+  std::printf("%d of %zu verdicts differ in status or value; %d band(s) PASS in A and FAIL in B%s\n", r.differ,
+              std::min(r.a.size(), r.b.size()), lost, lost ? " -> exit status 1" : "");
   std::printf("comparison: %s\n", r.html.c_str());
-  return 0;
+  return r.exit_status;
 }
 
 int run_findings(const std::vector<std::string>& args) {

@@ -19,6 +19,7 @@
 #include "app/cli.hpp"
 #include "app/commands.hpp"
 #include "app/slurm.hpp"
+#include "app/threads.hpp"
 #include "solver/bed.hpp"
 #include "solver/cohesion/cohesion_model.hpp"
 #include "solver/drag/drag_model.hpp"
@@ -56,8 +57,9 @@ void write_study_json(const studies::MatrixRequest& q, const std::string& preset
                                      .finished = finished,
                                      .sets = q.sets,
                                      .jobs = q.jobs,
-                                     .seeds = q.n_seeds,
-                                     .threads = omp_get_max_threads(),
+                                     .seeds = q.seeds,
+                                     .control_seeds = q.control_seeds,
+                                     .threads = q.threads_per_run > 0 ? q.threads_per_run * q.jobs : omp_get_max_threads(),
                                      .strict = q.strict,
                                      .controls = q.controls,
                                      .scenarios = q.scenarios.empty() ? studies::scenario_names(q.scenario_dir) : q.scenarios,
@@ -87,12 +89,12 @@ int run_demo(const std::vector<std::string>& args) {
       ("mu", with_default(&cfg.material.mu), "friction coefficient, >= 0")
       ("dt-over-tc", with_default(&dt_over_tc), "time step as a fraction of the contact time")
       ("seed", with_default(&bed.seed), "random seed of the initial placement")
-      ("threads", po::value(&threads)->default_value(0), "OpenMP threads (0: the OpenMP default)")
+      ("threads", po::value(&threads)->default_value(0), "OpenMP threads (0: OMP_NUM_THREADS, else the cores this process may use)")
       ("save", po::value(&save), "write the settled bed as a checkpoint to this file");
   po::variables_map vm;
   if (!parse_command(args, opts, vm)) return 0;
   require_in("threads", threads, "", non_negative());
-  if (threads > 0) omp_set_num_threads(threads);
+  omp_set_num_threads(choose_threads(1, threads).per_run);
 
   // The step is a fraction of the contact time of the pair of bed particles.
   cfg.material.validate();
@@ -182,7 +184,7 @@ int run_list(const std::vector<std::string>& args) {
 int run_run(const std::vector<std::string>& args) {
   std::string scenario, rotation = "original", out = "results";
   studies::RunRequest q;
-  int m = 1, grid_m = 0;
+  int m = 1, grid_m = 0, threads = 0;
   bool naive = false;
   double progress_every = 10.0;
   po::options_description opts(
@@ -198,6 +200,8 @@ int run_run(const std::vector<std::string>& args) {
       ("preset", po::value(&q.preset_file), "preset name or .ini file (default: the paper's values)")
       ("out", po::value(&out)->default_value(out), "results folder")
       ("set", po::value(&q.sets)->composing(), "override a scenario key: --set section.key=value (repeatable)")
+      ("threads", po::value(&threads)->default_value(0),
+       "OpenMP threads (0: OMP_NUM_THREADS, else the cores this process may use; two runs side by side need 1 each)")
       ("output-interval", po::value(&q.output_interval)->default_value(q.output_interval, "0.01"),
        "simulated time between time-series rows, s")
       ("checkpoint-every", po::value(&q.checkpoint_wall)->default_value(q.checkpoint_wall, "60"),
@@ -229,6 +233,10 @@ int run_run(const std::vector<std::string>& args) {
     require_in("--grid-m", grid_m, "", Interval{1.0, 1000.0, true, true});
     q.largest_m = grid_m;
   }
+  require_in("--threads", threads, "", non_negative());
+  const ThreadChoice choice = choose_threads(1, threads);
+  omp_set_num_threads(choice.per_run);
+  std::printf("%s\n%s", threads_line(choice).c_str(), threads_warning(choice).c_str());
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
 
@@ -262,10 +270,10 @@ int run_run(const std::vector<std::string>& args) {
 
 // The options that say which matrix, shared by `all` and `plan` so that both name the same runs.
 struct MatrixOptions {
-  std::string preset, controls, scenarios, magnifications;
+  std::string preset, controls, scenarios, magnifications, seeds;
 };
 
-// Every preset with what `plan` estimates for its own matrix (one seed, one thread per run,
+// Every preset with what `plan` estimates for its own matrix (its seeds, one thread per run,
 // nothing run yet): the choice a missing --preset asks for, with its cost.
 std::string preset_menu() {
   std::ostringstream s;
@@ -280,6 +288,8 @@ std::string preset_menu() {
     q.controls = options.controls;
     q.scenarios = options.scenarios;
     q.magnifications = options.magnifications;
+    q.seeds = options.seeds;
+    q.control_seeds = options.control_seeds;
     const studies::MatrixPlan plan = studies::plan_matrix(q, 1);
     char line[160];
     std::snprintf(line, sizeof line, "\n  %-16s %3zu runs, %s", name.c_str(), plan.runs.size(),
@@ -292,10 +302,12 @@ std::string preset_menu() {
 void add_matrix_options(po::options_description& opts, studies::MatrixRequest& q, MatrixOptions& m) {
   opts.add_options()
       ("preset", po::value(&m.preset),
-       "preset name or .ini file, required (smoke: minutes; nightly: an hour; paper: weeks; without it the error lists "
+       "preset name or .ini file, required (smoke: minutes; nightly: about 2 h; paper: weeks; without it the error lists "
        "every preset with its estimate)")
       ("out", po::value(&q.out_dir)->default_value(q.out_dir), "results folder")
-      ("seeds", po::value(&q.n_seeds)->default_value(1), "random initial packings per scenario and m")
+      ("seeds", po::value(&m.seeds),
+       "random initial packings per scenario and m: a count N (seeds 1..N), a range A-B or a list A,B,C (default: the "
+       "preset's [study] seeds, else 1; nightly: 3; the control arms keep the preset's control_seeds)")
       ("drag", po::value(&q.drag), "drag law for every run (spa-validate list)")
       ("cohesion", po::value(&q.cohesion), "cohesion law for the runs that have one (spa-validate list)")
       ("set", po::value(&q.sets)->composing(), "override a scenario key in every run: --set section.key=value")
@@ -311,13 +323,18 @@ void add_matrix_options(po::options_description& opts, studies::MatrixRequest& q
 // The matrix options into q, after the preset's [study] defaults; checks that every scenario
 // exists before anything runs. Returns the preset's study options.
 studies::StudyOptions resolve_matrix_options(const po::variables_map& vm, const MatrixOptions& m, studies::MatrixRequest& q) {
-  require_in("--seeds", q.n_seeds, "", Interval{1.0, 100.0, true, true});
   if (!q.drag.empty()) drag::find_drag_model(q.drag);
   if (!q.cohesion.empty()) cohesion::find_cohesion_model(q.cohesion);
   if (m.preset.empty()) throw ParameterError(preset_menu());
   q.preset_file = studies::preset_file(m.preset);
   const studies::StudyOptions options = studies::read_study_options(q.preset_file);
   q.controls = vm.count("controls") ? studies::parse_controls(m.controls, "--controls") : options.controls;
+  q.seeds = vm.count("seeds") ? studies::parse_seeds(m.seeds, "--seeds") : options.seeds;
+  // The control arms run at the preset's control seeds that this matrix runs, else at all of its seeds.
+  q.control_seeds.clear();
+  for (int s : options.control_seeds)
+    if (std::find(q.seeds.begin(), q.seeds.end(), s) != q.seeds.end()) q.control_seeds.push_back(s);
+  if (q.control_seeds.empty()) q.control_seeds = q.seeds;
   q.scenarios = vm.count("scenarios") ? studies::parse_scenario_list(m.scenarios) : options.scenarios;
   q.magnifications =
       vm.count("magnifications") ? studies::parse_magnifications(m.magnifications, "--magnifications") : options.magnifications;
@@ -347,7 +364,7 @@ int run_plan(const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!parse_command(args, opts, vm)) return 0;
   require_in("--jobs", jobs, "", Interval{1.0, 64.0, true, true});
-  if (!vm.count("threads")) threads = std::max(1, omp_get_max_threads() / jobs);
+  if (!vm.count("threads")) threads = choose_threads(jobs).per_run;
   require_in("--threads", threads, "", Interval{1.0, 1024.0, true, true});
   resolve_matrix_options(vm, matrix, q);
   const studies::MatrixPlan plan = studies::plan_matrix(q, threads, jobs);
@@ -514,7 +531,7 @@ int run_all(const std::vector<std::string>& args) {
       "spa-validate all: every scenario x m = 1, 3, 6 x seeds, each run as `spa-validate run` (resumable,\n"
       "finished runs skipped), then the analysis, the verdicts against reference/bands.ini, the plots and\n"
       "OUT/report/index.html. Presets: paper (Table 1 as printed; hours per run), nightly (a documented\n"
-      "reduction, under an hour on 2 cores with --jobs 2), smoke (the pipeline in well under a minute, for CI);\n"
+      "reduction, three seeds at every m: about 2 h on 2 cores with --jobs 2), smoke (the pipeline in well under a minute, for CI);\n"
       "`spa-validate list` shows every preset");
   opts.add_options()("help,h", "show this help");
   MatrixOptions matrix;
@@ -539,9 +556,12 @@ int run_all(const std::vector<std::string>& args) {
   int complete = 0, skipped = 0, interrupted = 0, locked = 0, failed = 0;
   const auto t0 = std::chrono::steady_clock::now();
   const std::string started = analysis::now_iso();
+  const ThreadChoice threads = choose_threads(q.jobs);
+  q.threads_per_run = threads.per_run;
+  std::printf("%s\n%s", threads_line(threads).c_str(), threads_warning(threads).c_str());
   write_study_json(q, preset, started, "");
   // What is ahead, from the same list the matrix runs (`spa-validate plan` shows it run by run).
-  const studies::MatrixPlan plan = studies::plan_matrix(q, std::max(1, omp_get_max_threads() / q.jobs), q.jobs);
+  const studies::MatrixPlan plan = studies::plan_matrix(q, threads.per_run, q.jobs);
   const auto complete_before = std::count_if(plan.runs.begin(), plan.runs.end(), [](const studies::PlannedRun& p) {
     return p.outline.state == studies::FolderState::complete;
   });

@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "analysis/seed_statistics.hpp"
 #include "analysis/vtk_particles.hpp"
 #include "solver/constants.hpp"
 #include "solver/drag/drag_model.hpp"
@@ -19,6 +20,8 @@
 #include "verdicts.hpp"
 
 namespace spa::reports {
+
+using analysis::t_quantile_975;
 
 namespace {
 

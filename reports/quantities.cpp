@@ -5,8 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numeric>
 
 #include "analysis/metrics.hpp"
+#include "analysis/run_record.hpp"
+#include "analysis/seed_statistics.hpp"
 #include "bands.hpp"
 #include "solver/registry.hpp"
 #include "solver/spa/scaling.hpp"
@@ -15,14 +18,19 @@ namespace spa::reports {
 
 namespace {
 
-using analysis::RunAnalysis, analysis::Study, analysis::BubbleLevel;
+using analysis::RunAnalysis, analysis::Study, analysis::BubbleLevel, analysis::SeedSamples;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Measured ok(double v) { return {Measured::ok, v, "", ""}; }
-Measured missing(const std::string& why) { return {Measured::missing, 0.0, why, ""}; }
-Measured unmeasurable(const std::string& why) { return {Measured::unmeasurable, 0.0, why, ""}; }
-Measured lower_bound(double v, const std::string& why) { return {Measured::lower_bound, v, why, ""}; }
+Measured measured(Measured::Kind kind, double v, const std::string& why) {
+  Measured x;
+  x.kind = kind, x.value = v, x.why = why;
+  return x;
+}
+Measured ok(double v) { return measured(Measured::ok, v, ""); }
+Measured missing(const std::string& why) { return measured(Measured::missing, 0.0, why); }
+Measured unmeasurable(const std::string& why) { return measured(Measured::unmeasurable, 0.0, why); }
+Measured lower_bound(double v, const std::string& why) { return measured(Measured::lower_bound, v, why); }
 
 // "m = 3", or "naive m = 3" for a control arm's bed (m = 1 is the original bed of every arm).
 std::string label(SpaMode arm, int m) {
@@ -110,6 +118,49 @@ Measured umf_relative_to_m1(const Band& b, int m, int seed, const Study& st) {
   return with_packing(u, {run, ref});
 }
 
+std::string values_text(const std::vector<double>& x) {
+  std::string s;
+  char v[32];
+  for (double u : x) std::snprintf(v, sizeof v, "%.4g", u), s += (s.empty() ? "" : ", ") + std::string(v);
+  return s;
+}
+
+std::vector<int> union_of(std::vector<int> a, const std::vector<int>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  std::sort(a.begin(), a.end());
+  a.erase(std::unique(a.begin(), a.end()), a.end());
+  return a;
+}
+
+// The error of the seeds' mean u_mf against the original seeds' mean, unpaired; nullopt (each
+// seed judged alone) when a side has fewer than 2 seeds or any u_mf is not a plain value.
+std::optional<Measured> umf_relative_across(const Band& b, int m, const Study& st) {
+  if (m == 1) return std::nullopt;
+  std::vector<double> u[2];
+  std::vector<int> seeds[2];
+  for (int side : {0, 1})
+    for (int seed : st.seeds_of(b.scenario, side == 0 ? m : 1)) {
+      const RunAnalysis* run = st.find(b.scenario, side == 0 ? m : 1, seed);
+      if (!run) return std::nullopt;
+      const Measured x = umf_of(*run);
+      if (x.kind != Measured::ok) return std::nullopt;
+      u[side].push_back(x.value), seeds[side].push_back(seed);
+    }
+  const std::optional<analysis::SeedEstimate> e = analysis::unpaired_relative(u[0], u[1]);
+  if (!e) return std::nullopt;
+  Measured out = ok(e->value);
+  out.ci_low = e->low, out.ci_high = e->high;
+  out.seeds = union_of(seeds[0], seeds[1]);
+  out.seeds_per_side = static_cast<int>(std::min(u[0].size(), u[1].size()));
+  out.student = true;
+  char dof[48];
+  std::snprintf(dof, sizeof dof, "; Welch's %.1f degrees of freedom", e->dof);
+  out.detail = "unpaired seeds (the beds of two m share no particle): u_mf at " + label(st.arm, m) + " (seeds " +
+               analysis::seeds_text(seeds[0]) + ") " + values_text(u[0]) + " m/s, at m = 1 (seeds " +
+               analysis::seeds_text(seeds[1]) + ") " + values_text(u[1]) + " m/s" + dof;
+  return out;
+}
+
 Measured H_L_mean_relative_error(const Band& b, int m, int seed, const Study& st) {
   const RunAnalysis *run = st.find(b.scenario, m, seed), *ref = st.find(b.scenario, 1, seed);
   if (!run) return no_run(b, m, seed, st);
@@ -166,6 +217,14 @@ Measured bubble_w1_ratio_to_m6(const Band& b, int m, int seed, const Study& st) 
   if (!l || !l1 || !l6) return unmeasurable("no bubble analysis at " + eps_text(b));
   const std::vector<double> d = diameters(*l), d1 = diameters(*l1), d6 = diameters(*l6);
   if (d1.empty()) return unmeasurable("no bubbles in the original bed at " + eps_text(b));
+  // The KS bands' minimum sample: a W1 of two bubbles decides nothing the KS test on them could not.
+  const double n_e = static_cast<double>(d.size()) * static_cast<double>(d1.size()) / static_cast<double>(d.size() + d1.size());
+  if (!d.empty() && n_e < analysis::kKsMinEffectiveSize) {
+    char why[160];
+    std::snprintf(why, sizeof why, "%zu bubbles at %s, %zu at m = 1 (%s): n_e = %.3g, below the %.0g a comparison needs",
+                  d.size(), label(*run).c_str(), d1.size(), eps_text(b).c_str(), n_e, analysis::kKsMinEffectiveSize);
+    return unmeasurable(why);
+  }
   // A bed without bubbles is as far from the original as can be.
   const double w = d.empty() ? kInf : analysis::wasserstein1(d, d1);
   const double w6 = d6.empty() ? kInf : analysis::wasserstein1(d6, d1);
@@ -218,9 +277,177 @@ Measured rise_velocity_ks_p_vs_m1(const Band& b, int m, int seed, const Study& s
   return ks_p_vs_m1(b, m, seed, st, "tracked bubbles", &analysis::rise_velocities);
 }
 
+// A bubble property at the band's eps_bcl on every seed of the arm at m: one sample a seed
+// that has the level (seeds without bubbles there keep an empty sample).
+struct SeedSet {
+  SeedSamples samples;
+  std::vector<int> seeds;
+};
+SeedSet seed_set(const Band& b, int m, const Study& st, std::vector<double> (*values)(const BubbleLevel&)) {
+  SeedSet out;
+  for (int seed : st.seeds_of(b.scenario, m))
+    if (const RunAnalysis* r = st.find(b.scenario, m, seed))
+      if (const BubbleLevel* l = r->level(b.eps_bcl.value_or(NAN))) out.samples.push_back(values(*l)), out.seeds.push_back(seed);
+  return out;
+}
+
+std::vector<double> pooled(const std::vector<const std::vector<double>*>& seeds) {
+  std::vector<double> out;
+  for (const std::vector<double>* s : seeds) out.insert(out.end(), s->begin(), s->end());
+  return out;
+}
+
+std::size_t total(const SeedSamples& s) {
+  std::size_t n = 0;
+  for (const std::vector<double>& v : s) n += v.size();
+  return n;
+}
+
+// Too few bubbles at m against m = 1 to compare at all: the pooled samples' effective size
+// over the seeds' design effect below what the KS p-value needs (the same rule for every
+// bubble band, so a W1 of two bubbles does not decide where the KS test on them cannot).
+std::optional<std::string> too_few(const Band& b, int m, const Study& st, const SeedSet& x, const SeedSet& x1, const char* what) {
+  const std::string counts = std::to_string(total(x.samples)) + " " + what + " in " + std::to_string(x.samples.size()) +
+                             " seeds at " + label(st.arm, m) + ", " + std::to_string(total(x1.samples)) + " in " +
+                             std::to_string(x1.samples.size()) + " at m = 1 (" + eps_text(b) + ")";
+  const std::optional<analysis::ClusteredKs> k = analysis::clustered_ks_p(x.samples, x1.samples);
+  if (!k) return counts + ": fewer than 2 seeds with " + what + " on a side";
+  if (k->n_e_eff < analysis::kKsMinEffectiveSize) {
+    char why[120];
+    std::snprintf(why, sizeof why, ": n_e = %.3g over the seeds' design effect %.2f is %.3g, below the %.0g a comparison needs",
+                  k->n_e, k->design_effect, k->n_e_eff, analysis::kKsMinEffectiveSize);
+    return counts + why;
+  }
+  return std::nullopt;
+}
+
+Measured from_bootstrap(const analysis::SeedEstimate& e, const SeedSet& x, const SeedSet& x1) {
+  Measured out = ok(e.value);
+  out.ci_low = e.low, out.ci_high = e.high;
+  out.seeds = union_of(x.seeds, x1.seeds);
+  out.seeds_per_side = static_cast<int>(std::min(x.samples.size(), x1.samples.size()));
+  return out;
+}
+
+// W1 ratio of the pooled samples, each m's seeds resampled for the interval.
+std::optional<Measured> bubble_w1_ratio_across(const Band& b, int m, const Study& st) {
+  const SeedSet x = seed_set(b, m, st, &analysis::diameters), x1 = seed_set(b, 1, st, &analysis::diameters),
+                x6 = seed_set(b, 6, st, &analysis::diameters);
+  if (x.samples.size() < 2 || x1.samples.size() < 2 || x6.samples.size() < 2) return std::nullopt;
+  if (total(x1.samples) == 0) return unmeasurable("no bubbles in the original beds at " + eps_text(b));
+  if (const auto why = too_few(b, m, st, x, x1, "bubbles")) return unmeasurable(*why);
+  const auto ratio = [](const analysis::ArmDraw& d) {
+    const std::vector<double> p = pooled(d[0]), p1 = pooled(d[1]), p6 = pooled(d[2]);
+    if (p1.empty()) return std::numeric_limits<double>::quiet_NaN();
+    const double w = p.empty() ? kInf : analysis::wasserstein1(p, p1), w6 = p6.empty() ? kInf : analysis::wasserstein1(p6, p1);
+    if (std::isinf(w) && std::isinf(w6)) return std::numeric_limits<double>::quiet_NaN();
+    if (w6 == 0.0) return w == 0.0 ? 1.0 : kInf;
+    return std::isinf(w6) ? 0.0 : w / w6;
+  };
+  Measured out = from_bootstrap(analysis::seed_bootstrap({x.samples, x1.samples, x6.samples}, ratio), x, x1);
+  out.seeds = union_of(out.seeds, x6.seeds);
+  out.detail = "the bubbles of every seed pooled per m (" + std::to_string(total(x.samples)) + " at " + label(st.arm, m) + ", " +
+               std::to_string(total(x1.samples)) + " at m = 1, " + std::to_string(total(x6.samples)) + " at " + label(st.arm, 6) +
+               "); 95% interval: the seeds resampled, 2000 draws";
+  if (std::isnan(out.value)) return unmeasurable("no bubbles at " + label(st.arm, m) + " nor at " + label(st.arm, 6) + " (" + eps_text(b) + ")");
+  return out;
+}
+
+// The KS test of the pooled samples with the seeds' design effect.
+std::optional<Measured> ks_across(const Band& b, int m, const Study& st, const char* what,
+                                  std::vector<double> (*values)(const BubbleLevel&)) {
+  const SeedSet x = seed_set(b, m, st, values), x1 = seed_set(b, 1, st, values);
+  if (x.samples.size() < 2 || x1.samples.size() < 2) return std::nullopt;
+  if (const auto why = too_few(b, m, st, x, x1, what)) return unmeasurable(*why);
+  const analysis::ClusteredKs k = *analysis::clustered_ks_p(x.samples, x1.samples);
+  Measured out = ok(k.p);
+  out.seeds = union_of(x.seeds, x1.seeds);
+  char d[200];
+  std::snprintf(d, sizeof d, " pooled over the seeds: KS D = %.3f, n_e = %.3g over the seeds' design effect %.2f = %.3g",
+                k.D, k.n_e, k.design_effect, k.n_e_eff);
+  out.detail = std::to_string(total(x.samples)) + " " + what + " at " + label(st.arm, m) + " (seeds " +
+               analysis::seeds_text(x.seeds) + "), " + std::to_string(total(x1.samples)) + " at m = 1 (seeds " +
+               analysis::seeds_text(x1.seeds) + ")" + d;
+  return out;
+}
+
+std::optional<Measured> bubble_ks_across(const Band& b, int m, const Study& st) {
+  return ks_across(b, m, st, "bubbles", &analysis::diameters);
+}
+std::optional<Measured> rise_velocity_ks_across(const Band& b, int m, const Study& st) {
+  return ks_across(b, m, st, "tracked bubbles", &analysis::rise_velocities);
+}
+
+// The mean W1 between a bed at m and an original bed (every pair of seeds) less the mean W1
+// between two original beds (every pair of distinct seeds), over the original's mean |x|:
+// 0 when SPA is as close to the original as the original is to itself. Both are distances
+// between two single beds, so their finite-sample parts are alike, and a difference of two
+// means is unbiased where their ratio is not (over 3 pairs of original seeds the ratio of
+// two alike distances averages 1.28, measured on synthetic beds). Seeds without a value at
+// the level are left out.
+std::optional<Measured> w1_over_m1_scatter_across(const Band& b, int m, const Study& st, const char* what,
+                                                  std::vector<double> (*values)(const BubbleLevel&)) {
+  SeedSet x = seed_set(b, m, st, values), x1 = seed_set(b, 1, st, values);
+  if (const auto why = too_few(b, m, st, x, x1, what)) return unmeasurable(*why);
+  for (SeedSet* s : {&x, &x1})
+    for (std::size_t k = s->samples.size(); k-- > 0;)
+      if (s->samples[k].empty()) s->samples.erase(s->samples.begin() + k), s->seeds.erase(s->seeds.begin() + k);
+  if (x.samples.size() < 2 || x1.samples.size() < 2) return std::nullopt;
+  const auto distances = [](const analysis::ArmDraw& d, double& cross, double& self) {
+    cross = self = 0.0;
+    int n_self = 0;
+    for (const std::vector<double>* a : d[0])
+      for (const std::vector<double>* r : d[1]) cross += analysis::wasserstein1(*a, *r);
+    cross /= static_cast<double>(d[0].size() * d[1].size());
+    for (std::size_t i = 0; i < d[1].size(); ++i)
+      for (std::size_t j = i + 1; j < d[1].size(); ++j)
+        if (d[1][i] != d[1][j]) self += analysis::wasserstein1(*d[1][i], *d[1][j]), ++n_self;  // a seed drawn twice is no pair
+    self = n_self ? self / n_self : std::numeric_limits<double>::quiet_NaN();
+  };
+  double scale = 0.0;  // the original's mean |x|, fixed: the yardstick is not resampled
+  std::size_t n1 = 0;
+  for (const std::vector<double>& s : x1.samples)
+    for (double v : s) scale += std::abs(v), ++n1;
+  scale /= static_cast<double>(n1);
+  if (!(scale > 0.0)) return unmeasurable("the original beds' " + std::string(what) + " are all 0 at " + eps_text(b));
+  const auto excess = [&](const analysis::ArmDraw& d) {
+    double cross, self;
+    distances(d, cross, self);
+    return (cross - self) / scale;
+  };
+  Measured out = from_bootstrap(analysis::seed_bootstrap({x.samples, x1.samples}, excess), x, x1);
+  analysis::ArmDraw as_is(2);
+  for (int a : {0, 1})
+    for (const std::vector<double>& s : (a == 0 ? x : x1).samples) as_is[a].push_back(&s);
+  double cross, self;
+  distances(as_is, cross, self);
+  char d[280];
+  std::snprintf(d, sizeof d, "W1 over the original's mean |x| (%.4g): %.3g between a bed at %s and an original bed (%zu pairs), "
+                "%.3g between two original beds (%zu pairs); 95%% interval: the seeds resampled, 2000 draws",
+                scale, cross / scale, label(st.arm, m).c_str(), x.samples.size() * x1.samples.size(), self / scale,
+                x1.samples.size() * (x1.samples.size() - 1) / 2);
+  out.detail = d;
+  return out;
+}
+
+std::optional<Measured> bubble_w1_scatter_across(const Band& b, int m, const Study& st) {
+  return w1_over_m1_scatter_across(b, m, st, "bubbles", &analysis::diameters);
+}
+std::optional<Measured> rise_velocity_w1_scatter_across(const Band& b, int m, const Study& st) {
+  return w1_over_m1_scatter_across(b, m, st, "tracked bubbles", &analysis::rise_velocities);
+}
+
+// Per seed there is no original scatter to judge by.
+Measured needs_seeds(const Band& b, int m, int seed, const Study& st) {
+  if (!st.find(b.scenario, m, seed)) return no_run(b, m, seed, st);
+  return unmeasurable("needs 2 or more seeds with bubbles at m = 1 and at " + label(st.arm, m) +
+                      ": the original beds' scatter among themselves is the yardstick");
+}
+
 constexpr std::array kQuantities{
-    Quantity{"umf_relative_to_m1", "-", false, "(u_mf(m) - u_mf(1)) / u_mf(1), same seed", &umf_relative_to_m1,
-             "defluidization"},
+    Quantity{"umf_relative_to_m1", "-", false,
+             "(u_mf(m) - u_mf(1)) / u_mf(1): of the seeds' means, unpaired; one seed a side: the same seed's",
+             &umf_relative_to_m1, "defluidization", &umf_relative_across},
     Quantity{"umf_over_wen_yu", "-", false, "u_mf(m) / Wen-Yu u_mf of the original particle", &umf_over_wen_yu,
              "defluidization"},
     Quantity{"umf", "m/s", false, "u_mf from the defluidization branch", &umf, "defluidization"},
@@ -230,14 +457,24 @@ constexpr std::array kQuantities{
              &H_L_mean_relative_error, "H_L"},
     Quantity{"breakthrough_delay", "s", false, "t_b(m) - t_b(previous m); never broken through = +inf",
              &breakthrough_delay, "H_L"},
-    Quantity{"bubble_w1_ratio_to_m6", "-", true, "W1(D_b(m), D_b(1)) / W1(D_b(6), D_b(1)) at eps_bcl",
-             &bubble_w1_ratio_to_m6, "bubble_sizes"},
+    Quantity{"bubble_w1_ratio_to_m6", "-", true, "W1(D_b(m), D_b(1)) / W1(D_b(6), D_b(1)) at eps_bcl, seeds pooled",
+             &bubble_w1_ratio_to_m6, "bubble_sizes", &bubble_w1_ratio_across},
     Quantity{"bubble_area_median", "m", true, "area-weighted median D_b at eps_bcl", &bubble_area_median,
              "bubble_sizes"},
-    Quantity{"bubble_ks_p_vs_m1", "-", true, "two-sample KS p-value of D_b(m) against D_b(1) at eps_bcl",
-             &bubble_ks_p_vs_m1, "bubble_sizes"},
-    Quantity{"rise_velocity_ks_p_vs_m1", "-", true, "two-sample KS p-value of u_b(m) against u_b(1) at eps_bcl",
-             &rise_velocity_ks_p_vs_m1, "rise_velocity"},
+    Quantity{"bubble_ks_p_vs_m1", "-", true,
+             "two-sample KS p-value of D_b(m) against D_b(1) at eps_bcl, seeds pooled with their design effect",
+             &bubble_ks_p_vs_m1, "bubble_sizes", &bubble_ks_across},
+    Quantity{"rise_velocity_ks_p_vs_m1", "-", true,
+             "two-sample KS p-value of u_b(m) against u_b(1) at eps_bcl, seeds pooled with their design effect",
+             &rise_velocity_ks_p_vs_m1, "rise_velocity", &rise_velocity_ks_across},
+    Quantity{"bubble_w1_excess_over_m1_scatter", "-", true,
+             "W1 of D_b between a bed at m and an original bed, less W1 between two original beds, over the original's "
+             "mean D_b, at eps_bcl",
+             &needs_seeds, "bubble_sizes", &bubble_w1_scatter_across},
+    Quantity{"rise_velocity_w1_excess_over_m1_scatter", "-", true,
+             "W1 of u_b between a bed at m and an original bed, less W1 between two original beds, over the original's "
+             "mean |u_b|, at eps_bcl",
+             &needs_seeds, "rise_velocity", &rise_velocity_w1_scatter_across},
 };
 
 }  // namespace

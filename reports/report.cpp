@@ -151,7 +151,7 @@ std::string verdict_rows(const std::vector<Verdict>& verdicts, const std::set<st
       measured += std::string(" (95%: ").append(format_value(v.ci_low, "-"));
       measured += std::string(" to ").append(format_value(v.ci_high, "-")).append(")");
     }
-    if (v.samples.size() > 1) measured += ", " + std::to_string(v.samples.size()) + " seeds";
+    if (v.seeds.size() > 1) measured += ", seeds " + analysis::seeds_text(v.seeds) + (v.across_seeds ? " pooled" : "");
     const std::string status = status_name(v.status);
     h << "<tr class=\"" << status << "\"><td><b>" << status << "</b></td><td>" << escape_markup(v.band.id)
       << "</td><td>" << escape_markup(v.band.scenario) << "</td><td>" << (v.control() ? std::string(mode_name(v.arm)) + " " : "") << v.m << "</td><td>"
@@ -166,6 +166,13 @@ std::string verdict_rows(const std::vector<Verdict>& verdicts, const std::set<st
       << "</td></tr>\n";
   }
   return h.str();
+}
+
+// What would decide an INCONCLUSIVE interval, in its cell: " · ~8 seeds decide".
+std::string decide_text(const Verdict& v) {
+  if (v.status != Status::inconclusive || v.seeds_to_decide == 0) return "";
+  return v.seeds_to_decide > 0 ? " <small>· ~" + std::to_string(v.seeds_to_decide) + " seeds decide</small>"
+                               : " <small>· no seeds decide</small>";
 }
 
 // A verdict's place in the summary grid (the tests find a verdict's cell by it).
@@ -211,7 +218,7 @@ std::string summary_grid(const std::vector<Verdict>& verdicts, const std::set<st
       const std::string status = status_name(v.status), value = escape_markup(value_text(v));
       h << "<td class=\"" << status << "\" id=\"" << escape_markup(cell_id(v)) << "\"><details><summary><b>" << status
         << "</b> " << (plot_ids.count(v.plot) ? "<a href=\"#" + escape_markup(v.plot) + "\">" + value + "</a>" : value)
-        << "</summary>" << escape_markup(v.note.empty() ? "no note" : v.note) << "</details></td>";
+        << decide_text(v) << "</summary>" << escape_markup(v.note.empty() ? "no note" : v.note) << "</details></td>";
     }
     h << "</tr>\n";
   }
@@ -272,10 +279,6 @@ std::string figures(const std::vector<Plot>& plots, const std::string& plot_dir,
     h << "</figcaption></figure>\n";
   }
   return h.str();
-}
-
-std::string metric_key(const analysis::MetricRow& r) {
-  return r.scenario + "|" + std::to_string(r.m) + "|" + std::to_string(r.seed) + "|" + r.name;
 }
 
 // The verdicts of two sets paired by band, m and arm; a verdict one set lacks (say, a
@@ -370,7 +373,9 @@ std::string report_html(const analysis::Study& st, const std::vector<Verdict>& v
     << "<tr><td>runs</td><td>" << escape_markup(st.record.started) << (st.record.finished.empty() ? "" : " to " + escape_markup(st.record.finished))
     << "</td></tr><tr><td>host</td><td>" << escape_markup(st.record.host) << "</td></tr>"
     << "<tr><td>threads</td><td>" << st.record.threads << (st.record.jobs ? " (" + std::to_string(st.record.jobs) + " jobs)" : "")
-    << "</td></tr><tr><td>seeds</td><td>" << st.record.seeds << "</td></tr>"
+    << "</td></tr><tr><td>seeds</td><td>" << analysis::seeds_text(st.record.seeds)
+    << (st.record.control_seeds.empty() || st.record.controls.empty() ? "" : " (controls: " + analysis::seeds_text(st.record.control_seeds) + ")")
+    << "</td></tr>"
     << "<tr><td>models</td><td>" << escape_markup(models_of(st)) << "</td></tr>";
   std::string sets;
   for (const std::string& s : st.record.sets) sets += s + " ";
@@ -496,6 +501,11 @@ CompareResult build_comparison(const CompareRequest& q) {
                            : fs::path(q.out_dir);
   const std::size_t pairs = std::min(out.a.size(), out.b.size());
   for (std::size_t k = 0; k < pairs; ++k) out.differ += verdicts_differ(out.a[k], out.b[k]);
+  out.bands = band_changes(out.a, out.b);
+  out.metrics = metric_changes(out.metrics_a, out.metrics_b);
+  out.exit_status = compare_exit_status(out.bands);
+  int lost = 0, changed = 0;
+  for (const BandChange& c : out.bands) lost += c.lost_pass, changed += c.value.change == Change::changed;
   const auto counts = [](const std::vector<Verdict>& v) {
     std::map<Status, int> n;
     for (const Verdict& x : v)
@@ -514,33 +524,32 @@ CompareResult build_comparison(const CompareRequest& q) {
     << ", revision " << escape_markup(a.record.revision) << ")</td></tr><tr><td>B</td><td>" << escape_markup(fs::absolute(q.dir_b).string())
     << " (preset " << escape_markup(b.record.preset) << ", " << escape_markup(models_of(b)) << ", revision " << escape_markup(b.record.revision)
     << ")</td></tr><tr><td>written</td><td>" << analysis::now_iso() << "</td></tr></table>\n";
-  h << "<p id=\"summary\"><b>" << out.differ << " of " << pairs << " verdicts differ in status or value</b> (marked ≠ below). "
-    << "SPA arm, A: " << counts(out.a) << "; B: " << counts(out.b) << ".</p>\n";
+  h << "<p id=\"summary\"><b>" << out.differ << " of " << pairs << " verdicts differ in status or value</b> (marked ≠ below); "
+    << "<b>" << lost << " band(s) PASS in A and FAIL in B</b>" << (lost ? " (compare exits with status 1)" : "") << "; " << changed
+    << " band value(s) changed beyond the seeds' 95% interval. SPA arm, A: " << counts(out.a) << "; B: " << counts(out.b)
+    << ".</p>\n<p>A band's value is SPA's accuracy (its error against the original, or its distance from it); "
+       "the metrics below at m = 1 say whether the original bed itself changed. \"changed\": the 95% interval of B − A "
+       "over the seeds excludes 0; \"no change detected\": it does not, with the smallest change these seeds would "
+       "find at 80% power; \"cannot tell\": too few seeds (reports/change.hpp).</p>\n";
   h << "<h2>Verdicts</h2>\n<table><tr><th></th><th>band</th><th>scenario</th><th>m</th><th>A</th><th>A value</th><th>B</th>"
-       "<th>B value</th><th>passes within</th><th>paper</th></tr>\n";
+       "<th>B value</th><th>B − A over the seeds</th><th>passes within</th><th>paper</th></tr>\n";
   for (std::size_t k = 0; k < pairs; ++k) {
     const Verdict &va = out.a[k], &vb = out.b[k];
     h << "<tr><td>" << (verdicts_differ(va, vb) ? "≠" : "") << "</td><td>" << escape_markup(va.band.id) << "</td><td>" << escape_markup(va.band.scenario) << "</td><td>"
       << escape_markup(arm_label(va)) << "</td><td class=\"" << status_name(va.status) << "\">" << status_name(va.status)
       << "</td><td>" << escape_markup(value_text(va)) << "</td><td class=\"" << status_name(vb.status) << "\">"
-      << status_name(vb.status) << "</td><td>" << escape_markup(value_text(vb)) << "</td><td>"
-      << escape_markup(va.band.describe()) << "</td><td>" << escape_markup(va.band.paper) << "</td></tr>\n";
+      << status_name(vb.status) << "</td><td>" << escape_markup(value_text(vb)) << "</td><td class=\""
+      << (out.bands[k].lost_pass ? "FAIL" : "") << "\">" << (out.bands[k].lost_pass ? "<b>lost its PASS</b>; " : "")
+      << escape_markup(change_text(out.bands[k].value)) << "</td><td>" << escape_markup(va.band.describe()) << "</td><td>"
+      << escape_markup(va.band.paper) << "</td></tr>\n";
   }
-  h << "</table>\n<h2>Metrics</h2>\n<table><tr><th>scenario</th><th>m</th><th>seed</th><th>metric</th><th>A</th><th>B</th></tr>\n";
-  std::map<std::string, std::pair<const analysis::MetricRow*, const analysis::MetricRow*>> rows;
-  std::vector<std::string> order;
-  for (const analysis::MetricRow& r : out.metrics_a) order.push_back(metric_key(r)), rows[metric_key(r)].first = &r;
-  for (const analysis::MetricRow& r : out.metrics_b) {
-    if (!rows.count(metric_key(r))) order.push_back(metric_key(r));
-    rows[metric_key(r)].second = &r;
-  }
-  for (const std::string& key : order) {
-    const auto [ra, rb] = rows[key];
-    const analysis::MetricRow& any = ra ? *ra : *rb;
-    h << "<tr><td>" << escape_markup(any.scenario) << "</td><td>" << any.m << "</td><td>" << any.seed << "</td><td>"
-      << escape_markup(any.name) << "</td><td>" << (ra ? escape_markup(format_value(ra->value, ra->units)) : "absent")
-      << "</td><td>" << (rb ? escape_markup(format_value(rb->value, rb->units)) : "absent") << "</td></tr>\n";
-  }
+  h << "</table>\n<h2>Metrics over the seeds</h2>\n<table><tr><th>scenario</th><th>m</th><th>metric</th><th>A (seeds)</th>"
+       "<th>B (seeds)</th><th>B − A</th></tr>\n";
+  for (const QuantityChange& c : out.metrics)
+    h << "<tr><td>" << escape_markup(c.scenario) << "</td><td>" << c.m << "</td><td>" << escape_markup(c.name) << "</td><td>"
+      << escape_markup(format_value(c.a, c.units)) << " (" << c.seeds_a << ")</td><td>" << escape_markup(format_value(c.b, c.units))
+      << " (" << c.seeds_b << ")</td><td class=\"" << (c.change == Change::changed ? "INCONCLUSIVE" : "") << "\">"
+      << escape_markup(change_text(c)) << "</td></tr>\n";
   h << "</table>\n<h2>Plots (A solid, B dashed)</h2>\n" << figures(plots, plot_dir.string(), "plots/") << "</body></html>\n";
   out.html = (dir / "index.html").string();
   io::write_file_atomically(out.html, h.str());

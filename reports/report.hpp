@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "change.hpp"
 #include "plots.hpp"
 #include "analysis/study.hpp"
 #include "verdicts.hpp"
@@ -44,6 +45,9 @@ struct CompareResult {
   std::vector<Verdict> a, b;  // aligned: a[k] and b[k] are one band, scenario and arm
   std::vector<analysis::MetricRow> metrics_a, metrics_b;
   int differ = 0;  // pairs that verdicts_differ
+  std::vector<BandChange> bands;         // per aligned pair (pointing into a and b)
+  std::vector<QuantityChange> metrics;   // per scenario, m and metric, over the seeds
+  int exit_status = 0;                   // compare_exit_status(bands)
 };
 
 // A verdict differs when its status or its measured value (as printed) does: a new model

@@ -13,6 +13,7 @@
 #include "reports/quantities.hpp"
 #include "reports/sensitivity.hpp"
 #include "analysis/json.hpp"
+#include "analysis/seed_statistics.hpp"
 #include "solver/params.hpp"
 
 #include <nlohmann/json.hpp>
@@ -22,6 +23,7 @@ namespace spa::reports {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using analysis::t_quantile_975;
 
 std::string plot_for(const Band& b) { return std::string(find_quantity(b.quantity).plot) + "_" + b.scenario; }
 
@@ -37,14 +39,6 @@ const char* status_name(Status s) {
   return "?";
 }
 
-double t_quantile_975(int dof) {
-  static const double table[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                                 2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-                                 2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
-  if (dof < 1) return kNaN;
-  if (dof <= 30) return table[dof - 1];
-  return 1.960 + 2.4 / dof;  // within 0.1% of the exact quantile beyond 30 degrees of freedom
-}
 
 namespace {
 
@@ -62,6 +56,28 @@ void judge_each_seed(Verdict& v, const Band& band) {
   if (n == 1) v.note = "only a lower bound, and it lies below the band's top: it decides nothing";
   else v.note = "seeds disagree or only bound the value (" + std::to_string(inside) + " inside the band, " +
                 std::to_string(outside) + " outside, of " + std::to_string(n) + ")";
+}
+
+// The interval against the band; an interval across an edge gets the seeds that would decide it.
+void decide_on_interval(Verdict& v, int seeds_per_side, bool student) {
+  const Band& band = v.band;
+  if (band.contains(v.ci_low) && band.contains(v.ci_high)) {
+    v.status = Status::pass;
+    return;
+  }
+  if (v.ci_high < band.low || v.ci_low > band.high) {
+    v.status = Status::fail;
+    return;
+  }
+  v.status = Status::inconclusive;
+  const double edge = v.ci_low < band.low && band.low <= v.ci_high ? band.low : band.high;
+  const std::optional<int> n = analysis::seeds_to_decide(v.value, v.ci_low, v.ci_high, edge, seeds_per_side, student);
+  v.seeds_to_decide = n ? *n : -1;
+  char at[64];
+  std::snprintf(at, sizeof at, "%d seeds", seeds_per_side);
+  v.note = "the 95% interval (" + std::string(at) + (v.across_seeds ? " a side" : "") + ") straddles the band's edge: " +
+           (n ? "about " + std::to_string(*n) + " seeds" + (v.across_seeds ? " a side" : "") + " would decide it at the observed spread"
+              : std::string("no number of seeds would decide it at this value (on the edge, or over 200 seeds)"));
 }
 
 }  // namespace
@@ -95,12 +111,7 @@ Verdict judge(const Band& band, int m, const std::vector<double>& samples, const
   const double half = t_quantile_975(static_cast<int>(samples.size()) - 1) * std::sqrt(ss / (n - 1.0)) / std::sqrt(n);
   v.ci_low = v.value - half;
   v.ci_high = v.value + half;
-  if (band.contains(v.ci_low) && band.contains(v.ci_high)) v.status = Status::pass;
-  else if (v.ci_high < band.low || v.ci_low > band.high) v.status = Status::fail;
-  else {
-    v.status = Status::inconclusive;
-    v.note = "the 95% interval of the mean straddles the band's edge: more seeds would decide";
-  }
+  decide_on_interval(v, static_cast<int>(samples.size()), true);
   return v;
 }
 
@@ -111,6 +122,30 @@ std::string arm_label(const Verdict& v) {
 namespace {
 
 std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : b.empty() ? a : a + "; " + b; }
+
+// A quantity measured on every seed at once: its interval judged, or a p-value as it is.
+Verdict judge_across(const Band& b, int m, const analysis::Study& st, const Measured& x) {
+  Verdict v = judge(b, m, {});
+  v.arm = st.arm;
+  v.seeds = x.seeds;
+  v.across_seeds = true;
+  if (x.kind == Measured::missing || x.kind == Measured::unmeasurable) {
+    v.status = x.kind == Measured::missing ? Status::not_run : Status::inconclusive;
+    v.note = join(x.kind == Measured::missing ? x.why : "not measurable: " + x.why, x.detail);
+    return v;
+  }
+  v.value = x.value;
+  v.ci_low = x.ci_low, v.ci_high = x.ci_high;
+  if (std::isfinite(v.ci_low) && std::isfinite(v.ci_high) && std::isfinite(v.value)) decide_on_interval(v, x.seeds_per_side, x.student);
+  else if (!std::isnan(x.ci_low) || !std::isnan(x.ci_high)) {
+    v.status = Status::inconclusive;  // a bootstrap with too few finite draws
+    v.note = "the seeds' resamples rarely give a value: no interval";
+  } else {
+    v.status = b.contains(v.value) ? Status::pass : Status::fail;
+  }
+  v.note = join(x.detail, v.note);
+  return v;
+}
 
 // One band at one m, measured on every seed of the study (or of a control's view of it).
 Verdict evaluate_one(const Band& b, int m, const analysis::Study& st) {
@@ -123,13 +158,16 @@ Verdict evaluate_one(const Band& b, int m, const analysis::Study& st) {
     v.note = "applies to the preset(s) " + presets + ", not " + st.record.preset;
     return v;
   }
+  const Quantity& quantity = find_quantity(b.quantity);
+  if (quantity.across_seeds)
+    if (const std::optional<Measured> x = quantity.across_seeds(b, m, st)) return judge_across(b, m, st, *x);
   std::vector<double> samples;
   std::vector<bool> bounds;
   std::vector<int> seeds;
   std::string missing_why, unmeasurable_why, details;
   const std::vector<int> all_seeds = st.seeds_of(b.scenario, m);
   for (int seed : all_seeds) {
-    const Measured x = find_quantity(b.quantity).measure(b, m, seed, st);
+    const Measured x = quantity.measure(b, m, seed, st);
     const std::string per_seed = all_seeds.size() > 1 ? "seed " + std::to_string(seed) + ": " : "";
     details = join(details, x.detail.empty() ? "" : per_seed + x.detail);
     if (x.kind == Measured::ok || x.kind == Measured::lower_bound) {
@@ -210,7 +248,8 @@ std::string verdicts_json(const std::vector<Verdict>& verdicts, const analysis::
     for (std::size_t s = 0; s < v.seeds.size(); ++s) js << (s ? ", " : "") << v.seeds[s];
     js << "], \"low\": " << json_number(v.band.low) << ", \"high\": " << json_number(v.band.high) << ", \"band_text\": \""
        << json_escape(v.band.describe()) << "\", \"units\": \"" << json_escape(v.band.units) << "\", \"paper\": \""
-       << json_escape(v.band.paper) << "\", \"source\": \"" << json_escape(v.band.source) << "\", \"note\": \""
+       << json_escape(v.band.paper) << "\", \"source\": \"" << json_escape(v.band.source) << "\", \"across_seeds\": " << (v.across_seeds ? "true" : "false")
+       << ", \"seeds_to_decide\": " << v.seeds_to_decide << ", \"note\": \""
        << json_escape(v.note) << "\", \"plot\": \"" << json_escape(v.plot) << "\"}";
   }
   js << "\n  ],\n  \"sensitivity\": [";

@@ -2,12 +2,29 @@
 // Verdicts: every band of reference/bands.ini checked on a study, per magnification.
 //
 //   PASS          the measured value (one seed) or its 95% confidence interval (several
-//                 seeds: mean ± t_{0.975, n−1} s / sqrt(n), Student's t) lies in the band
+//                 seeds: see below) lies in the band
 //   FAIL          the value, or the whole interval, lies outside the band
 //   INCONCLUSIVE  the interval straddles an edge of the band (more seeds would decide), or
 //                 the runs exist but the quantity cannot be measured from them (e.g. no
 //                 bubbles in the original bed) — the note says which
 //   NOT-RUN       the band does not apply to this preset, or the runs it needs are absent
+//
+// Several seeds. The beds of two m share no particle (an m = 3 bed is a new pour, not a
+// coarsened copy of the m = 1 bed of its seed number), so nothing is paired by seed where the
+// quantity allows otherwise (reports/quantities.hpp's across_seeds, analysis/seed_statistics.hpp):
+//   u_mf's error     unpaired: the seeds' mean at m against the original seeds' mean, Welch's
+//                    interval with the delta method (needs 2 seeds a side)
+//   bubble bands     the bubbles (D_b per snapshot, u_b per track) of every seed pooled, and
+//                    intervals or p-values that count seeds, not bubbles (the bubbles of one
+//                    bed are not independent draws): a bootstrap over seeds, or the KS test with
+//                    its effective size over the seeds' design effect
+//   per seed         every other quantity (H_L's error, a breakthrough delay, a u_mf that is
+//                    only a bound), and any of the above with one seed a side: the quantity on
+//                    each seed number's own pair of beds, mean ± t_{0.975, n−1} s / sqrt(n). A
+//                    distance between two curves (H_L) is one draw per pair, whichever beds are
+//                    paired, so pairing by seed number costs nothing there.
+// An INCONCLUSIVE interval's note says how many seeds a side would decide it at the observed
+// spread (seeds_to_decide), and the report's cell shows it.
 //
 // Edges belong to the band. With a sample that is infinite (a bed that never broke
 // through) or only a lower bound (a bed that never fluidized has u_mf > its largest u0),
@@ -49,6 +66,10 @@ struct Verdict {
   std::string note;              // why, when not a plain PASS/FAIL
   std::string plot;              // plot id (reports/plots.hpp) that shows the quantity
   bool applies = true;           // false: NOT-RUN because the band is for other presets
+  bool across_seeds = false;     // measured on every seed at once (samples then empty)
+  // INCONCLUSIVE on an interval: seeds a side that would decide it at the observed spread;
+  // 0 when not estimated, -1 when no number would (the value lies on the edge, or over 200).
+  int seeds_to_decide = 0;
 
   bool control() const { return arm != SpaMode::spa; }
 };
@@ -64,8 +85,6 @@ std::vector<Verdict> evaluate(const std::vector<Band>& bands, const analysis::St
 // "m = 3", "naive m = 3".
 std::string arm_label(const Verdict& v);
 
-// Two-sided 95% Student t quantile for `dof` degrees of freedom (dof >= 1).
-double t_quantile_975(int dof);
 
 // Outputs: the machine-readable list, a JUnit file (one test case per band and m;
 // what fails → <failure>, the rest of NOT-RUN and INCONCLUSIVE → <skipped>; every control

@@ -66,7 +66,8 @@ MatrixRequest matrix_of_study(const std::string& dir, const analysis::StudyRecor
   const StudyOptions preset = read_study_options(q.preset_file);
   q.sets = record.sets;
   q.out_dir = dir;
-  q.n_seeds = std::max(1, record.seeds);
+  if (!record.seeds.empty()) q.seeds = record.seeds;
+  q.control_seeds = record.control_seeds;
   q.jobs = std::max(1, record.jobs);
   q.drag = record.drag;
   q.cohesion = record.cohesion;

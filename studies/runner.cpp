@@ -513,7 +513,7 @@ std::vector<RunRequest> matrix_runs(const MatrixRequest& m) {
   const int largest_m = *std::max_element(m.magnifications.begin(), m.magnifications.end());
   for (int mag : m.magnifications)
     for (const std::string& name : names)
-      for (int seed = 1; seed <= m.n_seeds; ++seed) {
+      for (int seed : m.seeds) {
         RunRequest q;
         q.scenario_file = (fs::path(m.scenario_dir) / (name + ".ini")).string();
         q.preset_file = m.preset_file;
@@ -531,6 +531,8 @@ std::vector<RunRequest> matrix_runs(const MatrixRequest& m) {
         q.output_interval = m.output_interval;
         runs.push_back(q);
         if (mag == 1) continue;  // a control at m = 1 is the original bed itself
+        const std::vector<int>& control_seeds = m.control_seeds.empty() ? m.seeds : m.control_seeds;
+        if (std::find(control_seeds.begin(), control_seeds.end(), seed) == control_seeds.end()) continue;
         for (SpaMode control : m.controls) {
           q.spa.mode = control;
           runs.push_back(q);
@@ -547,7 +549,7 @@ std::vector<RunReport> run_matrix(const MatrixRequest& m, const RunDone& done, c
   std::exception_ptr failure;
   bool stopped_for_failure = false;
   const int jobs = std::max(1, std::min<int>(m.jobs, static_cast<int>(runs.size())));
-  const int threads_each = std::max(1, omp_get_max_threads() / jobs);
+  const int threads_each = m.threads_per_run > 0 ? m.threads_per_run : std::max(1, omp_get_max_threads() / jobs);
   auto worker = [&](int slot) {
     omp_set_num_threads(threads_each);
     for (std::size_t k; (k = next++) < runs.size();) {

@@ -80,7 +80,7 @@ using RunProgress = std::function<void(const RunState&)>;
 RunReport run_scenario(const RunRequest& request, const RunProgress& progress = {});
 
 // The matrix: every scenario file in scenario_dir (or those named in `scenarios`) x m in
-// `magnifications` x seeds 1..n_seeds (and its control arms), run by `jobs` workers side by side (the OpenMP threads split among
+// `magnifications` x `seeds` (and its control arms, at `control_seeds`), run by `jobs` workers side by side (the OpenMP threads split among
 // them). `drag` and `cohesion` ("" = as in the files) replace the model of every scenario
 // (cohesion: of the scenarios that have one). A failed SPA run stops the matrix (every
 // other run checkpoints) and throws its SimulationError; a failed control run is reported
@@ -91,13 +91,15 @@ struct MatrixRequest {
   std::string preset_file;
   std::vector<std::string> sets;
   std::string out_dir = "results";
-  int n_seeds = 1;
+  std::vector<int> seeds{1};
+  std::vector<int> control_seeds;  // empty: the control arms run at `seeds`
   int jobs = 1;
+  int threads_per_run = 0;  // 0: OpenMP's threads over the jobs
   std::string drag, cohesion;
   double output_interval = 0.01;
   bool strict = false;  // the report: INCONCLUSIVE fails (recorded in study.json)
   // Control arms (solver/spa/scaling.hpp's modes other than spa), each run beside SPA at
-  // every m > 1 of the ladder, with the same seeds.
+  // every m > 1 of the ladder, with the same seed numbers (a control's pour is its own).
   std::vector<SpaMode> controls;
   std::vector<std::string> scenarios;  // empty: every scenario of scenario_dir
   std::vector<int> magnifications{kPaperMagnifications.begin(), kPaperMagnifications.end()};

@@ -216,13 +216,15 @@ StudyOptions study_options_of(const std::string& preset_path, int depth) {
     else if (v.key == "study.magnifications") o.magnifications = parse_magnifications(v.value, origin);
     else if (v.key == "study.scenarios") o.scenarios = split_list(v.value);  // the matrix checks them against its folder
     else if (v.key == "study.banner") o.banner = v.value;
+    else if (v.key == "study.seeds") o.seeds = parse_seeds(v.value, origin);
+    else if (v.key == "study.control_seeds") o.control_seeds = parse_seeds(v.value, origin);
     else if (v.key == "study.strict") {
       if (v.value != "true" && v.value != "false")
         throw ParameterError(origin + " = '" + v.value + "'; allowed: true, false");
       o.strict = v.value == "true";
     } else {
       throw ParameterError(v.origin + ": unknown key '" + v.key +
-                           "'; known in [study]: base, strict, controls, scenarios, magnifications, banner");
+                           "'; known in [study]: base, strict, controls, control_seeds, scenarios, magnifications, seeds, banner");
     }
   }
   return o;
@@ -256,6 +258,41 @@ std::vector<int> parse_magnifications(const std::string& list, const std::string
       throw ParameterError(origin + ": '" + item + "' is not a magnification of the ladder " + ladder);
   if (out.empty()) throw ParameterError(origin + ": no magnification given; the ladder is " + ladder);
   return out;
+}
+
+std::vector<int> parse_seeds(const std::string& text, const std::string& origin) {
+  constexpr int kMaxSeed = 1000;
+  const auto number = [&](const std::string& item) {
+    std::size_t used = 0;
+    int n = 0;
+    try {
+      n = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || n < 1 || n > kMaxSeed)
+      throw ParameterError(origin + ": '" + item + "' is not a seed (a whole number 1 to " + std::to_string(kMaxSeed) +
+                           "); give a count N (seeds 1..N), a range A-B or a list A, B, C");
+    return n;
+  };
+  std::vector<int> seeds;
+  const std::vector<std::string> items = split_list(text);
+  if (items.size() == 1 && items[0].find('-') != std::string::npos) {
+    const std::string& r = items[0];
+    const int a = number(trim(r.substr(0, r.find('-')))), b = number(trim(r.substr(r.find('-') + 1)));
+    if (a > b) throw ParameterError(origin + ": the range " + r + " runs backwards");
+    for (int s = a; s <= b; ++s) seeds.push_back(s);
+  } else if (items.size() == 1 && text.find(',') == std::string::npos) {
+    for (int s = 1; s <= number(items[0]); ++s) seeds.push_back(s);
+  } else {
+    for (const std::string& item : items) {
+      const int s = number(item);
+      if (std::find(seeds.begin(), seeds.end(), s) != seeds.end()) throw ParameterError(origin + ": seed " + item + " is given twice");
+      seeds.push_back(s);
+    }
+  }
+  if (seeds.empty()) throw ParameterError(origin + ": no seed given");
+  return seeds;
 }
 
 std::vector<std::string> parse_scenario_list(const std::string& list) { return split_list(list); }

@@ -84,6 +84,8 @@ struct StudyOptions {
   std::vector<std::string> scenarios;  // empty: every scenario of the folder
   std::vector<int> magnifications{kPaperMagnifications.begin(), kPaperMagnifications.end()};
   std::string banner;  // what the report says first of a study on this preset ("" = nothing)
+  std::vector<int> seeds{1};      // seeds = 3 (1..3), 4-6 or 1, 5, 9
+  std::vector<int> control_seeds;  // control_seeds = ...: the control arms' (empty: `seeds`)
 };
 StudyOptions read_study_options(const std::string& preset_path);
 
@@ -94,6 +96,11 @@ std::string preset_file(const std::string& preset);
 
 // The preset a preset extends (its study.base, resolved), or "" when it extends none.
 std::string preset_base(const std::string& preset_path);
+
+// Seeds: "N" is seeds 1..N (a count, as --seeds always took it), "A-B" the range, "A, B, C"
+// the list; each seed >= 1 and at most 1000, each once, in the order given. ParameterError
+// naming `origin` otherwise.
+std::vector<int> parse_seeds(const std::string& text, const std::string& origin);
 
 // "1, 3, 6": magnifications of the ladder (solver/spa/scaling.hpp), in its order, each once;
 // ParameterError naming `origin` for any other.

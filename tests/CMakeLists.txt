@@ -40,6 +40,7 @@ spa_add_layer_tests(spa_analysis_tests spa_analysis
   analysis/test_holds.cpp
   analysis/test_mixing.cpp
   analysis/test_metrics.cpp
+  analysis/test_seed_statistics.cpp
   analysis/test_vtk.cpp
   analysis/test_bubbles.cpp
   analysis/test_study.cpp
@@ -69,6 +70,8 @@ spa_add_layer_tests(spa_regression_tests spa_studies regression/test_regression.
 spa_add_layer_tests(spa_reports_tests spa_reports
   reports/test_plots.cpp
   reports/test_verdicts.cpp
+  reports/test_seed_verdicts.cpp
+  reports/test_change.cpp
   reports/test_mesh_effect.cpp
   reports/test_controls.cpp
   reports/test_findings.cpp
@@ -79,6 +82,7 @@ spa_add_layer_tests(spa_reports_tests spa_reports
 # layer order of every source file.
 spa_add_layer_tests(spa_app_tests spa_app
   app/test_commands.cpp
+  app/test_threads.cpp
   app/test_kill.cpp
   app/test_all_report.cpp
   app/test_layers.cpp
@@ -136,7 +140,7 @@ spa_add_cli_test(cli.plan_lists_the_smoke_matrix 0
                  plan --preset smoke --controls naive --threads 1 --jobs 2 --out cli_plan_unused)
 # No preset is a choice to make, not the paper's weeks: each command that starts a matrix
 # refuses and lists every preset with its estimate.
-set(preset_menu "give --preset: .*nightly +20 runs, [0-9]+h.*paper +12 runs, [0-9]+h.*smoke +12 runs, [0-9]+s")
+set(preset_menu "give --preset: .*nightly +44 runs, [0-9]+h.*paper +12 runs, [0-9]+h.*smoke +12 runs, [0-9]+s")
 spa_add_cli_test(cli.all_needs_a_preset_and_lists_them_with_their_cost 2 "${preset_menu}" all --out cli_unused)
 spa_add_cli_test(cli.plan_needs_a_preset_and_lists_them_with_their_cost 2 "${preset_menu}" plan --out cli_unused)
 spa_add_cli_test(cli.submit_needs_a_preset_and_lists_them_with_their_cost 2 "${preset_menu}"

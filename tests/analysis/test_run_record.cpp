@@ -114,7 +114,7 @@ TEST(StudyRecord, ReadsBackWhatWasWritten) {
   EXPECT_FALSE(read_study_record(dir.path().string())) << "no study.json";
   const StudyRecord q{.preset = "nightly", .drag = "di_felice", .cohesion = "", .host = "h", .revision = "r",
                       .build = "b", .started = "s", .finished = "f", .sets = {"a.b=1", "c.d=\"2\""},
-                      .jobs = 2, .seeds = 3, .threads = 16, .strict = true, .controls = {SpaMode::naive},
+                      .jobs = 2, .seeds = {4, 5, 6}, .control_seeds = {4}, .threads = 16, .strict = true, .controls = {SpaMode::naive},
                       .scenarios = {"group_d_dry", "group_a_bubbling"}, .magnifications = {1, 6}};
   std::ofstream(dir.path() / "study.json") << study_json(q);
   const std::optional<StudyRecord> r = read_study_record(dir.path().string());
@@ -124,12 +124,20 @@ TEST(StudyRecord, ReadsBackWhatWasWritten) {
   EXPECT_EQ(r->build, q.build);
   EXPECT_EQ(r->sets, q.sets);
   EXPECT_EQ(r->jobs, 2);
-  EXPECT_EQ(r->seeds, 3);
+  EXPECT_EQ(r->seeds, (std::vector<int>{4, 5, 6}));
+  EXPECT_EQ(r->control_seeds, std::vector<int>{4});
+  EXPECT_EQ(seeds_text(r->seeds), "4-6");
+  EXPECT_EQ(seeds_text({1, 5, 9}), "1, 5, 9");
   EXPECT_EQ(r->threads, 16);
   EXPECT_TRUE(r->strict);
   EXPECT_EQ(r->controls, std::vector<SpaMode>{SpaMode::naive});
   EXPECT_EQ(r->scenarios, q.scenarios);
   EXPECT_EQ(r->magnifications, q.magnifications);
+  // A record of when seeds were a count: seeds 1..N.
+  std::string old = study_json(q);
+  old.replace(old.find("\"seeds\": ["), old.find(']', old.find("\"seeds\": [")) - old.find("\"seeds\": [") + 1, "\"seeds\": 2");
+  std::ofstream(dir.path() / "study.json") << old;
+  EXPECT_EQ(read_study_record(dir.path().string())->seeds, (std::vector<int>{1, 2})) << old;
   std::ofstream(dir.path() / "study.json") << "{\"schema\": 2, \"controls\": [\"lazy\"]}";
   EXPECT_THROW(read_study_record(dir.path().string()), ParameterError) << "an unknown control";
 }

@@ -54,7 +54,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   // Issue 32: the smoke page says first that it tests the pipeline, and the grid names each
   // band in words, its id on hover.
   EXPECT_LT(html.find("id=\"banner\"><b>The smoke preset tests the pipeline, not the physics"), html.find("id=\"grid\""));
-  EXPECT_NE(html.find("<th title=\"umf_spa_group_d_dry\"><details><summary>group_d_dry: (u_mf(m) - u_mf(1)) / u_mf(1), same seed"),
+  EXPECT_NE(html.find("<th title=\"umf_spa_group_d_dry\"><details><summary>group_d_dry: (u_mf(m) - u_mf(1)) / u_mf(1): of the seeds' means, unpaired"),
             std::string::npos);
   EXPECT_NE(html.find("; liquid-bridge gap: representative ; walls: dry ; pair bridges: m3 "), std::string::npos)
       << "the page names the gap the wet beds used, and their walls";
@@ -98,7 +98,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
       }
     EXPECT_EQ(status, want) << band << " m = " << m;
   }
-  EXPECT_NE(log.find("summary: 2 PASS, 0 FAIL, 22 INCONCLUSIVE, 13 NOT-RUN -> exit status 0"), std::string::npos) << log;
+  EXPECT_NE(log.find("summary: 2 PASS, 0 FAIL, 29 INCONCLUSIVE, 13 NOT-RUN -> exit status 0"), std::string::npos) << log;
   // The naive control beside SPA: the smoke beds are too short for most bands, but the H_L
   // band passes the naive beds as well (and the report says it cannot tell them apart); the
   // naive Group A m = 6 beds blow up in the pour under the smoke's soft spring, and the
@@ -108,7 +108,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
             std::string::npos) << log;
   EXPECT_NE(log.find("H_L_group_d_dry: naive m = 3: H_L_mean_relative_error = "), std::string::npos) << log;
   EXPECT_NE(log.find("negative control (not in the exit status): 0 bands sensitive, 2 INSENSITIVE, 0 fail both, 0 pass "
-                     "the control and fail SPA, 20 undecided"),
+                     "the control and fail SPA, 27 undecided"),
             std::string::npos) << log;
   EXPECT_NE(verdicts.find("\"band\": \"umf_spa_group_a\", \"m\": 6, \"arm\": \"naive\""), std::string::npos);
   EXPECT_NE(verdicts.find("group_a_bubbling naive m = 6 failed: DEM blow-up"), std::string::npos) << verdicts;
@@ -181,12 +181,16 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
       << read(base / "compare.log");
   EXPECT_NE(read(base / "cmp/index.html").find("A against B"), std::string::npos);
   EXPECT_EQ(read(base / "compare.log").find("<- differs"), std::string::npos) << "a set against itself";
-  EXPECT_NE(read(base / "compare.log").find("\n0 of 66 verdicts differ"), std::string::npos) << read(base / "compare.log");
+  EXPECT_NE(read(base / "compare.log").find("\n0 of 80 verdicts differ in status or value; 0 band(s) PASS in A and FAIL in B\n"),
+            std::string::npos) << read(base / "compare.log");
+  // One seed a side: no interval of B - A, and compare says so rather than guessing.
+  EXPECT_NE(read(base / "compare.log").find("cannot tell: fewer than 2 seeds with a value on a side (A 1, B 1)"),
+            std::string::npos) << read(base / "compare.log");
 
   // Strict: the same verdicts, and every INCONCLUSIVE band now fails the run.
   ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string(), "--strict"}, (base / "strict.log").string())), 1)
       << read(base / "strict.log");
-  EXPECT_NE(read(base / "strict.log").find("22 INCONCLUSIVE, 13 NOT-RUN (strict: INCONCLUSIVE fails) -> exit status 1"),
+  EXPECT_NE(read(base / "strict.log").find("29 INCONCLUSIVE, 13 NOT-RUN (strict: INCONCLUSIVE fails) -> exit status 1"),
             std::string::npos) << read(base / "strict.log");
   ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string()}, (base / "report.log").string())), 0);
 
@@ -201,8 +205,12 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   ASSERT_NE(read(base / "all_di_felice.log").find("summary: "), std::string::npos) << read(base / "all_di_felice.log");
   // Without --out the page goes beside the two folders, not into one of them (issue 32), and
   // says first how many verdicts differ.
-  ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "compare", out.string(), other.string()}, (base / "compare2.log").string())), 0);
+  // Exit status 1 exactly when a band that PASSed with the default drag FAILs with Di Felice.
+  const int compared = wait_for(spawn({SPA_CLI_PATH, "compare", out.string(), other.string()}, (base / "compare2.log").string()));
   const std::string cmp2 = read(base / "compare2.log");
+  ASSERT_TRUE(compared == 0 || compared == 1) << cmp2;
+  EXPECT_EQ(compared == 1, cmp2.find("LOST ITS PASS") != std::string::npos) << cmp2;
+  EXPECT_EQ(compared == 1, cmp2.find("-> exit status 1") != std::string::npos) << cmp2;
   const fs::path beside = base / ("compare_" + out.filename().string() + "_results_di_felice");
   EXPECT_TRUE(fs::is_regular_file(beside / "index.html")) << cmp2;
   for (const auto& e : fs::directory_iterator(out)) EXPECT_EQ(e.path().filename().string().rfind("compare_", 0), std::string::npos);
@@ -210,7 +218,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   EXPECT_LT(page.find("verdicts differ in status or value</b>"), page.find("<h2>Verdicts</h2>")) << "the summary first";
   EXPECT_NE(cmp2.find("H_L_group_d_dry"), std::string::npos) << cmp2;
   EXPECT_NE(cmp2.find("<- differs"), std::string::npos) << "the H_L errors move with the drag law\n" << cmp2;
-  EXPECT_EQ(cmp2.find("\n0 of 66 verdicts differ"), std::string::npos) << cmp2;
+  EXPECT_EQ(cmp2.find("\n0 of 80 verdicts differ"), std::string::npos) << cmp2;
 
   // SIGTERM in the analysis after the matrix (every run skipped) ends `all` at once, and the
   // report of the last night stays whole.

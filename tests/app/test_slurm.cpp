@@ -32,7 +32,7 @@ studies::MatrixRequest smoke_matrix(const fs::path& out) {
   q.scenario_dir = SPA_SOURCE_DIR "/studies/scenarios";
   q.preset_file = SPA_SOURCE_DIR "/studies/presets/smoke.ini";
   q.scenarios = {"group_d_dry"};
-  q.n_seeds = 2;
+  q.seeds = {1, 2};
   q.sets = {"run.t_end=0.03", "gas.mu_f=1.8e-5"};  // a --set with a value to quote-proof
   q.out_dir = out.string();
   return q;
@@ -117,7 +117,7 @@ TEST(Slurm, TheBatchScriptStopsTheRunAtTheLimitAndRequeuesItsTask) {
   const fs::path base = fs::temp_directory_path() / ("spa_slurm_term_" + std::to_string(::getpid()));
   fs::remove_all(base);
   studies::MatrixRequest q = smoke_matrix(base);
-  q.n_seeds = 1;
+  q.seeds = {1};
   q.sets = {"run.t_end=0.3"};  // long enough to be stopped in flight
   SlurmOptions o;
   o.cpus_per_task = 1;

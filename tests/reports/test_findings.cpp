@@ -13,6 +13,7 @@
 #include <numbers>
 #include <string>
 
+#include "analysis/seed_statistics.hpp"
 #include "analysis/vtk_particles.hpp"
 #include "reports/findings.hpp"
 #include "reports/verdicts.hpp"
@@ -22,7 +23,7 @@
 namespace spa::reports {
 namespace {
 
-using analysis::RunAnalysis, analysis::Study;
+using analysis::RunAnalysis, analysis::Study, analysis::t_quantile_975;
 
 std::string nightly_inputs(const std::string& scenario) {
   studies::Settings s(studies::scenario_schema());

@@ -140,13 +140,6 @@ TEST(Verdicts, SeveralSeedsUseTheConfidenceIntervalOfTheMean) {
   EXPECT_EQ(judge(open, 6, {kInf, -0.2}).status, Status::inconclusive) << "seeds disagree";
 }
 
-TEST(Verdicts, StudentQuantiles) {
-  EXPECT_DOUBLE_EQ(t_quantile_975(1), 12.706);
-  EXPECT_DOUBLE_EQ(t_quantile_975(10), 2.228);
-  EXPECT_NEAR(t_quantile_975(60), 2.000, 0.002);
-  EXPECT_NEAR(t_quantile_975(100000), 1.960, 0.001);
-}
-
 // A study of constructed runs: u_mf and breakthrough known, no bubbles anywhere.
 Study constructed_study(double umf1, double umf3, std::optional<double> t_b1, std::optional<double> t_b3) {
   Study st;

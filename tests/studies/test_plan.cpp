@@ -29,7 +29,7 @@ MatrixRequest tiny_matrix(const fs::path& out) {
   m.scenario_dir = SPA_SOURCE_DIR "/studies/scenarios";
   m.scenarios = {"group_d_dry"};
   m.magnifications = {6};
-  m.n_seeds = 2;
+  m.seeds = {1, 2};
   m.sets = {"bed.n_particles=2700", "run.t_end=0.02", "analysis.snapshot_start=0.005", "analysis.snapshot_span=0.01",
             "analysis.snapshot_count=3"};
   m.out_dir = out.string();
@@ -103,7 +103,7 @@ TEST(Plan, TheMatrixWithItsCostAndHowFarEachFolderIs) {
 TEST(Plan, AFoldersMatrixIsTheOneItsStudyRecordNames) {
   analysis::StudyRecord record;
   record.preset = "smoke";
-  record.seeds = 2;
+  record.seeds = {1, 2};
   record.controls = {SpaMode::naive};
   record.scenarios = {"group_d_dry"};
   record.magnifications = {1, 3};

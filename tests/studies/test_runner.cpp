@@ -175,7 +175,7 @@ TEST(Presets, ScenarioKeysWinOverAllAndUnknownScenariosAreNamed) {
 TEST(Matrix, ControlArmsRunBesideSpaAtEveryLargerM) {
   MatrixRequest m;
   m.scenario_dir = kScenarioDir;
-  m.n_seeds = 2;
+  m.seeds = {1, 2};
   m.controls = {SpaMode::naive};
   const std::vector<RunRequest> runs = matrix_runs(m);
   const std::size_t scenarios = scenario_names(kScenarioDir).size();
@@ -196,7 +196,7 @@ TEST(Matrix, ControlArmsRunBesideSpaAtEveryLargerM) {
 TEST(Matrix, AStudyRunsItsScenariosAndMagnificationsOnly) {
   MatrixRequest m;
   m.scenario_dir = kScenarioDir;
-  m.n_seeds = 3;
+  m.seeds = {1, 2, 3};
   m.scenarios = {"group_d_dry", "group_a_bubbling"};
   m.magnifications = {1};
   std::vector<std::string> labels;
@@ -208,7 +208,7 @@ TEST(Matrix, AStudyRunsItsScenariosAndMagnificationsOnly) {
                                               "group_a_bubbling m=1 seed 1", "group_a_bubbling m=1 seed 2",
                                               "group_a_bubbling m=1 seed 3"}));
   m.magnifications = {3, 6};
-  m.n_seeds = 1;
+  m.seeds = {1};
   EXPECT_EQ(matrix_runs(m).size(), 4u);
   EXPECT_EQ(matrix_runs(m).front().largest_m, 6);
   m.scenarios = {"group_d_dryy"};

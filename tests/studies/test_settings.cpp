@@ -388,6 +388,26 @@ TEST(StudyOptions, ControlArmsByName) {
             std::string::npos) << error_of([] { parse_controls("navie", "--controls"); });
 }
 
+// Seeds as a count (what --seeds always took), a range or a list; the nightly runs three
+// at every m and its naive control one.
+TEST(StudyOptions, SeedsAsACountARangeOrAList) {
+  EXPECT_EQ(parse_seeds("3", "--seeds"), (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(parse_seeds("4-6", "--seeds"), (std::vector<int>{4, 5, 6}));
+  EXPECT_EQ(parse_seeds(" 4 - 6 ", "--seeds"), (std::vector<int>{4, 5, 6}));
+  EXPECT_EQ(parse_seeds("1, 5,9", "--seeds"), (std::vector<int>{1, 5, 9}));
+  EXPECT_EQ(parse_seeds("7,", "--seeds"), std::vector<int>{7}) << "a list of one";
+  EXPECT_NE(error_of([] { parse_seeds("6-4", "--seeds"); }).find("--seeds: the range 6-4 runs backwards"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_seeds("1,1", "--seeds"); }).find("seed 1 is given twice"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_seeds("0", "--seeds"); }).find("'0' is not a seed"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_seeds("two", "--seeds"); }).find("give a count N (seeds 1..N), a range A-B or a list A, B, C"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_seeds("", "--seeds"); }).find("no seed given"), std::string::npos);
+  const StudyOptions nightly = read_study_options(SPA_SOURCE_DIR "/studies/presets/nightly.ini");
+  EXPECT_EQ(nightly.seeds, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(nightly.control_seeds, std::vector<int>{1});
+  EXPECT_EQ(read_study_options(SPA_SOURCE_DIR "/studies/presets/smoke.ini").seeds, std::vector<int>{1});
+}
+
 // The laws' parameters reach the schema from their declarations: defaults are the laws'
 // own, and every cohesion law's parameters can be set (van_der_waals included).
 TEST(RunSetup, LawParametersComeFromTheLawsDeclarations) {
