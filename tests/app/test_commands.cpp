@@ -23,6 +23,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The number after `"key": ` in the JSON text `out`; NaN, which no EXPECT_NEAR accepts, when
+// the key is missing.
+double json_value(const std::string& out, const std::string& key) {
+  const std::string tag = "\"" + key + "\": ";
+  const std::size_t at = out.find(tag);
+  return at == std::string::npos ? std::nan("") : std::stod(out.substr(at + tag.size()));
+}
+
 fs::path scratch(const std::string& name) {
   static const spa::testing::ScratchDir dir("spa_cmd");
   const fs::path p = dir.path() / name;
@@ -200,8 +208,8 @@ TEST(MetricsCommand, BubbleTablesAndHLRecordsAgainstAReference) {
   EXPECT_EQ(run_metrics({(dir / "test.csv").string(), (dir / "ref.csv").string(), "--json"}), 0);
   std::string out = ::testing::internal::GetCapturedStdout();
   EXPECT_NE(out.find("\"count_ratio\": 1"), std::string::npos) << out;
-  EXPECT_NEAR(std::stod(out.substr(out.find("\"D_b_wasserstein1\": ") + 21)), 0.01, 1e-12) << out;
-  EXPECT_NEAR(std::stod(out.substr(out.find("\"D_b_ks\": ") + 10)), 0.5, 1e-12) << out;
+  EXPECT_NEAR(json_value(out, "D_b_wasserstein1"), 0.01, 1e-12) << out;
+  EXPECT_NEAR(json_value(out, "D_b_ks"), 0.5, 1e-12) << out;
   // u_b repeats on a track's rows and counts once per track: reference tracks {0.5, 0.3},
   // test {0.5, 0.4}, so W1 = 0.05 m/s (counted per row, 5 rows against 1: 0.083).
   std::ofstream ref(dir / "ref_u.csv"), test(dir / "test_u.csv");
@@ -214,14 +222,14 @@ TEST(MetricsCommand, BubbleTablesAndHLRecordsAgainstAReference) {
   ::testing::internal::CaptureStdout();
   EXPECT_EQ(run_metrics({(dir / "test_u.csv").string(), (dir / "ref_u.csv").string(), "--json"}), 0);
   out = ::testing::internal::GetCapturedStdout();
-  EXPECT_NEAR(std::stod(out.substr(out.find("\"u_b_wasserstein1\": ") + 21)), 0.05, 1e-12) << out;
+  EXPECT_NEAR(json_value(out, "u_b_wasserstein1"), 0.05, 1e-12) << out;
   // H_L records: the test is 10% above the reference everywhere.
   std::ofstream(dir / "hl_ref.csv") << "t,H_L\n0,0.1\n1,0.2\n";
   std::ofstream(dir / "hl_test.csv") << "t,H_L\n0,0.11\n0.5,0.165\n1,0.22\n";
   ::testing::internal::CaptureStdout();
   EXPECT_EQ(run_metrics({(dir / "hl_test.csv").string(), (dir / "hl_ref.csv").string(), "--json"}), 0);
   out = ::testing::internal::GetCapturedStdout();
-  EXPECT_NEAR(std::stod(out.substr(out.find(": ") + 2)), 0.1, 1e-9) << out;
+  EXPECT_NEAR(json_value(out, "H_L_mean_relative_error"), 0.1, 1e-9) << out;
   fs::remove_all(dir);
 }
 
