@@ -178,8 +178,9 @@ TEST(VtkRead, TruncatedAsciiNamesFileAndCounts) {
              "DIMENSIONS 3 2 1\nPOINT_DATA 6\nSCALARS voidage double\nLOOKUP_TABLE default\n0.4 0.4 0.4 0.4\n");
   const std::string msg = read_error(path);
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
-  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("6"), std::string::npos) << msg;
+  // The counts in their phrase: a bare "6" is also found in the path whenever the pid holds one.
+  EXPECT_NE(msg.find("truncated data: "), std::string::npos) << msg;
+  EXPECT_NE(msg.find(" needs 6 values, the file ends after 4"), std::string::npos) << msg;
 }
 
 TEST(VtkRead, TruncatedBinaryNamesFile) {
