@@ -18,6 +18,7 @@
 #include "analysis/run_record.hpp"
 #include "reports/bands.hpp"
 #include "spawn.hpp"
+#include "tests/in_order.hpp"
 
 namespace {
 
@@ -25,6 +26,7 @@ namespace fs = std::filesystem;
 using spa::testing::spawn;
 using spa::testing::wait_for;
 using spa::testing::read;
+using spa::testing::in_order;
 
 TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   const fs::path base = fs::temp_directory_path() / ("spa_all_report_" + std::to_string(::getpid()));
@@ -48,12 +50,15 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   EXPECT_NE(verdicts.find("\"preset\": \"smoke\""), std::string::npos);
   // Issue 32: one column headed "band" in the verdict table, the interval is "passes within".
   const std::size_t table = html.find("<h2>Verdicts</h2>"), row_end = html.find("</tr>", table);
+  ASSERT_NE(table, std::string::npos);
+  ASSERT_NE(row_end, std::string::npos);
   const std::string header = html.substr(table, row_end - table);
+  ASSERT_NE(header.find("<th>band</th>"), std::string::npos) << header;
   EXPECT_EQ(header.find("<th>band</th>"), header.rfind("<th>band</th>")) << header;
   EXPECT_NE(header.find("<th>passes within</th>"), std::string::npos) << header;
   // Issue 32: the smoke page says first that it tests the pipeline, and the grid names each
   // band in words, its id on hover.
-  EXPECT_LT(html.find("id=\"banner\"><b>The smoke preset tests the pipeline, not the physics"), html.find("id=\"grid\""));
+  EXPECT_TRUE(in_order(html, {"id=\"banner\"><b>The smoke preset tests the pipeline, not the physics", "id=\"grid\""}));
   EXPECT_NE(html.find("<th title=\"umf_spa_group_d_dry\"><details><summary>group_d_dry: (u_mf(m) - u_mf(1)) / u_mf(1): of the seeds' means, unpaired"),
             std::string::npos);
   EXPECT_NE(html.find("; liquid-bridge gap: representative ; walls: dry ; pair bridges: m3 "), std::string::npos)
@@ -160,11 +165,16 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   ASSERT_EQ(wait_for(spawn({SPA_CLI_PATH, "report", out.string()}, (base / "mixed.log").string())), status);
   const std::string mixed = read(base / "mixed.log");
   std::size_t third_line = 0;
-  for (int k = 0; k < 3; ++k) third_line = mixed.find('\n', third_line + 1);
-  EXPECT_LT(mixed.find("WARNING: this result set mixes 2 builds"), third_line) << mixed;
+  for (int k = 0; k < 3; ++k) {
+    third_line = mixed.find('\n', third_line + 1);
+    ASSERT_NE(third_line, std::string::npos) << mixed;
+  }
+  const std::size_t warning = mixed.find("WARNING: this result set mixes 2 builds");
+  ASSERT_NE(warning, std::string::npos) << mixed;
+  EXPECT_LT(warning, third_line) << mixed;
   EXPECT_NE(mixed.find("+older (1 run)"), std::string::npos) << mixed;
   const std::string mixed_html = read(out / "report/index.html");
-  EXPECT_LT(mixed_html.find("id=\"mixed-builds\""), mixed_html.find("<h2>Verdicts</h2>"));
+  EXPECT_TRUE(in_order(mixed_html, {"id=\"mixed-builds\"", "<h2>Verdicts</h2>"}));
   // A record of other inputs (its hash, which carries the build, is not this build's): the
   // run is stale, `all` would run it again, and status is no longer 0.
   older.input_hash = "0";
@@ -215,7 +225,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   EXPECT_TRUE(fs::is_regular_file(beside / "index.html")) << cmp2;
   for (const auto& e : fs::directory_iterator(out)) EXPECT_EQ(e.path().filename().string().rfind("compare_", 0), std::string::npos);
   const std::string page = read(beside / "index.html");
-  EXPECT_LT(page.find("verdicts differ in status or value</b>"), page.find("<h2>Verdicts</h2>")) << "the summary first";
+  EXPECT_TRUE(in_order(page, {"verdicts differ in status or value</b>", "<h2>Verdicts</h2>"})) << "the summary first";
   EXPECT_NE(cmp2.find("H_L_group_d_dry"), std::string::npos) << cmp2;
   EXPECT_NE(cmp2.find("<- differs"), std::string::npos) << "the H_L errors move with the drag law\n" << cmp2;
   EXPECT_EQ(cmp2.find("\n0 of 80 verdicts differ"), std::string::npos) << cmp2;

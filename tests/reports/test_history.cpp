@@ -15,6 +15,7 @@
 #include "reports/report.hpp"
 #include "reports/verdicts.hpp"
 #include "solver/params.hpp"
+#include "tests/in_order.hpp"
 #include "tests/scratch.hpp"
 
 namespace spa::reports {
@@ -86,10 +87,8 @@ TEST(History, SetsInTimeOrderATrendPageAndAPlotPerBand) {
   EXPECT_EQ(r.series, 3u);
   std::ifstream in(r.html);
   const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::size_t pass = html.find("<b>PASS</b> 0.05"), fail = html.find("<b>FAIL</b> 0.2");
-  ASSERT_NE(pass, std::string::npos) << html;
-  EXPECT_LT(pass, fail) << "the older set's cell comes first";
-  EXPECT_LT(html.find("12-16 03:00"), html.find("12-17 03:00"));
+  EXPECT_TRUE(spa::testing::in_order(html, {"<b>PASS</b> 0.05", "<b>FAIL</b> 0.2"})) << "the older set's cell comes first";
+  EXPECT_TRUE(spa::testing::in_order(html, {"12-16 03:00", "12-17 03:00"}));
   EXPECT_TRUE(fs::exists(tmp.path() / "out" / "plots" / "history_umf_spa_group_d_dry.png"));
   EXPECT_NE(html.find("id=\"history_umf_spa_group_d_dry\""), std::string::npos) << "the plot is on the page";
 }

@@ -21,6 +21,7 @@
 #include "reports/report.hpp"
 #include "reports/verdicts.hpp"
 #include "solver/params.hpp"
+#include "tests/in_order.hpp"
 #include "tests/scratch.hpp"
 
 namespace spa::reports {
@@ -322,8 +323,11 @@ TEST(Verdicts, TheSummaryGridComesFirstWithACellPerVerdict) {
   const std::string html = report_html(st, vs, plots, study_metrics(st), ".");
   const std::size_t grid = html.find("<table class=\"grid\" id=\"grid\">"), end = html.find("</table>", grid);
   ASSERT_NE(grid, std::string::npos);
-  EXPECT_LT(grid, html.find("class=\"stamp\"")) << "the grid is the first screen";
-  EXPECT_LT(end, html.find("<h2>Verdicts</h2>"));
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_TRUE(spa::testing::in_order(html, {"<table class=\"grid\" id=\"grid\">", "class=\"stamp\""})) << "the grid is the first screen";
+  const std::size_t verdicts = html.find("<h2>Verdicts</h2>");
+  ASSERT_NE(verdicts, std::string::npos);
+  EXPECT_LT(end, verdicts);
   for (const Verdict& v : vs) {
     const std::string cell = "<td class=\"" + std::string(status_name(v.status)) + "\" id=\"cell-" + v.band.id + "-m_=_" +
                              std::to_string(v.m) + "\"><details><summary><b>" + status_name(v.status) + "</b> ";
