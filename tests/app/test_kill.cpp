@@ -73,6 +73,7 @@ TEST(KillResume, AFullDiskStopsTheRunAndKeepsTheLastCheckpoint) {
   fs::remove_all(base);
   ASSERT_EQ(wait_for(spawn(command(base / "straight", kTEnd, "60"))), 0);
   const std::string expected = read(base / "straight/group_d_dry/spa_m6_seed1/timeseries.csv");
+  ASSERT_FALSE(expected.empty());
   const fs::path run_dir = base / "full/group_d_dry/spa_m6_seed1";
   std::vector<std::string> killed = command(base / "full", kTEnd);
   killed.insert(killed.end(), {"--kill-after-checkpoints", "10"});
