@@ -38,7 +38,8 @@ TEST(GasPhase, NoSlipColumnDevelopsPlanePoiseuilleFlow) {
   // Re = U W / ν = 13: the entrance length 0.05 Re W ≈ 13 mm is well below the probe
   // height of 80 mm. The slowest viscous mode decays in (W/π)²/ν ≈ 2.7 s; run 15 s.
   const double u0 = 0.01, w = 0.02;
-  GasPhase gas(column(SideWall::no_slip, u0));
+  const GasConfig c = column(SideWall::no_slip, u0);
+  GasPhase gas(c);
   for (int k = 0; k < 1500; ++k) gas.step(1e-2, {});
   const int j = 40;  // y-face at 80 mm
   double worst = 0.0;
@@ -50,7 +51,15 @@ TEST(GasPhase, NoSlipColumnDevelopsPlanePoiseuilleFlow) {
   }
   EXPECT_LT(worst, 0.02 * 1.5 * u0) << "largest deviation from the parabola, relative to its peak";
   EXPECT_NEAR(gas.outflow(), gas.inflow(), 1e-8 * gas.inflow()) << "mass conservation at steady state";
-  EXPECT_GT(gas.pressure_drop(0.1), 0.0) << "wall friction needs a driving pressure";
+  // Past the entrance the pressure falls at the plane-Poiseuille rate G = 12 μ U / W². The
+  // discrete rate is lower by 1 + 2/N² (N = 20 cells across: 0.50%): the wall's mirrored
+  // ghost (v = −v_0) adds G dx² / (8 μ) to the profile, and its mean over the cell centres
+  // G dx² / (24 μ), against W² / 12 for the parabola. Measured from 40 to 90 mm: 5e-5 above
+  // the discrete rate (from 30 mm: 3.8e-4, the entrance's excess not yet gone); 5e-4 fails a
+  // 0.1% change of the viscosity or of the wall term.
+  const double exact = 12.0 * c.mu_f * u0 / (w * w), discrete = exact / (1.0 + 2.0 / (c.nx * c.nx));
+  const double gradient = (gas.pressure_drop(0.09) - gas.pressure_drop(0.04)) / 0.05;
+  EXPECT_NEAR(gradient, discrete, 5e-4 * discrete) << "Pa/m; analytic " << exact;
 }
 
 TEST(GasPhase, OverfilledCellIsAnErrorNamingTheCell) {
