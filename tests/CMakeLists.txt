@@ -104,6 +104,10 @@ add_test(NAME browser.smoke_report_renders
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reports/test_report_in_browser.sh $<TARGET_FILE:spa-validate>)
 set_tests_properties(browser.smoke_report_renders PROPERTIES LABELS browser TIMEOUT 600)
 
+# CI runs the README's test command word for word, and it fails a run with no tests.
+add_test(NAME ci.runs_the_readme_test_command
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/ci_command_test.cmake)
+
 # The command line end to end: a small pour reports its bed; bad input is named. Each also
 # checks the exit status (a crash after printing the expected line must fail).
 add_test(NAME bench.writes_the_lammps_comparison_input
