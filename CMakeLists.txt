@@ -19,8 +19,9 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(SPA_WERROR)
   add_compile_options(-Werror)
 endif()
+# -march=native on every target but the portable twins (target property SPA_PORTABLE).
 if(SPA_NATIVE)
-  add_compile_options(-march=native)
+  add_compile_options("$<$<NOT:$<BOOL:$<TARGET_PROPERTY:SPA_PORTABLE>>>:-march=native>")
 endif()
 
 find_package(OpenMP REQUIRED)
@@ -34,8 +35,19 @@ if(SPA_WITH_VTK)
   find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOLegacy IOXML FiltersCore)
 endif()
 
+# spa_portable_twin(<variant> <target>): marks the target as a portable twin when the variant
+# ("" or _portable) is not empty.
+function(spa_portable_twin variant target)
+  if(variant)
+    set_target_properties(${target} PROPERTIES SPA_PORTABLE ON)
+  endif()
+endfunction()
+
 # The layers, each linking only the one below: solver <- analysis <- studies <- reports <- app
-# (tests/layers/test_layers.cpp checks the #include lines against this order).
+# (tests/app/test_layers.cpp checks the #include lines against this order). With SPA_NATIVE,
+# solver, analysis and studies are built a second time without it, as spa_<layer>_portable:
+# the regression tier's stored numbers are a baseline x86-64 build's, the same bits on any
+# x86-64 CPU, and the README's test command runs the tier from both (tests/CMakeLists.txt).
 add_subdirectory(solver)
 add_subdirectory(analysis)
 add_subdirectory(studies)

@@ -65,7 +65,22 @@ spa_add_layer_tests(spa_studies_tests spa_studies
 
 # The regression tier (as ../shared/STYLE.md's three tiers): tiny fixed runs against stored
 # numbers with a stated epsilon. It runs the study runner, so it links the studies layer.
+# Its numbers are a baseline x86-64 build's, checked bit for bit where the build is one
+# (SPA_REGRESSION_PORTABLE) and against bands elsewhere (regression/test_regression.cpp says
+# why). With SPA_NATIVE it also runs from the layers' portable twins, as portable.Regression.*:
+# built by the same `cmake --build` (about 2 minutes of compiling on 2 cores), they cost the
+# suite only their 3 s of runs, where a test that configured and built a second tree would
+# add a configure and that build to the suite's time.
 spa_add_layer_tests(spa_regression_tests spa_studies regression/test_regression.cpp)
+target_compile_definitions(spa_regression_tests PRIVATE SPA_REGRESSION_PORTABLE=$<NOT:$<BOOL:${SPA_NATIVE}>>)
+if(SPA_NATIVE)
+  add_executable(spa_regression_tests_portable regression/test_regression.cpp)
+  spa_portable_twin(_portable spa_regression_tests_portable)
+  target_link_libraries(spa_regression_tests_portable PRIVATE spa_studies_portable GTest::gtest_main)
+  target_compile_definitions(spa_regression_tests_portable PRIVATE SPA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SPA_REGRESSION_PORTABLE=1)
+  gtest_discover_tests(spa_regression_tests_portable TEST_PREFIX portable. DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+endif()
 
 spa_add_layer_tests(spa_reports_tests spa_reports
   reports/test_plots.cpp
