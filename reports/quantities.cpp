@@ -388,11 +388,11 @@ std::optional<Measured> rise_velocity_ks_across(const Band& b, int m, const Stud
 std::optional<Measured> w1_over_m1_scatter_across(const Band& b, int m, const Study& st, const char* what,
                                                   std::vector<double> (*values)(const BubbleLevel&)) {
   SeedSet x = seed_set(b, m, st, values), x1 = seed_set(b, 1, st, values);
+  if (x.samples.size() < 2 || x1.samples.size() < 2) return std::nullopt;  // per seed: why not, or not run
   if (const auto why = too_few(b, m, st, x, x1, what)) return unmeasurable(*why);
   for (SeedSet* s : {&x, &x1})
     for (std::size_t k = s->samples.size(); k-- > 0;)
       if (s->samples[k].empty()) s->samples.erase(s->samples.begin() + k), s->seeds.erase(s->seeds.begin() + k);
-  if (x.samples.size() < 2 || x1.samples.size() < 2) return std::nullopt;
   const auto distances = [](const analysis::ArmDraw& d, double& cross, double& self) {
     cross = self = 0.0;
     int n_self = 0;
@@ -446,7 +446,7 @@ Measured needs_seeds(const Band& b, int m, int seed, const Study& st) {
 
 constexpr std::array kQuantities{
     Quantity{"umf_relative_to_m1", "-", false,
-             "(u_mf(m) - u_mf(1)) / u_mf(1): of the seeds' means, unpaired; one seed a side: the same seed's",
+             "(u_mf(m) - u_mf(1)) / u_mf(1), the seeds' means unpaired",
              &umf_relative_to_m1, "defluidization", &umf_relative_across},
     Quantity{"umf_over_wen_yu", "-", false, "u_mf(m) / Wen-Yu u_mf of the original particle", &umf_over_wen_yu,
              "defluidization"},
@@ -457,23 +457,21 @@ constexpr std::array kQuantities{
              &H_L_mean_relative_error, "H_L"},
     Quantity{"breakthrough_delay", "s", false, "t_b(m) - t_b(previous m); never broken through = +inf",
              &breakthrough_delay, "H_L"},
-    Quantity{"bubble_w1_ratio_to_m6", "-", true, "W1(D_b(m), D_b(1)) / W1(D_b(6), D_b(1)) at eps_bcl, seeds pooled",
+    Quantity{"bubble_w1_ratio_to_m6", "-", true, "W1(D_b(m), D_b(1)) / W1(D_b(6), D_b(1)), seeds pooled",
              &bubble_w1_ratio_to_m6, "bubble_sizes", &bubble_w1_ratio_across},
-    Quantity{"bubble_area_median", "m", true, "area-weighted median D_b at eps_bcl", &bubble_area_median,
+    Quantity{"bubble_area_median", "m", true, "area-weighted median D_b", &bubble_area_median,
              "bubble_sizes"},
     Quantity{"bubble_ks_p_vs_m1", "-", true,
-             "two-sample KS p-value of D_b(m) against D_b(1) at eps_bcl, seeds pooled with their design effect",
+             "KS p-value of D_b(m) against D_b(1), seeds pooled",
              &bubble_ks_p_vs_m1, "bubble_sizes", &bubble_ks_across},
     Quantity{"rise_velocity_ks_p_vs_m1", "-", true,
-             "two-sample KS p-value of u_b(m) against u_b(1) at eps_bcl, seeds pooled with their design effect",
+             "KS p-value of u_b(m) against u_b(1), seeds pooled",
              &rise_velocity_ks_p_vs_m1, "rise_velocity", &rise_velocity_ks_across},
     Quantity{"bubble_w1_excess_over_m1_scatter", "-", true,
-             "W1 of D_b between a bed at m and an original bed, less W1 between two original beds, over the original's "
-             "mean D_b, at eps_bcl",
+             "W1 of D_b to m = 1 beyond m = 1's own scatter, / mean D_b",
              &needs_seeds, "bubble_sizes", &bubble_w1_scatter_across},
     Quantity{"rise_velocity_w1_excess_over_m1_scatter", "-", true,
-             "W1 of u_b between a bed at m and an original bed, less W1 between two original beds, over the original's "
-             "mean |u_b|, at eps_bcl",
+             "W1 of u_b to m = 1 beyond m = 1's own scatter, / mean |u_b|",
              &needs_seeds, "rise_velocity", &rise_velocity_w1_scatter_across},
 };
 

@@ -59,7 +59,7 @@ TEST(AllReport, SmokeMatrixGivesReportVerdictsJunitAndPlots) {
   // Issue 32: the smoke page says first that it tests the pipeline, and the grid names each
   // band in words, its id on hover.
   EXPECT_TRUE(in_order(html, {"id=\"banner\"><b>The smoke preset tests the pipeline, not the physics", "id=\"grid\""}));
-  EXPECT_NE(html.find("<th title=\"umf_spa_group_d_dry\"><details><summary>group_d_dry: (u_mf(m) - u_mf(1)) / u_mf(1): of the seeds' means, unpaired"),
+  EXPECT_NE(html.find("<th title=\"umf_spa_group_d_dry\"><details><summary>group_d_dry: (u_mf(m) - u_mf(1)) / u_mf(1), the seeds' means unpaired"),
             std::string::npos);
   EXPECT_NE(html.find("; liquid-bridge gap: representative ; walls: dry ; pair bridges: m3 "), std::string::npos)
       << "the page names the gap the wet beds used, and their walls";

@@ -189,7 +189,10 @@ TEST(SeedVerdicts, OneSeedCannotMeasureTheOriginalsScatter) {
   const std::vector<Verdict> vs = evaluate(bands, bubble_study(0.0, 1));
   const Verdict scatter = find(vs, "bubble_sizes_m3_within_m1_scatter_group_d_07", 3);
   EXPECT_EQ(scatter.status, Status::inconclusive);
-  EXPECT_NE(scatter.note.find("fewer than 2 seeds"), std::string::npos) << scatter.note;
+  EXPECT_NE(scatter.note.find("needs 2 or more seeds with bubbles at m = 1 and at m = 3"), std::string::npos) << scatter.note;
+  Study none = nightly();
+  EXPECT_EQ(find(evaluate(load_bands(default_bands_file()), none), "bubble_sizes_m3_within_m1_scatter_group_d_07", 3).status,
+            Status::not_run) << "no runs: not run, not inconclusive";
   EXPECT_FALSE(find(vs, "bubble_sizes_m3_like_m1_group_d_07", 3).across_seeds) << "one seed: judged per seed as before";
 }
 
