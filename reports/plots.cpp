@@ -382,6 +382,46 @@ std::optional<Figure> bubble_size_plot(const std::vector<Source>& sources, const
   return f;
 }
 
+// The empirical distribution of D_b at each eps_bcl, every seed of an m pooled: what the KS
+// bands test (their largest vertical gap) and the W1 bands measure (the area between two).
+std::optional<Figure> bubble_cdf_plot(const std::vector<Source>& sources, const std::string& scenario) {
+  const std::vector<Curve> cs = curves(sources, scenario, [](const analysis::RunAnalysis& r) { return !r.bubbles.empty(); });
+  const std::vector<double> levels = levels_where(cs, has_histogram);
+  if (levels.empty()) return std::nullopt;
+  Figure f{"bubble_cdf_" + scenario, scenario + ": distribution of D_b, the seeds pooled" + title_suffix(sources), scenario};
+  f.width = 450 * grid_cols(levels.size()) + 100;
+  f.height = (450 + 25 * static_cast<int>(cs.size())) * grid_rows(levels.size()) + 60;
+  f.body = multiplot(grid_rows(levels.size()), grid_cols(levels.size()), f.title);
+  for (double eps : levels) {
+    std::vector<std::string> elements;
+    for (const Curve& c : cs) {
+      std::vector<double> d;
+      std::vector<int> seeds;
+      for (const analysis::RunAnalysis& r : sources[c.source].study->runs)
+        if (r.scenario == scenario && r.m == c.m)
+          if (const analysis::BubbleLevel* l = r.level(eps)) {
+            const std::vector<double> x = analysis::diameters(*l);
+            d.insert(d.end(), x.begin(), x.end());
+            seeds.push_back(r.seed);
+          }
+      if (d.empty()) continue;
+      std::sort(d.begin(), d.end());
+      const std::string what = label(sources, c, m_text(c)) + " (seeds " + analysis::seeds_text(seeds) + ": " +
+                               std::to_string(d.size()) + ")";
+      const int k = f.data.block(what + ", eps_bcl = " + num(eps) + ": D_b (mm), share of bubbles at or below it");
+      f.data.row({d.front() * 1e3, 0.0});
+      for (std::size_t i = 0; i < d.size(); ++i)
+        f.data.row({d[i] * 1e3, static_cast<double>(i + 1) / static_cast<double>(d.size())});
+      elements.push_back(element(k, "1:2", "with steps " + line_style(c, m_colour(c.m)), what));
+    }
+    // Inside, top left: a distribution function leaves that corner empty.
+    f.body += "set grid\nset key left top Left reverse opaque\nset xlabel 'D_b (mm)'\nset ylabel 'share of bubbles (-)'\nset title " +
+              quote("ε_bcl = " + num(eps)) + "\nset xrange [0:*]\nset yrange [0:1]\n" + plot_command(elements);
+  }
+  f.body += "unset multiplot\n";
+  return f;
+}
+
 bool has_rise_velocity(const analysis::RunAnalysis& r) {
   return std::any_of(r.bubbles.begin(), r.bubbles.end(), has_rise_velocities);
 }
@@ -576,7 +616,7 @@ std::vector<Plot> draw(const std::vector<Source>& sources, const std::string& ou
   std::vector<Plot> plots;
   for (const std::string& scenario : scenarios_of(sources)) {
     std::vector<Figure> figures;
-    for (auto kind : {defluidization_plot, mixing_plot, bubble_size_plot, rise_velocity_plot})
+    for (auto kind : {defluidization_plot, mixing_plot, bubble_size_plot, bubble_cdf_plot, rise_velocity_plot})
       if (std::optional<Figure> f = kind(sources, scenario)) figures.push_back(std::move(*f));
     for (Figure& f : bed_plots(sources, scenario)) figures.push_back(std::move(f));
     if (std::optional<Figure> f = voidage_plot(sources, scenario)) figures.push_back(std::move(*f));
@@ -617,6 +657,10 @@ constexpr Caption kCaptions[] = {
      "How many bubbles of each equivalent diameter D_b over all snapshots, a panel per contour voidage ε_bcl "
      "(Figs 6 and 7). SPA reproduces the bubbles when the m = 3 bars match m = 1's; the paper expects m = 6 to miss "
      "the small ones."},
+    {"bubble_cdf_",
+     "The share of bubbles at or below each D_b, every seed of an m pooled, a panel per ε_bcl: the KS bands test "
+     "the largest vertical gap between m = 3's curve and m = 1's, the W1 bands the area between them. The legend "
+     "gives each m's seeds and its number of bubbles."},
     {"rise_velocity_",
      "Each bubble track's rise velocity u_b (a least-squares fit over its snapshots; bars: its standard error) "
      "against its mean D_b, a panel per ε_bcl, with Davidson and Harrison's isolated-bubble line (Fig 8). The m = 3 "

@@ -9,12 +9,14 @@
 //                              plateau, u_mf of each m, Wen–Yu u_mf
 //   H_L_<scenario>             H_L(t), mean height of the lower-half particles
 //   bubble_sizes_<scenario>    histograms of D_b, one panel per eps_bcl
+//   bubble_cdf_<scenario>      empirical distribution of D_b, every seed of an m pooled, one
+//                              panel per eps_bcl (what the KS and W1 bands compare)
 //   rise_velocity_<scenario>   u_b of each track against its mean D_b, one panel per eps_bcl,
 //                              Davidson & Harrison line
 //   bed_<scenario>_<k>         particles to scale coloured by half set, at the paper's k-th
 //                              instant (k = 0, 1, …; the last snapshot when the paper has none)
 //   voidage_<scenario>         voidage map of the middle snapshot with eps_bcl contours
-// Curves are m = 1, 3, 6, each from its lowest seed; a study holding control-arm runs
+// Curves are m = 1, 3, 6, each from its lowest seed (bubble_cdf: all its seeds); a study holding control-arm runs
 // (naive) gets them dashed (open points) beside SPA's at m = 3 and 6. Only the struct members of Study are
 // read. Missing data drops that curve, panel or plot; an unreadable snapshot file, or
 // gnuplot failing, throws (naming the file).

@@ -178,7 +178,8 @@ void expect_pictures(const fs::path& dir, const std::vector<Plot>& plots) {
 }
 
 const std::set<std::string> kAllGroupDDry = {
-    "defluidization_group_d_dry", "H_L_group_d_dry", "bubble_sizes_group_d_dry", "rise_velocity_group_d_dry",
+    "defluidization_group_d_dry", "H_L_group_d_dry", "bubble_sizes_group_d_dry", "bubble_cdf_group_d_dry",
+    "rise_velocity_group_d_dry",
     "bed_group_d_dry_0",          "bed_group_d_dry_1", "bed_group_d_dry_2",      "voidage_group_d_dry"};
 
 TEST(Plots, DrawsEveryPlotOfASyntheticStudy) {
@@ -192,6 +193,10 @@ TEST(Plots, DrawsEveryPlotOfASyntheticStudy) {
   const std::string script = read_text(dir / "plots" / "defluidization_group_d_dry.gp");
   for (const char* key : {"'m = 1'", "'m = 3'", "'m = 6'", "Wen-Yu", "u_mf = "})
     EXPECT_NE(script.find(key), std::string::npos) << key;
+  // The distributions the KS bands test: a step curve per m, its seeds and bubbles named.
+  const std::string cdf = read_text(dir / "plots" / "bubble_cdf_group_d_dry.gp");
+  EXPECT_NE(cdf.find("with steps"), std::string::npos) << cdf;
+  EXPECT_NE(cdf.find("'m = 3 (seeds 1: "), std::string::npos) << cdf;
   // The bed at 2.36 s shows the nearest snapshot, 1.3 s, and says so in the panels and in
   // the title (issue 32); the bed at 0.79 s has its snapshot at 0.8 s and names the paper's time.
   const std::string bed = read_text(dir / "plots" / "bed_group_d_dry_2.gp");
