@@ -132,18 +132,24 @@ std::vector<int> union_of(std::vector<int> a, const std::vector<int>& b) {
   return a;
 }
 
-// The error of the seeds' mean u_mf against the original seeds' mean, unpaired; nullopt (each
-// seed judged alone) when a side has fewer than 2 seeds or any u_mf is not a plain value.
+// The error of the seeds' mean u_mf against the original seeds' mean, unpaired, over the seeds
+// with a fit (the others named); nullopt (each seed judged alone) when a side has fewer than 2
+// fits, or a u_mf is only a bound (a bed that never fluidized has no mean to take).
 std::optional<Measured> umf_relative_across(const Band& b, int m, const Study& st) {
   if (m == 1) return std::nullopt;
   std::vector<double> u[2];
   std::vector<int> seeds[2];
+  std::string left_out;
   for (int side : {0, 1})
     for (int seed : st.seeds_of(b.scenario, side == 0 ? m : 1)) {
       const RunAnalysis* run = st.find(b.scenario, side == 0 ? m : 1, seed);
       if (!run) return std::nullopt;
       const Measured x = umf_of(*run);
-      if (x.kind != Measured::ok) return std::nullopt;
+      if (x.kind == Measured::lower_bound) return std::nullopt;
+      if (x.kind != Measured::ok) {
+        left_out += "; seed " + std::to_string(seed) + " left out: " + x.why;
+        continue;
+      }
       u[side].push_back(x.value), seeds[side].push_back(seed);
     }
   const std::optional<analysis::SeedEstimate> e = analysis::unpaired_relative(u[0], u[1]);
@@ -157,7 +163,7 @@ std::optional<Measured> umf_relative_across(const Band& b, int m, const Study& s
   std::snprintf(dof, sizeof dof, "; Welch's %.1f degrees of freedom", e->dof);
   out.detail = "unpaired seeds (the beds of two m share no particle): u_mf at " + label(st.arm, m) + " (seeds " +
                analysis::seeds_text(seeds[0]) + ") " + values_text(u[0]) + " m/s, at m = 1 (seeds " +
-               analysis::seeds_text(seeds[1]) + ") " + values_text(u[1]) + " m/s" + dof;
+               analysis::seeds_text(seeds[1]) + ") " + values_text(u[1]) + " m/s" + dof + left_out;
   return out;
 }
 

@@ -56,7 +56,7 @@ const Verdict& find(const std::vector<Verdict>& vs, const std::string& id, int m
 Study umf_study(const std::vector<double>& u1, const std::vector<double>& u3) {
   Study st = nightly();
   for (int m : {1, 3})
-    for (std::size_t k = 0; k < u1.size(); ++k) {
+    for (std::size_t k = 0; k < (m == 1 ? u1 : u3).size(); ++k) {
       RunAnalysis r = run("group_d_dry", m, static_cast<int>(k) + 1);
       with_umf(r, (m == 1 ? u1 : u3)[k]);
       st.runs.push_back(r);
@@ -79,6 +79,17 @@ TEST(SeedVerdicts, UmfErrorIsUnpairedWithWelchsInterval) {
   // Pairing by seed number would give another interval: the pairs' errors 0.0313, 0.0308, 0.0303.
   const Verdict per_seed = judge(v.band, 3, {0.02 / 0.64, 0.02 / 0.65, 0.02 / 0.66});
   EXPECT_GT(std::abs(per_seed.ci_high - v.ci_high), 0.01);
+
+  // A seed without a fit is left out, named, and the rest stay unpaired.
+  Study unfit = umf_study(u1, {0.66, 0.67, 0.68, 0.69});
+  RunAnalysis broken = run("group_d_dry", 3, 4);
+  broken.defluidization = {{0.0, 0.1, 1.0}};
+  broken.umf_error = "no plateau";
+  unfit.runs.back() = broken;
+  const Verdict partial = find(evaluate(bands, unfit), "umf_spa_group_d_dry", 3);
+  EXPECT_TRUE(partial.across_seeds) << partial.note;
+  EXPECT_NEAR(partial.value, 0.02 / 0.65, 1e-12);
+  EXPECT_NE(partial.note.find("seed 4 left out: u_mf fit at m = 3: no plateau"), std::string::npos) << partial.note;
 
   // One original seed: no original scatter to be unpaired against; seed 1's own pair, and why.
   Study one = umf_study(u1, u3);
