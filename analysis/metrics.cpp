@@ -149,10 +149,13 @@ double kolmogorov_q(double lambda) {
 }
 
 double ks_p_value(std::span<const double> a, std::span<const double> b) {
-  const double d = ks_statistic(a, b);
   const double n = static_cast<double>(a.size()) * static_cast<double>(b.size()) / static_cast<double>(a.size() + b.size());
-  const double root = std::sqrt(n);
-  return kolmogorov_q((root + 0.12 + 0.11 / root) * d);
+  return ks_p_value(ks_statistic(a, b), n);
+}
+
+double ks_p_value(double D, double n_e) {
+  const double root = std::sqrt(n_e);
+  return kolmogorov_q((root + 0.12 + 0.11 / root) * D);
 }
 
 double count_ratio(std::size_t n_a, std::size_t n_b) {

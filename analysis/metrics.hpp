@@ -45,6 +45,8 @@ double ks_statistic(std::span<const double> a, std::span<const double> b);
 //   Q(λ) = 2 Σ_{k≥1} (−1)^{k−1} exp(−2 k² λ²)        (Q(1.358) = 0.05),
 // good to a few % in p for n_e ≥ 4. "Same distribution" is rejected at 5% when p < 0.05.
 double ks_p_value(std::span<const double> a, std::span<const double> b);
+// The same for a statistic D at an effective size n_e smaller than the samples' (dependent samples).
+double ks_p_value(double D, double n_e);
 inline constexpr double kKsMinEffectiveSize = 4.0;  // n_e below which ks_p_value is not to be trusted
 double kolmogorov_q(double lambda);
 

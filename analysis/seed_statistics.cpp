@@ -100,16 +100,15 @@ std::vector<double> pool(const SeedSamples& s) {
 
 }  // namespace
 
-std::optional<ClusteredKs> clustered_ks_p(const SeedSamples& a, const SeedSamples& b) {
+std::optional<ClusteredKs> clustered_ks_p(const SeedSamples& a, const SeedSamples& b, double n_e_max) {
   if (seeds_with_values(a) < 2 || seeds_with_values(b) < 2) return std::nullopt;
   const std::vector<double> pa = pool(a), pb = pool(b);
   ClusteredKs out;
   out.D = ks_statistic(pa, pb);
   out.n_e = static_cast<double>(pa.size()) * static_cast<double>(pb.size()) / static_cast<double>(pa.size() + pb.size());
   out.design_effect = design_effect({&a, &b});
-  out.n_e_eff = out.n_e / out.design_effect;
-  const double root = std::sqrt(out.n_e_eff);
-  out.p = kolmogorov_q((root + 0.12 + 0.11 / root) * out.D);
+  out.n_e_eff = std::min(out.n_e / out.design_effect, n_e_max);
+  out.p = ks_p_value(out.D, out.n_e_eff);
   return out;
 }
 

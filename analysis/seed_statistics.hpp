@@ -27,6 +27,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -53,8 +54,11 @@ struct ClusteredKs {
   double design_effect = 1.0;
 };
 // nullopt when a side has fewer than 2 seeds with values (the seeds' spread is then unknown)
-// or an empty pooled sample.
-std::optional<ClusteredKs> clustered_ks_p(const SeedSamples& a, const SeedSamples& b);
+// or an empty pooled sample. `n_e_max` caps n_e_eff from what is known of the samples'
+// dependence besides the seeds (a bubble seen in k snapshots is one bubble: the caller passes
+// the n_e of the sides' track counts).
+std::optional<ClusteredKs> clustered_ks_p(const SeedSamples& a, const SeedSamples& b,
+                                          double n_e_max = std::numeric_limits<double>::infinity());
 
 // The statistic sees one resample: per arm, the seeds drawn (pointers into the arms).
 using ArmDraw = std::vector<std::vector<const std::vector<double>*>>;

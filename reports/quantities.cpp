@@ -261,16 +261,21 @@ Measured ks_p_vs_m1(const Band& b, int m, int seed, const Study& st, const char*
                              " at m = 1";
   if (x.empty() || x1.empty()) return unmeasurable(counts + " (" + eps_text(b) + "): nothing to test");
   // The p-value is the asymptotic one (analysis/metrics.hpp), which holds from n_e = 4 on;
-  // below that there is no p to judge by.
-  const double n_e = static_cast<double>(x.size()) * static_cast<double>(x1.size()) / static_cast<double>(x.size() + x1.size());
+  // below that there is no p to judge by. A bubble seen in k snapshots is one bubble: n_e is
+  // at most the tracks'.
+  const auto n_e_of = [](double a, double c) { return a * c / (a + c); };
+  const auto distinct = [](const BubbleLevel& lv, std::size_t n) { return lv.tracks.empty() ? n : lv.tracks.size(); };
+  const double n_e = std::min(n_e_of(static_cast<double>(x.size()), static_cast<double>(x1.size())),
+                              n_e_of(static_cast<double>(distinct(*l, x.size())), static_cast<double>(distinct(*l1, x1.size()))));
   if (n_e < analysis::kKsMinEffectiveSize) {
-    char why[64];
-    std::snprintf(why, sizeof why, "): n_e = %.3g, below the %.0g", n_e, analysis::kKsMinEffectiveSize);
+    char why[96];
+    std::snprintf(why, sizeof why, "): n_e = %.3g (at most the tracks'), below the %.0g", n_e, analysis::kKsMinEffectiveSize);
     return unmeasurable(counts + " (" + eps_text(b) + why + " the KS p-value needs");
   }
-  Measured out = ok(analysis::ks_p_value(x, x1));
-  char d[32];
-  std::snprintf(d, sizeof d, ", KS D = %.3f", analysis::ks_statistic(x, x1));
+  const double D = analysis::ks_statistic(x, x1);
+  Measured out = ok(analysis::ks_p_value(D, n_e));
+  char d[96];
+  std::snprintf(d, sizeof d, ", KS D = %.3f, n_e = %.3g (at most the tracks')", D, n_e);
   out.detail = counts + d;
   return out;
 }
@@ -288,13 +293,23 @@ Measured rise_velocity_ks_p_vs_m1(const Band& b, int m, int seed, const Study& s
 struct SeedSet {
   SeedSamples samples;
   std::vector<int> seeds;
+  std::size_t tracks = 0;  // distinct bubbles: a track is one bubble however many snapshots saw it
 };
 SeedSet seed_set(const Band& b, int m, const Study& st, std::vector<double> (*values)(const BubbleLevel&)) {
   SeedSet out;
   for (int seed : st.seeds_of(b.scenario, m))
     if (const RunAnalysis* r = st.find(b.scenario, m, seed))
-      if (const BubbleLevel* l = r->level(b.eps_bcl.value_or(NAN))) out.samples.push_back(values(*l)), out.seeds.push_back(seed);
+      if (const BubbleLevel* l = r->level(b.eps_bcl.value_or(NAN))) {
+        out.samples.push_back(values(*l)), out.seeds.push_back(seed);
+        out.tracks += l->tracks.empty() ? out.samples.back().size() : l->tracks.size();
+      }
   return out;
+}
+
+// n_e of the two sides' distinct bubbles: no test of snapshot samples knows more than that.
+double track_n_e(const SeedSet& x, const SeedSet& x1) {
+  const double a = static_cast<double>(x.tracks), b = static_cast<double>(x1.tracks);
+  return a + b > 0.0 ? a * b / (a + b) : 0.0;
 }
 
 std::vector<double> pooled(const std::vector<const std::vector<double>*>& seeds) {
@@ -316,11 +331,11 @@ std::optional<std::string> too_few(const Band& b, int m, const Study& st, const 
   const std::string counts = std::to_string(total(x.samples)) + " " + what + " in " + std::to_string(x.samples.size()) +
                              " seeds at " + label(st.arm, m) + ", " + std::to_string(total(x1.samples)) + " in " +
                              std::to_string(x1.samples.size()) + " at m = 1 (" + eps_text(b) + ")";
-  const std::optional<analysis::ClusteredKs> k = analysis::clustered_ks_p(x.samples, x1.samples);
+  const std::optional<analysis::ClusteredKs> k = analysis::clustered_ks_p(x.samples, x1.samples, track_n_e(x, x1));
   if (!k) return counts + ": fewer than 2 seeds with " + what + " on a side";
   if (k->n_e_eff < analysis::kKsMinEffectiveSize) {
-    char why[120];
-    std::snprintf(why, sizeof why, ": n_e = %.3g over the seeds' design effect %.2f is %.3g, below the %.0g a comparison needs",
+    char why[160];
+    std::snprintf(why, sizeof why, ": n_e = %.3g, over the seeds' design effect %.2f and at most the tracks', is %.3g, below the %.0g a comparison needs",
                   k->n_e, k->design_effect, k->n_e_eff, analysis::kKsMinEffectiveSize);
     return counts + why;
   }
@@ -365,12 +380,14 @@ std::optional<Measured> ks_across(const Band& b, int m, const Study& st, const c
   const SeedSet x = seed_set(b, m, st, values), x1 = seed_set(b, 1, st, values);
   if (x.samples.size() < 2 || x1.samples.size() < 2) return std::nullopt;
   if (const auto why = too_few(b, m, st, x, x1, what)) return unmeasurable(*why);
-  const analysis::ClusteredKs k = *analysis::clustered_ks_p(x.samples, x1.samples);
+  const double n_e_tracks = track_n_e(x, x1);
+  const analysis::ClusteredKs k = *analysis::clustered_ks_p(x.samples, x1.samples, n_e_tracks);
   Measured out = ok(k.p);
   out.seeds = union_of(x.seeds, x1.seeds);
-  char d[200];
-  std::snprintf(d, sizeof d, " pooled over the seeds: KS D = %.3f, n_e = %.3g over the seeds' design effect %.2f = %.3g",
-                k.D, k.n_e, k.design_effect, k.n_e_eff);
+  char d[260];
+  std::snprintf(d, sizeof d, " pooled over the seeds: KS D = %.3f, n_e = %.3g over the seeds' design effect %.2f = %.3g, "
+                "at most the %.3g of the distinct bubbles (tracks %zu and %zu): n_e %.3g",
+                k.D, k.n_e, k.design_effect, k.n_e / k.design_effect, n_e_tracks, x.tracks, x1.tracks, k.n_e_eff);
   out.detail = std::to_string(total(x.samples)) + " " + what + " at " + label(st.arm, m) + " (seeds " +
                analysis::seeds_text(x.seeds) + "), " + std::to_string(total(x1.samples)) + " at m = 1 (seeds " +
                analysis::seeds_text(x1.seeds) + ")" + d;

@@ -99,6 +99,17 @@ TEST(SeedStatistics, ClusteredKsHoldsItsLevelWhereNaiveKsDoesNot) {
   EXPECT_FALSE(clustered_ks_p({{1.0, 2.0}}, {{1.0}, {2.0}})) << "one seed: no spread of seeds";
 }
 
+// A bubble seen in several snapshots is one bubble: the caller's cap on n_e (the tracks')
+// binds where the seeds' spread does not show the repetition, and the p-value grows with it.
+TEST(SeedStatistics, TheTracksCapTheEffectiveSize) {
+  std::mt19937_64 rng(5);
+  const SeedSamples a = clustered_seeds(rng, 3, 0.0), b = clustered_seeds(rng, 3, 0.5);
+  const ClusteredKs free = *clustered_ks_p(a, b), capped = *clustered_ks_p(a, b, 20.0);
+  EXPECT_DOUBLE_EQ(capped.n_e_eff, std::min(20.0, free.n_e_eff));
+  EXPECT_EQ(capped.D, free.D);
+  if (free.n_e_eff > 20.0) EXPECT_GT(capped.p, free.p);
+}
+
 TEST(SeedStatistics, DesignEffectIsOneForIndependentSeedsAndTheSeedSizeForIdenticalBubbles) {
   // Every bubble of a seed alike, the seeds apart: each seed is one draw, DEFF = its size.
   const SeedSamples alike{{1.0, 1.0, 1.0, 1.0}, {2.0, 2.0, 2.0, 2.0}}, alike_too{{1.5, 1.5, 1.5, 1.5}, {3.0, 3.0, 3.0, 3.0}};

@@ -207,5 +207,18 @@ TEST(SeedVerdicts, OneSeedCannotMeasureTheOriginalsScatter) {
   EXPECT_FALSE(find(vs, "bubble_sizes_m3_like_m1_group_d_07", 3).across_seeds) << "one seed: judged per seed as before";
 }
 
+// A bubble seen in several snapshots is one bubble: with 60 detections of 10 tracks a side,
+// the KS test of one seed counts n_e = 5, not 30, and its p-value says less.
+TEST(SeedVerdicts, TheKsTestCountsTracksNotSnapshots) {
+  const std::vector<Band> bands = load_bands(default_bands_file());
+  Study st = bubble_study(0.004, 1);
+  const double p_snapshots = find(evaluate(bands, st), "bubble_sizes_m3_like_m1_group_d_07", 3).value;
+  for (RunAnalysis& r : st.runs)
+    for (BubbleLevel& l : r.bubbles) l.tracks.resize(10);
+  const Verdict v = find(evaluate(bands, st), "bubble_sizes_m3_like_m1_group_d_07", 3);
+  EXPECT_GT(v.value, p_snapshots);
+  EXPECT_NE(v.note.find("n_e = 5 (at most the tracks')"), std::string::npos) << v.note;
+}
+
 }  // namespace
 }  // namespace spa::reports
