@@ -223,11 +223,14 @@ Measured bubble_w1_ratio_to_m6(const Band& b, int m, int seed, const Study& st) 
   if (!l || !l1 || !l6) return unmeasurable("no bubble analysis at " + eps_text(b));
   const std::vector<double> d = diameters(*l), d1 = diameters(*l1), d6 = diameters(*l6);
   if (d1.empty()) return unmeasurable("no bubbles in the original bed at " + eps_text(b));
-  // The KS bands' minimum sample: a W1 of two bubbles decides nothing the KS test on them could not.
-  const double n_e = static_cast<double>(d.size()) * static_cast<double>(d1.size()) / static_cast<double>(d.size() + d1.size());
+  // The KS bands' minimum sample: a W1 of two bubbles decides nothing the KS test on them could
+  // not; n_e of the distinct bubbles (tracks), as there.
+  const double n = static_cast<double>(l->tracks.empty() ? d.size() : l->tracks.size()),
+               n1 = static_cast<double>(l1->tracks.empty() ? d1.size() : l1->tracks.size());
+  const double n_e = n * n1 / (n + n1);
   if (!d.empty() && n_e < analysis::kKsMinEffectiveSize) {
-    char why[160];
-    std::snprintf(why, sizeof why, "%zu bubbles at %s, %zu at m = 1 (%s): n_e = %.3g, below the %.0g a comparison needs",
+    char why[180];
+    std::snprintf(why, sizeof why, "%zu bubbles at %s, %zu at m = 1 (%s): n_e = %.3g (at most the tracks'), below the %.0g a comparison needs",
                   d.size(), label(*run).c_str(), d1.size(), eps_text(b).c_str(), n_e, analysis::kKsMinEffectiveSize);
     return unmeasurable(why);
   }
