@@ -22,22 +22,48 @@ double mean(const std::vector<double>& x) {
   return s / static_cast<double>(x.size());
 }
 
-std::vector<double> finite(const std::vector<double>& x) {
-  std::vector<double> out;
-  for (double v : x)
-    if (std::isfinite(v)) out.push_back(v);
-  return out;
-}
 
 void decide(QuantityChange& c) {
   c.change = c.low > 0.0 || c.high < 0.0 ? Change::changed : Change::not_detected;
 }
 
-// Welch's difference of two seed sets, or why it cannot be told.
-void welch(QuantityChange& c, const std::vector<double>& a, const std::vector<double>& b) {
+// Values of one quantity by seed (finite ones only).
+using BySeed = std::map<int, double>;
+
+std::vector<double> values(const BySeed& x) {
+  std::vector<double> out;
+  for (const auto& [seed, v] : x) out.push_back(v);
+  return out;
+}
+
+// The same seeds on both sides: the same pour, so each seed's B − A is one draw with the
+// packing's scatter taken out; Student's t over the pairs.
+bool paired(QuantityChange& c, const BySeed& a, const BySeed& b) {
+  if (a.size() < 2 || a.size() != b.size()) return false;
+  std::vector<double> d;
+  for (const auto& [seed, v] : a) {
+    const auto it = b.find(seed);
+    if (it == b.end()) return false;
+    d.push_back(it->second - v);
+  }
+  const double n = static_cast<double>(d.size()), m = mean(d);
+  double ss = 0.0;
+  for (double x : d) ss += (x - m) * (x - m);
+  const double se = std::sqrt(ss / (n - 1.0) / n), t = analysis::t_quantile_975(static_cast<int>(d.size()) - 1);
+  c.diff = m, c.low = m - t * se, c.high = m + t * se, c.detectable = (t + kZ80) * se;
+  c.paired = true;
+  decide(c);
+  return true;
+}
+
+// B − A over the seeds: paired where both sides hold the same seeds, else Welch's; or why it
+// cannot be told.
+void seed_difference(QuantityChange& c, const BySeed& a_seeds, const BySeed& b_seeds) {
+  const std::vector<double> a = values(a_seeds), b = values(b_seeds);
   c.seeds_a = static_cast<int>(a.size()), c.seeds_b = static_cast<int>(b.size());
   c.a = mean(a), c.b = mean(b);
   c.diff = c.low = c.high = c.detectable = kNaN;
+  if (paired(c, a_seeds, b_seeds)) return;
   const std::optional<analysis::SeedEstimate> e = analysis::unpaired_difference(b, a);
   if (!e) {
     c.change = Change::cannot_tell;
@@ -68,6 +94,13 @@ std::string number(double v, const char* format) {
   return b;
 }
 
+BySeed samples_by_seed(const Verdict& v) {
+  BySeed out;
+  for (std::size_t k = 0; k < v.samples.size() && k < v.seeds.size(); ++k)
+    if (std::isfinite(v.samples[k])) out[v.seeds[k]] = v.samples[k];
+  return out;
+}
+
 }  // namespace
 
 const char* change_name(Change c) {
@@ -83,20 +116,20 @@ std::vector<QuantityChange> metric_changes(const std::vector<analysis::MetricRow
                                            const std::vector<analysis::MetricRow>& b) {
   using Key = std::tuple<std::string, int, std::string>;
   std::vector<Key> order;
-  std::map<Key, std::pair<std::vector<double>, std::vector<double>>> values;
+  std::map<Key, std::pair<BySeed, BySeed>> by_seed;
   std::map<Key, std::string> units;
   for (const auto* rows : {&a, &b})
     for (const analysis::MetricRow& r : *rows) {
       const Key k{r.scenario, r.m, r.name};
-      if (!values.count(k)) order.push_back(k), units[k] = r.units;
-      (rows == &a ? values[k].first : values[k].second).push_back(r.value);
+      if (!by_seed.count(k)) order.push_back(k), units[k] = r.units;
+      if (std::isfinite(r.value)) (rows == &a ? by_seed[k].first : by_seed[k].second)[r.seed] = r.value;
     }
   std::vector<QuantityChange> out;
   for (const Key& k : order) {
     QuantityChange c;
     std::tie(c.scenario, c.m, c.name) = k;
     c.units = units[k];
-    welch(c, finite(values[k].first), finite(values[k].second));
+    seed_difference(c, by_seed[k].first, by_seed[k].second);
     out.push_back(c);
   }
   return out;
@@ -112,7 +145,7 @@ std::vector<BandChange> band_changes(const std::vector<Verdict>& a, const std::v
     const bool intervals = std::isfinite(a[k].ci_low) && std::isfinite(a[k].ci_high) && std::isfinite(b[k].ci_low) &&
                            std::isfinite(b[k].ci_high);
     if (!a[k].across_seeds && !b[k].across_seeds) {
-      welch(c.value, finite(a[k].samples), finite(b[k].samples));
+      seed_difference(c.value, samples_by_seed(a[k]), samples_by_seed(b[k]));
     } else if (intervals) {
       from_intervals(c.value, a[k], b[k]);
     } else {
@@ -129,7 +162,8 @@ std::vector<BandChange> band_changes(const std::vector<Verdict>& a, const std::v
 std::string change_text(const QuantityChange& c) {
   const std::string units = c.units == "-" || c.units.empty() ? "" : " " + c.units;
   if (c.change == Change::cannot_tell) return "cannot tell: " + c.why;
-  return number(c.diff, "%+.4g") + " [" + number(c.low, "%+.3g") + ", " + number(c.high, "%+.3g") + "]" + units + ": " +
+  return number(c.diff, "%+.4g") + " [" + number(c.low, "%+.3g") + ", " + number(c.high, "%+.3g") + "]" + units +
+         (c.paired ? " (paired by seed)" : "") + ": " +
          change_name(c.change) +
          (c.change == Change::not_detected ? " (smallest change these seeds would detect: ±" + number(c.detectable, "%.3g") + units + ")"
                                            : "");

@@ -4,7 +4,10 @@
 //
 // Per metric of study_metrics (scenario, m, name; the original bed at m = 1 and each SPA bed),
 // and per band (its value: SPA's error, or a distance to the original), the difference
-// B − A of the seeds' means, with its 95% interval:
+// B − A of the seeds' means, with its 95% interval. Where both sides hold the same seeds
+// (the nightly's seeds 1-3 with one model and with another), seed s pours the same bed in A
+// and B, so B − A is taken seed by seed (Student's t over the pairs): the packing's scatter
+// drops out, as it must when only a model changed; otherwise Welch's, unpaired. Then:
 //   changed       the interval excludes 0
 //   no change detected
 //                 it does not; `detectable` is the smallest |B − A| these seeds would find
@@ -37,6 +40,7 @@ struct QuantityChange {
   double a = 0.0, b = 0.0;       // the seeds' means (NaN without one)
   double diff = 0.0, low = 0.0, high = 0.0, detectable = 0.0;  // NaN when cannot tell
   Change change = Change::cannot_tell;
+  bool paired = false;  // both sides hold the same seeds: B − A seed by seed
   std::string why;  // cannot tell: why
 };
 
