@@ -93,7 +93,8 @@ int run_compare(const std::vector<std::string>& args) {
   po::options_description opts(
       "spa-validate compare DIR_A DIR_B: two result sets side by side (say, the default drag and a new\n"
       "one): every verdict, every metric, the plots overlaid (A solid, B dashed), in OUT/index.html. Per band\n"
-      "and metric, B - A over the seeds with its 95% interval: changed (the interval excludes 0), no change\n"
+      "and metric, B - A over the seeds (seed by seed where both hold the same seeds, which pour the same beds)\n"
+      "with its 95% interval: changed (the interval excludes 0), no change\n"
       "detected (with the smallest change these seeds would find), or cannot tell (fewer than 2 seeds a side).\n"
       "A band's value is SPA's accuracy; the metrics at m = 1 say whether the original bed changed.\n"
       "Exit status 1 when a band that PASSed in A FAILs in B");

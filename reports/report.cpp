@@ -69,6 +69,7 @@ pre { background: #f6f6f6; padding: 0.5em; font-size: 0.8em; overflow-x: auto; }
 .grid { font-size: 0.8em; } .grid td, .grid th { padding: 0.1em 0.4em; white-space: nowrap; }
 .grid th { font-weight: normal; text-align: left; } .grid details[open] { white-space: normal; max-width: 40em; }
 .grid td.none { background: #fff; } summary { cursor: pointer; }
+td.change { min-width: 22em; } td.arm { white-space: nowrap; }
 </style>
 )";
 
@@ -535,10 +536,10 @@ CompareResult build_comparison(const CompareRequest& q) {
        "<th>B value</th><th>B − A over the seeds</th><th>passes within</th><th>paper</th></tr>\n";
   for (std::size_t k = 0; k < pairs; ++k) {
     const Verdict &va = out.a[k], &vb = out.b[k];
-    h << "<tr><td>" << (verdicts_differ(va, vb) ? "≠" : "") << "</td><td>" << escape_markup(va.band.id) << "</td><td>" << escape_markup(va.band.scenario) << "</td><td>"
+    h << "<tr><td>" << (verdicts_differ(va, vb) ? "≠" : "") << "</td><td>" << escape_markup(va.band.id) << "</td><td>" << escape_markup(va.band.scenario) << "</td><td class=\"arm\">"
       << escape_markup(arm_label(va)) << "</td><td class=\"" << status_name(va.status) << "\">" << status_name(va.status)
       << "</td><td>" << escape_markup(value_text(va)) << "</td><td class=\"" << status_name(vb.status) << "\">"
-      << status_name(vb.status) << "</td><td>" << escape_markup(value_text(vb)) << "</td><td class=\""
+      << status_name(vb.status) << "</td><td>" << escape_markup(value_text(vb)) << "</td><td class=\"change "
       << (out.bands[k].lost_pass ? "FAIL" : "") << "\">" << (out.bands[k].lost_pass ? "<b>lost its PASS</b>; " : "")
       << escape_markup(change_text(out.bands[k].value)) << "</td><td>" << escape_markup(va.band.describe()) << "</td><td>"
       << escape_markup(va.band.paper) << "</td></tr>\n";
@@ -548,7 +549,7 @@ CompareResult build_comparison(const CompareRequest& q) {
   for (const QuantityChange& c : out.metrics)
     h << "<tr><td>" << escape_markup(c.scenario) << "</td><td>" << c.m << "</td><td>" << escape_markup(c.name) << "</td><td>"
       << escape_markup(format_value(c.a, c.units)) << " (" << c.seeds_a << ")</td><td>" << escape_markup(format_value(c.b, c.units))
-      << " (" << c.seeds_b << ")</td><td class=\"" << (c.change == Change::changed ? "INCONCLUSIVE" : "") << "\">"
+      << " (" << c.seeds_b << ")</td><td class=\"change " << (c.change == Change::changed ? "INCONCLUSIVE" : "") << "\">"
       << escape_markup(change_text(c)) << "</td></tr>\n";
   h << "</table>\n<h2>Plots (A solid, B dashed)</h2>\n" << figures(plots, plot_dir.string(), "plots/") << "</body></html>\n";
   out.html = (dir / "index.html").string();
