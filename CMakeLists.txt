@@ -35,11 +35,14 @@ if(SPA_WITH_VTK)
   find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOLegacy IOXML FiltersCore)
 endif()
 
-# spa_portable_twin(<variant> <target>): marks the target as a portable twin when the variant
-# ("" or _portable) is not empty.
-function(spa_portable_twin variant target)
-  if(variant)
-    set_target_properties(${target} PROPERTIES SPA_PORTABLE ON)
+# spa_add_layer(<adder> <library>): the layer's library, made by its folder's function
+# adder(<variant>) as <library><variant>: once as itself (variant ""), and with SPA_NATIVE once
+# more as its portable twin <library>_portable, built without -march=native.
+function(spa_add_layer adder library)
+  cmake_language(CALL ${adder} "")
+  if(SPA_NATIVE)
+    cmake_language(CALL ${adder} _portable)
+    set_target_properties(${library}_portable PROPERTIES SPA_PORTABLE ON)
   endif()
 endfunction()
 

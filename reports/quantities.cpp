@@ -212,6 +212,21 @@ Measured bubble_area_median(const Band& b, int m, int seed, const Study& st) {
   return ok(by_size.back().first);
 }
 
+// A bubble seen in k snapshots is one bubble: the distinct bubbles behind n values of a level
+// are its tracks (n itself for a level analysed without tracking).
+double distinct_bubbles(const BubbleLevel& l, std::size_t n) { return static_cast<double>(l.tracks.empty() ? n : l.tracks.size()); }
+double effective_size(double a, double b) { return a + b > 0.0 ? a * b / (a + b) : 0.0; }
+
+// W1(D_b(m), D_b(1)) / W1(D_b(6), D_b(1)); a bed without bubbles is as far from the original as
+// can be; NaN when neither m nor 6 has bubbles or the original has none.
+double w1_ratio(const std::vector<double>& d, const std::vector<double>& d1, const std::vector<double>& d6) {
+  if (d1.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double w = d.empty() ? kInf : analysis::wasserstein1(d, d1), w6 = d6.empty() ? kInf : analysis::wasserstein1(d6, d1);
+  if (std::isinf(w) && std::isinf(w6)) return std::numeric_limits<double>::quiet_NaN();
+  if (w6 == 0.0) return w == 0.0 ? 1.0 : kInf;
+  return std::isinf(w6) ? 0.0 : w / w6;
+}
+
 Measured bubble_w1_ratio_to_m6(const Band& b, int m, int seed, const Study& st) {
   const RunAnalysis *run = st.find(b.scenario, m, seed), *ref = st.find(b.scenario, 1, seed),
                     *six = st.find(b.scenario, 6, seed);
@@ -225,21 +240,16 @@ Measured bubble_w1_ratio_to_m6(const Band& b, int m, int seed, const Study& st) 
   if (d1.empty()) return unmeasurable("no bubbles in the original bed at " + eps_text(b));
   // The KS bands' minimum sample: a W1 of two bubbles decides nothing the KS test on them could
   // not; n_e of the distinct bubbles (tracks), as there.
-  const double n = static_cast<double>(l->tracks.empty() ? d.size() : l->tracks.size()),
-               n1 = static_cast<double>(l1->tracks.empty() ? d1.size() : l1->tracks.size());
-  const double n_e = n * n1 / (n + n1);
+  const double n_e = effective_size(distinct_bubbles(*l, d.size()), distinct_bubbles(*l1, d1.size()));
   if (!d.empty() && n_e < analysis::kKsMinEffectiveSize) {
     char why[180];
     std::snprintf(why, sizeof why, "%zu bubbles at %s, %zu at m = 1 (%s): n_e = %.3g (at most the tracks'), below the %.0g a comparison needs",
                   d.size(), label(*run).c_str(), d1.size(), eps_text(b).c_str(), n_e, analysis::kKsMinEffectiveSize);
     return unmeasurable(why);
   }
-  // A bed without bubbles is as far from the original as can be.
-  const double w = d.empty() ? kInf : analysis::wasserstein1(d, d1);
-  const double w6 = d6.empty() ? kInf : analysis::wasserstein1(d6, d1);
-  if (std::isinf(w) && std::isinf(w6)) return unmeasurable("no bubbles in the " + label(*run) + " and " + label(*six) + " beds at " + eps_text(b));
-  if (w6 == 0.0) return ok(w == 0.0 ? 1.0 : kInf);
-  return ok(std::isinf(w6) ? 0.0 : w / w6);
+  const double r = w1_ratio(d, d1, d6);
+  if (std::isnan(r)) return unmeasurable("no bubbles in the " + label(*run) + " and " + label(*six) + " beds at " + eps_text(b));
+  return ok(r);
 }
 
 // The bubbles of a run at the band's eps_bcl, or why there are none to compare.
@@ -266,10 +276,8 @@ Measured ks_p_vs_m1(const Band& b, int m, int seed, const Study& st, const char*
   // The p-value is the asymptotic one (analysis/metrics.hpp), which holds from n_e = 4 on;
   // below that there is no p to judge by. A bubble seen in k snapshots is one bubble: n_e is
   // at most the tracks'.
-  const auto n_e_of = [](double a, double c) { return a * c / (a + c); };
-  const auto distinct = [](const BubbleLevel& lv, std::size_t n) { return lv.tracks.empty() ? n : lv.tracks.size(); };
-  const double n_e = std::min(n_e_of(static_cast<double>(x.size()), static_cast<double>(x1.size())),
-                              n_e_of(static_cast<double>(distinct(*l, x.size())), static_cast<double>(distinct(*l1, x1.size()))));
+  const double n_e = std::min(effective_size(static_cast<double>(x.size()), static_cast<double>(x1.size())),
+                              effective_size(distinct_bubbles(*l, x.size()), distinct_bubbles(*l1, x1.size())));
   if (n_e < analysis::kKsMinEffectiveSize) {
     char why[96];
     std::snprintf(why, sizeof why, "): n_e = %.3g (at most the tracks'), below the %.0g", n_e, analysis::kKsMinEffectiveSize);
@@ -296,7 +304,7 @@ Measured rise_velocity_ks_p_vs_m1(const Band& b, int m, int seed, const Study& s
 struct SeedSet {
   SeedSamples samples;
   std::vector<int> seeds;
-  std::size_t tracks = 0;  // distinct bubbles: a track is one bubble however many snapshots saw it
+  double tracks = 0.0;  // distinct bubbles (distinct_bubbles)
 };
 SeedSet seed_set(const Band& b, int m, const Study& st, std::vector<double> (*values)(const BubbleLevel&)) {
   SeedSet out;
@@ -304,16 +312,13 @@ SeedSet seed_set(const Band& b, int m, const Study& st, std::vector<double> (*va
     if (const RunAnalysis* r = st.find(b.scenario, m, seed))
       if (const BubbleLevel* l = r->level(b.eps_bcl.value_or(NAN))) {
         out.samples.push_back(values(*l)), out.seeds.push_back(seed);
-        out.tracks += l->tracks.empty() ? out.samples.back().size() : l->tracks.size();
+        out.tracks += distinct_bubbles(*l, out.samples.back().size());
       }
   return out;
 }
 
 // n_e of the two sides' distinct bubbles: no test of snapshot samples knows more than that.
-double track_n_e(const SeedSet& x, const SeedSet& x1) {
-  const double a = static_cast<double>(x.tracks), b = static_cast<double>(x1.tracks);
-  return a + b > 0.0 ? a * b / (a + b) : 0.0;
-}
+double track_n_e(const SeedSet& x, const SeedSet& x1) { return effective_size(x.tracks, x1.tracks); }
 
 std::vector<double> pooled(const std::vector<const std::vector<double>*>& seeds) {
   std::vector<double> out;
@@ -360,14 +365,7 @@ std::optional<Measured> bubble_w1_ratio_across(const Band& b, int m, const Study
   if (x.samples.size() < 2 || x1.samples.size() < 2 || x6.samples.size() < 2) return std::nullopt;
   if (total(x1.samples) == 0) return unmeasurable("no bubbles in the original beds at " + eps_text(b));
   if (const auto why = too_few(b, m, st, x, x1, "bubbles")) return unmeasurable(*why);
-  const auto ratio = [](const analysis::ArmDraw& d) {
-    const std::vector<double> p = pooled(d[0]), p1 = pooled(d[1]), p6 = pooled(d[2]);
-    if (p1.empty()) return std::numeric_limits<double>::quiet_NaN();
-    const double w = p.empty() ? kInf : analysis::wasserstein1(p, p1), w6 = p6.empty() ? kInf : analysis::wasserstein1(p6, p1);
-    if (std::isinf(w) && std::isinf(w6)) return std::numeric_limits<double>::quiet_NaN();
-    if (w6 == 0.0) return w == 0.0 ? 1.0 : kInf;
-    return std::isinf(w6) ? 0.0 : w / w6;
-  };
+  const auto ratio = [](const analysis::ArmDraw& d) { return w1_ratio(pooled(d[0]), pooled(d[1]), pooled(d[2])); };
   Measured out = from_bootstrap(analysis::seed_bootstrap({x.samples, x1.samples, x6.samples}, ratio), x, x1);
   out.seeds = union_of(out.seeds, x6.seeds);
   out.detail = "the bubbles of every seed pooled per m (" + std::to_string(total(x.samples)) + " at " + label(st.arm, m) + ", " +
@@ -389,7 +387,7 @@ std::optional<Measured> ks_across(const Band& b, int m, const Study& st, const c
   out.seeds = union_of(x.seeds, x1.seeds);
   char d[260];
   std::snprintf(d, sizeof d, " pooled over the seeds: KS D = %.3f, n_e = %.3g over the seeds' design effect %.2f = %.3g, "
-                "at most the %.3g of the distinct bubbles (tracks %zu and %zu): n_e %.3g",
+                "at most the %.3g of the distinct bubbles (tracks %.0f and %.0f): n_e %.3g",
                 k.D, k.n_e, k.design_effect, k.n_e / k.design_effect, n_e_tracks, x.tracks, x1.tracks, k.n_e_eff);
   out.detail = std::to_string(total(x.samples)) + " " + what + " at " + label(st.arm, m) + " (seeds " +
                analysis::seeds_text(x.seeds) + "), " + std::to_string(total(x1.samples)) + " at m = 1 (seeds " +

@@ -39,7 +39,6 @@ const char* status_name(Status s) {
   return "?";
 }
 
-
 namespace {
 
 // Samples that are infinite or only lower bounds: each seed judged alone.
@@ -58,6 +57,26 @@ void judge_each_seed(Verdict& v, const Band& band) {
                 std::to_string(outside) + " outside, of " + std::to_string(n) + ")";
 }
 
+// Seeds a side that would decide an interval across an edge: a value outside the band is
+// decided (FAIL) once the interval leaves the edge between them; a value inside (PASS) once
+// it leaves every edge it holds.
+std::optional<int> seeds_to_decide(const Verdict& v, int seeds_per_side, bool student) {
+  const Band& band = v.band;
+  std::vector<double> edges;
+  if (v.value < band.low) edges = {band.low};
+  else if (v.value > band.high) edges = {band.high};
+  else
+    for (double e : {band.low, band.high})
+      if (v.ci_low <= e && e <= v.ci_high) edges.push_back(e);
+  int most = 0;
+  for (double e : edges) {
+    const std::optional<int> n = analysis::seeds_to_decide(v.value, v.ci_low, v.ci_high, e, seeds_per_side, student);
+    if (!n) return std::nullopt;
+    most = std::max(most, *n);
+  }
+  return most;
+}
+
 // The interval against the band; an interval across an edge gets the seeds that would decide it.
 void decide_on_interval(Verdict& v, int seeds_per_side, bool student) {
   const Band& band = v.band;
@@ -70,8 +89,7 @@ void decide_on_interval(Verdict& v, int seeds_per_side, bool student) {
     return;
   }
   v.status = Status::inconclusive;
-  const double edge = v.ci_low < band.low && band.low <= v.ci_high ? band.low : band.high;
-  const std::optional<int> n = analysis::seeds_to_decide(v.value, v.ci_low, v.ci_high, edge, seeds_per_side, student);
+  const std::optional<int> n = seeds_to_decide(v, seeds_per_side, student);
   v.seeds_to_decide = n ? *n : -1;
   char at[64];
   std::snprintf(at, sizeof at, "%d seeds", seeds_per_side);

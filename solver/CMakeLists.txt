@@ -23,12 +23,8 @@ function(spa_add_solver variant)
   )
   target_include_directories(spa_solver${variant} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(spa_solver${variant} PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
-  spa_portable_twin("${variant}" spa_solver${variant})
 endfunction()
-spa_add_solver("")
-if(SPA_NATIVE)
-  spa_add_solver(_portable)
-endif()
+spa_add_layer(spa_add_solver spa_solver)
 
 # GCC 12 reports a false -Wmaybe-uninitialized inside its own AVX-512 intrinsics when it
 # inlines Eigen's dense Cholesky with -march=native; nothing in our code is involved.

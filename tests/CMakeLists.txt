@@ -75,7 +75,7 @@ spa_add_layer_tests(spa_regression_tests spa_studies regression/test_regression.
 target_compile_definitions(spa_regression_tests PRIVATE SPA_REGRESSION_PORTABLE=$<NOT:$<BOOL:${SPA_NATIVE}>>)
 if(SPA_NATIVE)
   add_executable(spa_regression_tests_portable regression/test_regression.cpp)
-  spa_portable_twin(_portable spa_regression_tests_portable)
+  set_target_properties(spa_regression_tests_portable PROPERTIES SPA_PORTABLE ON)
   target_link_libraries(spa_regression_tests_portable PRIVATE spa_studies_portable GTest::gtest_main)
   target_compile_definitions(spa_regression_tests_portable PRIVATE SPA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SPA_REGRESSION_PORTABLE=1)
   gtest_discover_tests(spa_regression_tests_portable TEST_PREFIX portable. DISCOVERY_TIMEOUT 60

@@ -116,6 +116,26 @@ TEST(SeedVerdicts, AnInconclusiveIntervalSaysHowManySeedsDecideIt) {
   EXPECT_NE(verdicts_json({v}, st, false).find("\"seeds_to_decide\": " + std::to_string(*n)), std::string::npos);
 }
 
+// An interval wider than the band, about a value above it: FAIL needs the interval to leave
+// the top edge, not the bottom one (0.177 from 0, but only 0.087 from 0.09).
+TEST(SeedVerdicts, TheSeedsToDecideAreCountedFromTheEdgeThatDecides) {
+  Band b = load_bands(default_bands_file()).front();
+  b.low = 0.0, b.high = 0.09;
+  const Verdict v = judge(b, 3, {0.1198, 0.1017, 0.3094});  // H_L's three seeds at m = 3 (n3)
+  ASSERT_EQ(v.status, Status::inconclusive);
+  ASSERT_LT(v.ci_low, 0.0);
+  EXPECT_EQ(v.seeds_to_decide, *analysis::seeds_to_decide(v.value, v.ci_low, v.ci_high, 0.09, 3, true));
+  EXPECT_GT(v.seeds_to_decide, *analysis::seeds_to_decide(v.value, v.ci_low, v.ci_high, 0.0, 3, true));
+  // A value inside a band narrower than its interval: both edges must go.
+  const Verdict inside = judge(b, 3, {0.01, 0.05, 0.08});
+  ASSERT_EQ(inside.status, Status::inconclusive);
+  ASSERT_LT(inside.ci_low, 0.0);
+  ASSERT_GT(inside.ci_high, 0.09);
+  EXPECT_EQ(inside.seeds_to_decide,
+            std::max(*analysis::seeds_to_decide(inside.value, inside.ci_low, inside.ci_high, 0.0, 3, true),
+                     *analysis::seeds_to_decide(inside.value, inside.ci_low, inside.ci_high, 0.09, 3, true)));
+}
+
 // Bubbles with a bed-level offset per seed (its own mean size) and per-bubble scatter.
 void with_bubbles(RunAnalysis& r, std::mt19937_64& rng, double mean, double bed_sd, int n) {
   std::normal_distribution<double> bed(0.0, bed_sd), bubble(0.0, 0.004);
