@@ -9,5 +9,5 @@ target_include_directories(spa-validate SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 set_target_properties(spa-validate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_executable(bench bench.cpp)
-target_link_libraries(bench PRIVATE spa_analysis Boost::program_options benchmark::benchmark)
+target_link_libraries(bench PRIVATE spa_studies Boost::program_options benchmark::benchmark)
 set_target_properties(bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -4,6 +4,7 @@
 //   bench=dem N=<N> threads=<t> particle_steps_per_s=<value>
 //   bench=spa m=<m> cohesion=<name> N=<N> threads=<t> particle_steps_per_s=<value>
 //   bench=cfd_dem N=<N> bandwidth=<m> threads=<t> particle_steps_per_s=<value> fluid_share=<fraction>
+//   bench=nightly scenario=<name> m=1 N=<N> from=<s> threads=<t> steps_per_s=<DEM steps> particle_steps_per_s=<value> fluid_share=<fraction>
 //   bench=pour N=<N> threads=<t> seconds=<wall time> t_settled=<simulated s> phi=<area fraction>
 //   bench=bubbles snapshots=50 nx=100 ny=300 levels=3 bubbles=<found> seconds=<wall time>
 //
@@ -18,7 +19,13 @@
 // step, and report the share of the wall time spent on the gas (exchange, gas step,
 // interpolation), once with the footprint alone (bandwidth=0) and once with the Group D
 // scenarios' averaging length (bandwidth=0.015, coupling/diffusion_filter.hpp): the two
-// rows' ratio is what the averaging costs. A pour row is printed for every bed poured, with the threads it ran on;
+// rows' ratio is what the averaging costs. The nightly rows time the nightly preset's own
+// Group D beds at m = 1 (21,600 particles), dry and wet, exactly as `spa-validate run`
+// sets them up (grid, averaging length, drag, cohesion; seed 1), from the settled bed at
+// t = 0 under the scenario's inlet, timed from --nightly-from on: the runs that set the
+// nightly's critical path. Their
+// beds are poured by the runner into --bed-cache/nightly/beds (no pour row).
+// A pour row is printed for every other bed poured, with the threads it ran on;
 // `--fresh-beds` pours each bed again, once. `--micro` adds Google Benchmark timings of the
 // kernels (contact law, list build).
 
@@ -26,6 +33,7 @@
 #include <boost/program_options.hpp>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,6 +41,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -42,6 +51,8 @@
 #include "analysis/bubbles.hpp"
 #include "solver/bed.hpp"
 #include "solver/coupling/cfd_dem.hpp"
+#include "studies/runner.hpp"
+#include "studies/settings.hpp"
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -197,6 +208,41 @@ void bench_cfd_dem(const std::vector<int>& sizes, const std::vector<int>& thread
   }
 }
 
+// The nightly preset's Group D beds at m = 1, coupled, as a run starts them.
+void bench_nightly(const std::vector<int>& threads, double seconds, double from, const fs::path& cache) {
+  for (const char* scenario : {"group_d_dry", "group_d_wet"}) {
+    spa::studies::RunRequest q;
+    q.scenario_file = std::string(SPA_SCENARIO_DIR) + "/" + scenario + ".ini";
+    q.preset_file = spa::studies::preset_file("nightly");
+    q.out_dir = (cache / "nightly").string();
+    std::fprintf(stderr, "bench: the nightly %s bed at m = 1 (poured once into %s/beds)\n", scenario, q.out_dir.c_str());
+    for (int t : threads) {
+      omp_set_num_threads(t);
+      const std::unique_ptr<spa::CfdDem> s = spa::studies::starting_system(q);
+      for (int k = 0; k < 10 || s->time() < from; ++k) s->step();  // caches, and the run up to --nightly-from
+      double gas_time = 0.0, dem_time = 0.0;
+      std::int64_t gas_steps = 0;
+      while (gas_steps < 5 || gas_time + dem_time < seconds) {
+        const auto t0 = std::chrono::steady_clock::now();
+        s->step_gas();
+        const auto t1 = std::chrono::steady_clock::now();
+        s->step_particles();
+        const auto t2 = std::chrono::steady_clock::now();
+        gas_time += std::chrono::duration<double>(t1 - t0).count();
+        dem_time += std::chrono::duration<double>(t2 - t1).count();
+        ++gas_steps;
+      }
+      const double total = gas_time + dem_time;
+      const double steps = static_cast<double>(gas_steps * std::lround(s->fluid_dt() / s->dem().config().dt));
+      const auto n = static_cast<double>(s->dem().particles().size());
+      std::printf("bench=nightly scenario=%s m=1 N=%.0f from=%g threads=%d steps_per_s=%.4g particle_steps_per_s=%.4g "
+                  "fluid_share=%.3f\n",
+                  scenario, n, from, t, steps / total, n * steps / total, gas_time / total);
+      std::fflush(stdout);
+    }
+  }
+}
+
 // Bubble analysis of 50 snapshots of a 100 x 300 voidage field at three eps_bcl: a dense
 // phase with a dozen rising bubbles and a freeboard, detection and tracking together.
 void bench_bubbles() {
@@ -294,28 +340,47 @@ std::vector<int> parse_list(const std::string& s) {
   return out;
 }
 
+// The row families, in the order they run.
+constexpr const char* kFamilies[] = {"dem", "bubbles", "spa", "cfd", "nightly"};
+
+std::set<std::string> parse_rows(const std::string& text) {
+  std::set<std::string> rows;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (std::find(std::begin(kFamilies), std::end(kFamilies), item) == std::end(kFamilies))
+      throw std::invalid_argument("--rows: no family '" + item + "' (known: dem, bubbles, spa, cfd, nightly)");
+    rows.insert(item);
+  }
+  return rows;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string sizes = "7500,30000,270000", threads = "1,2", cache = "bench-beds", lammps;
-  double seconds = 3.0;
-  bool micro = false, no_cfd = false, no_spa = false, fresh = false;
+  std::string sizes = "7500,30000,270000", cfd_sizes = sizes, threads = "1,2", cache = "bench-beds", lammps;
+  std::string rows_text = "dem,bubbles,spa,cfd,nightly";
+  double seconds = 3.0, nightly_from = 0.0;
+  bool micro = false, fresh = false;
   po::options_description opts("bench: solver speed in particle-steps per second");
   opts.add_options()("help,h", "show this help")
-      ("sizes", po::value(&sizes)->default_value(sizes), "bed sizes N of the DEM and coupled rows (7500, 30000, 270000)")
+      ("rows", po::value(&rows_text)->default_value(rows_text),
+       "the row families to time: dem (DEM-only beds), bubbles (the analysis), spa (m = 3, 6, dry and wet), "
+       "cfd (coupled beds), nightly (the nightly's Group D m = 1 beds, dry and wet, as runs set them up)")
+      ("sizes", po::value(&sizes)->default_value(sizes), "bed sizes N of the DEM rows (7500, 30000, 270000)")
+      ("cfd-sizes", po::value(&cfd_sizes)->default_value(cfd_sizes), "bed sizes N of the coupled rows (7500, 30000, 270000)")
+      ("nightly-from", po::value(&nightly_from)->default_value(nightly_from),
+       "simulated time the nightly rows run, untimed, before they time, s (0.25: the fluidized bed at the top of the ramp)")
       ("threads", po::value(&threads)->default_value(threads), "OpenMP thread counts to time")
-      ("seconds", po::value(&seconds)->default_value(seconds), "approximate time per row, s (at 2e7 steps/s)")
+      ("seconds", po::value(&seconds)->default_value(seconds), "approximate time per row, s")
       ("bed-cache", po::value(&cache)->default_value(cache), "folder for the settled beds")
-      ("fresh-beds", po::bool_switch(&fresh), "pour every bed again (a bench=pour row each), replacing the cache")
-      ("no-spa", po::bool_switch(&no_spa), "skip the SPA rows (m = 3, 6; dry and wet)")
-      ("no-cfd", po::bool_switch(&no_cfd), "skip the coupled CFD-DEM rows (30,000 and 270,000)")
+      ("fresh-beds", po::bool_switch(&fresh), "pour every DEM and coupled bed again (a bench=pour row each), replacing the cache")
       ("micro", po::bool_switch(&micro), "also run the Google Benchmark kernel timings")
       ("write-lammps", po::value(&lammps), "write the --sizes beds as LAMMPS input into this folder and stop (see app/bench_lammps.in)");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, opts), vm);
     if (vm.count("help")) {
-      std::cout << opts << '\n';
+      std::cout << opts << "\nexample, the coupled 30,000 bed alone on 1 and 2 threads:\n  bench --rows cfd --cfd-sizes 30000\n";
       return 0;
     }
     po::notify(vm);
@@ -324,10 +389,12 @@ int main(int argc, char** argv) {
       write_lammps(parse_list(sizes), cache, lammps);
       return 0;
     }
-    bench_dem(parse_list(sizes), thread_counts, seconds, cache, fresh);
-    bench_bubbles();
-    if (!no_spa) bench_spa(thread_counts, seconds, cache);
-    if (!no_cfd) bench_cfd_dem(parse_list(sizes), thread_counts, seconds, cache, fresh);
+    const std::set<std::string> rows = parse_rows(rows_text);
+    if (rows.count("dem")) bench_dem(parse_list(sizes), thread_counts, seconds, cache, fresh);
+    if (rows.count("bubbles")) bench_bubbles();
+    if (rows.count("spa")) bench_spa(thread_counts, seconds, cache);
+    if (rows.count("cfd")) bench_cfd_dem(parse_list(cfd_sizes), thread_counts, seconds, cache, fresh);
+    if (rows.count("nightly")) bench_nightly(thread_counts, seconds, nightly_from, cache);
     if (micro) {
       int bargc = 1;
       benchmark::Initialize(&bargc, argv);

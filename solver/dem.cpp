@@ -32,6 +32,13 @@ inline ContactKinematics wall_kinematics(int w, double overlap, double vx, doubl
   return {overlap, vx * nx + vy * ny, -vx * ny + vy * nx + omega * lever};
 }
 
+// Inside the W x H box (which a NaN is not) with finite velocities. Without branches (&,
+// not &&), so the step's loop over the particles runs a vector at a time.
+inline bool healthy_state(double x, double y, double vx, double vy, double omega, double width, double height) {
+  const bool inside = (x >= 0.0) & (x <= width) & (y >= 0.0) & (y <= height);
+  return inside & std::isfinite(vx) & std::isfinite(vy) & std::isfinite(omega);
+}
+
 }  // namespace
 
 void DemConfig::validate() const {
@@ -229,7 +236,9 @@ void DemSystem::rebuild_neighbors() {
 
 void DemSystem::size_scratch() {
   const std::size_t pairs = list_.pair_count();
-  pair_force_.assign(pairs, {0.0, 0.0, 0.0});
+  for (auto* a : {&pair_fx_, &pair_fy_, &pair_ft_}) a->assign(pairs, 0.0);
+  if (list_.range() > 0.0) pair_gap_.assign(pairs, -1.0);
+  contact_sum_.assign(p_.size(), {0.0, 0.0, 0.0});
   pair_eta_.resize(pairs);
   const auto& start = list_.row_start();
   const auto& nbr = list_.neighbors();
@@ -242,91 +251,158 @@ void DemSystem::size_scratch() {
   if (v_pred_.vx.size() != p_.size()) v_pred_ = {p_.vx, p_.vy, p_.omega};
 }
 
-// Pass 1 of the force computation: each listed pair once, into its slot. n points from i
-// to j, t = z × n; the force on i is -F_n n + F_t t (+ F_coh n, attraction) and on j its
-// opposite; both torques are lever · F_t (same sign). Cohesive is a template switch so the
-// dry bed's loop carries no cohesion code at all. Returns the largest overlap / radius.
-template <bool Cohesive>
-double DemSystem::pair_forces(double dt_history) {
-  const auto& start = list_.row_start();
-  const auto& nbr = list_.neighbors();
-  const std::size_t n = p_.size();
-  const double* x = p_.x.data();
-  const double* y = p_.y.data();
-  const double* vx = v_pred_.vx.data();
-  const double* vy = v_pred_.vy.data();
-  const double* om = v_pred_.omega.data();
-  const double* rad = p_.radius.data();
-  const double* lever = p_.lever.data();
-  const HookeContact law = law_;
-  const cohesion::CohesionLaw& coh = *cohesion_law_;
-  const bool forms_on_contact = cohesion_->forms_on_contact;
-  const double ratio = cfg_.cohesion.radius_ratio, factor = cfg_.cohesion.force_factor, gap_ratio = cfg_.cohesion.gap_ratio;
-  const double contact_cohesion = contact_cohesion_;
-  const double reach = list_.range();  // largest gap with a cohesive force, m
-  double max_ratio = 0.0;
+namespace {
 
-#pragma omp parallel for schedule(static) reduction(max : max_ratio)
-  for (std::size_t i = 0; i < n; ++i) {
-    for (auto k = static_cast<std::size_t>(start[i]); k < static_cast<std::size_t>(start[i + 1]); ++k) {
-      const auto j = static_cast<std::size_t>(nbr[k]);
+// One pair's contact and cohesion, over the pass's arrays. Each thread works on its own
+// copy: shared through OpenMP, every field would be read again after each store of a force.
+template <bool Cohesive>
+struct PairLaw {
+  const std::int32_t *first, *nbr;
+  const double *x, *y, *vx, *vy, *om, *rad, *lever, *eta;
+  double* history;
+  std::uint8_t* bridge;
+  double *fx, *fy, *ft;  // out: by pair
+  double* gap;           // out, cohesive: the gap of a pair apart within the law's reach, m (else -1)
+  HookeContact law;
+  const cohesion::CohesionLaw* coh;
+  bool forms_on_contact;
+  double ratio, factor, gap_ratio, contact_cohesion;
+  double reach;       // largest gap with a cohesive force, m
+  double dt_history;  // s
+
+  // Pairs k0..k1-1: their forces into fx, fy, ft, their histories and bridges advanced;
+  // returns how many overlap by more than kMaxOverlapOverRadius of the smaller radius.
+  // The dry loop has no branch, so the compiler runs it a vector of pairs at a time: each
+  // pair's contact is computed and kept when the pair touches, zeroed when not.
+  std::int64_t operator()(std::size_t k0, std::size_t k1) const {
+    std::int64_t too_deep = 0;
+    // Each k reads the particles and writes only pair k's own slots.
+#pragma omp simd reduction(+ : too_deep)
+    for (std::size_t k = k0; k < k1; ++k) {
+      const auto i = static_cast<std::size_t>(first[k]), j = static_cast<std::size_t>(nbr[k]);
       const double dx = x[j] - x[i], dy = y[j] - y[i];
       const double r_sum = rad[i] + rad[j];
-      const double r_out = Cohesive ? r_sum + reach : r_sum;
       const double dist2 = dx * dx + dy * dy;
-      if (dist2 >= r_out * r_out) {
-        pair_force_[k] = {0.0, 0.0, 0.0};
-        pair_history_[k] = 0.0;
-        if constexpr (Cohesive) pair_bridge_[k] = 0;
-        continue;
-      }
+      const bool touching = dist2 < r_sum * r_sum;
       const double dist = std::sqrt(dist2);
       const double inv_dist = 1.0 / dist;
       const double nx = dx * inv_dist, ny = dy * inv_dist;
-      double f_coh = 0.0;
-      if constexpr (Cohesive) {
-        if (dist >= r_sum) {  // apart, within the cohesion range
-          pair_history_[k] = 0.0;
-          const bool acts = pair_bridge_[k] != 0 || !forms_on_contact;
-          f_coh = acts ? factor * coh.force(ratio * std::sqrt(rad[i] * rad[j]), gap_ratio * (dist - r_sum)) : 0.0;
-          if (f_coh == 0.0) pair_bridge_[k] = 0;  // ruptured, or never formed
-          pair_force_[k] = {f_coh * nx, f_coh * ny, 0.0};
-          continue;
-        }
-        f_coh = contact_cohesion * std::sqrt(rad[i] * rad[j]);
-        pair_bridge_[k] = 1;  // touching: the bridge forms
-      }
       const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
       const ContactKinematics c{r_sum - dist, dvx * nx + dvy * ny, -dvx * ny + dvy * nx + om[i] * lever[i] + om[j] * lever[j]};
-      const ContactForce f = law.force(c, pair_eta_[k], pair_history_[k], dt_history);
-      const double f_n = f.normal - f_coh;
-      pair_force_[k] = {-f_n * nx - f.tangential * ny, -f_n * ny + f.tangential * nx, f.tangential};
-      pair_history_[k] = f.history;
-      max_ratio = std::max(max_ratio, c.overlap / std::min(rad[i], rad[j]));
+      const ContactForce f = law.force(c, eta[k], history[k], dt_history);
+      double f_n = f.normal;
+      if constexpr (Cohesive) {
+        f_n -= contact_cohesion * std::sqrt(rad[i] * rad[j]);  // touching: the bridge's pull at contact
+        const bool in_reach = dist2 < (r_sum + reach) * (r_sum + reach);
+        bridge[k] = touching ? 1 : (in_reach ? bridge[k] : 0);  // touching forms a bridge
+        gap[k] = in_reach & !touching ? dist - r_sum : -1.0;     // bridge_forces takes it from here
+      }
+      f_n = touching ? f_n : 0.0;
+      const double f_t = touching ? f.tangential : 0.0;
+      history[k] = touching ? f.history : 0.0;
+      fx[k] = -f_n * nx - f_t * ny;
+      fy[k] = -f_n * ny + f_t * nx;
+      ft[k] = f_t;
+      too_deep += touching & (c.overlap > kMaxOverlapOverRadius * std::min(rad[i], rad[j]));
+    }
+    if constexpr (Cohesive) bridge_forces(k0, k1);
+    return too_deep;
+  }
+
+  // The pairs apart but within the cohesion law's reach: the bridge's pull, while it
+  // holds (one that ruptures, or never formed, is gone until the pair touches again).
+  // Apart from the contact loop, as the law is a virtual call the compiler cannot vectorize.
+  void bridge_forces(std::size_t k0, std::size_t k1) const {
+    for (std::size_t k = k0; k < k1; ++k) {
+      // Not within reach, or no bridge to pull (the contact loop left such a pair at zero).
+      if (gap[k] < 0.0 || (bridge[k] == 0 && forms_on_contact)) continue;
+      const auto i = static_cast<std::size_t>(first[k]), j = static_cast<std::size_t>(nbr[k]);
+      const double f_coh = factor * coh->force(ratio * std::sqrt(rad[i] * rad[j]), gap_ratio * gap[k]);
+      if (f_coh == 0.0) bridge[k] = 0;
+      const double dx = x[j] - x[i], dy = y[j] - y[i];
+      const double inv_dist = 1.0 / std::sqrt(dx * dx + dy * dy);
+      fx[k] = f_coh * (dx * inv_dist);
+      fy[k] = f_coh * (dy * inv_dist);
     }
   }
-  return max_ratio;
+};
+
+}  // namespace
+
+// Pass 1 of the force computation, block by block: each listed pair of the block's rows
+// once (PairLaw), then the block's sums. n points from i to j, t = z × n; the force on i is
+// -F_n n + F_t t (+ F_coh n, attraction) and on j its opposite; both torques are lever ·
+// F_t (same sign). A pair within i's block goes into both partners' contact_sum_ here;
+// one across blocks into i's sum here and into j's in pass 2. Cohesive is a template
+// switch so the dry bed's loop carries no cohesion code at all. Returns the number of
+// pairs that overlap too deeply (check_overlap).
+template <bool Cohesive>
+std::int64_t DemSystem::pair_forces(double dt_history) {
+  const PairLaw<Cohesive> shared{.first = list_.first().data(),
+                                 .nbr = list_.neighbors().data(),
+                                 .x = p_.x.data(),
+                                 .y = p_.y.data(),
+                                 .vx = v_pred_.vx.data(),
+                                 .vy = v_pred_.vy.data(),
+                                 .om = v_pred_.omega.data(),
+                                 .rad = p_.radius.data(),
+                                 .lever = p_.lever.data(),
+                                 .eta = pair_eta_.data(),
+                                 .history = pair_history_.data(),
+                                 .bridge = pair_bridge_.data(),
+                                 .fx = pair_fx_.data(),
+                                 .fy = pair_fy_.data(),
+                                 .ft = pair_ft_.data(),
+                                 .gap = pair_gap_.data(),
+                                 .law = law_,
+                                 .coh = cohesion_law_.get(),
+                                 .forms_on_contact = cohesion_->forms_on_contact,
+                                 .ratio = cfg_.cohesion.radius_ratio,
+                                 .factor = cfg_.cohesion.force_factor,
+                                 .gap_ratio = cfg_.cohesion.gap_ratio,
+                                 .contact_cohesion = contact_cohesion_,
+                                 .reach = list_.range(),
+                                 .dt_history = dt_history};
+  const std::int32_t* start = list_.row_start().data();
+  const std::int32_t* nbr = shared.nbr;
+  const double *fx = shared.fx, *fy = shared.fy, *ft = shared.ft;
+  PairForce* sum = contact_sum_.data();
+  const std::size_t n = p_.size(), n_blocks = (n + kBlock - 1) / kBlock;
+  std::int64_t too_deep = 0;
+
+#pragma omp parallel reduction(+ : too_deep)
+  {
+    const PairLaw<Cohesive> pair = shared;
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < n_blocks; ++b) {
+      const std::size_t begin = b * kBlock, end = std::min(n, begin + kBlock);
+      too_deep += pair(static_cast<std::size_t>(start[begin]), static_cast<std::size_t>(start[end]));
+      for (std::size_t i = begin; i < end; ++i) {
+        PairForce on_i{0.0, 0.0, 0.0};
+        for (auto k = static_cast<std::size_t>(start[i]); k < static_cast<std::size_t>(start[i + 1]); ++k) {
+          on_i.fx += fx[k];
+          on_i.fy += fy[k];
+          on_i.ft += ft[k];
+          const auto j = static_cast<std::size_t>(nbr[k]);
+          if (j >= end) continue;  // pass 2 takes it to j
+          sum[j].fx -= fx[k];
+          sum[j].fy -= fy[k];
+          sum[j].ft += ft[k];
+        }
+        // Added to what the block's earlier rows gave i only now, well after their last
+        // store to it: read at the row's start, it waited on that store.
+        sum[i].fx += on_i.fx;
+        sum[i].fy += on_i.fy;
+        sum[i].ft += on_i.ft;
+      }
+    }
+  }
+  return too_deep;
 }
 
 void DemSystem::compute_forces(double dt_history, double kick) {
-  const auto& start = list_.row_start();
-  const auto& rstart = list_.reverse_start();
-  const auto& rpairs = list_.reverse_pairs();
   const std::size_t n = p_.size();
-  const double* x = p_.x.data();
-  const double* y = p_.y.data();
-  const double* vx = v_pred_.vx.data();
-  const double* vy = v_pred_.vy.data();
-  const double* om = v_pred_.omega.data();
-  const double* rad = p_.radius.data();
-  const double* lever = p_.lever.data();
-  const double* mass = p_.mass.data();
-  const double width = cfg_.width, height = cfg_.height;
-  const HookeContact law = law_;
-  const cohesion::CohesionLaw* wall_law = wall_law_.get();
-  const bool forms_on_contact = cohesion_->forms_on_contact;
-  const double wall_radius = 2.0 * cfg_.cohesion.radius_ratio, factor = cfg_.cohesion.wall_force_factor,
-               gap_ratio = cfg_.cohesion.gap_ratio;
+  double *f_x = f_.fx.data(), *f_y = f_.fy.data(), *torque = f_.torque.data();
 
   // External forces first, into zeroed accumulators, so that pass 2 can finish each
   // particle (sum of all forces, then the half-kick) in one sweep. Zeroed by the threads
@@ -335,68 +411,88 @@ void DemSystem::compute_forces(double dt_history, double kick) {
   // particles: it waited ~30% of its time in the barriers).
   const bool external = !external_.empty();
   if (external) {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) f_.fx[i] = f_.fy[i] = f_.torque[i] = 0.0;
+#pragma omp parallel for simd schedule(static)
+    for (std::size_t i = 0; i < n; ++i) f_x[i] = f_y[i] = torque[i] = 0.0;
     for (ExternalForce* e : external_) e->add_to(p_, f_);
   }
 
-  double max_ratio = list_.range() > 0.0 ? pair_forces<true>(dt_history) : pair_forces<false>(dt_history);
+  std::int64_t too_deep = list_.range() > 0.0 ? pair_forces<true>(dt_history) : pair_forces<false>(dt_history);
 
-  // Pass 2: per particle, gather its pairs (own row with +, reverse row with -), add
-  // walls, gravity and the external forces, and advance the velocities by `kick`.
-#pragma omp parallel for schedule(static) reduction(max : max_ratio)
+  // Pass 2: per particle, its contact sum (emptied for the next pass) less the pairs from
+  // other blocks, then walls, gravity and the external forces; and advance the velocities
+  // by `kick`.
+  const std::int32_t *rstart = list_.reverse_start().data(), *rpairs = list_.reverse_pairs().data();
+  const double *pair_fx = pair_fx_.data(), *pair_fy = pair_fy_.data(), *pair_ft = pair_ft_.data();
+  PairForce* sum = contact_sum_.data();
+  const double *x = p_.x.data(), *y = p_.y.data(), *rad = p_.radius.data(), *lever = p_.lever.data();
+  const double *mass = p_.mass.data(), *inv_mass = p_.inv_mass.data(), *inv_inertia = p_.inv_inertia.data();
+  double *vx = p_.vx.data(), *vy = p_.vy.data(), *om = p_.omega.data();
+  std::array<double, 4>* wall_xi = wall_history_.data();
+  const double width = cfg_.width, height = cfg_.height, gx = cfg_.gx, gy = cfg_.gy;
+  const bool wet_walls = wall_law_ != nullptr;
+#pragma omp parallel for schedule(static) reduction(+ : too_deep)
   for (std::size_t i = 0; i < n; ++i) {
-    double fx = 0.0, fy = 0.0, ft = 0.0;
-    for (auto k = static_cast<std::size_t>(start[i]); k < static_cast<std::size_t>(start[i + 1]); ++k) {
-      fx += pair_force_[k].fx;
-      fy += pair_force_[k].fy;
-      ft += pair_force_[k].ft;
-    }
+    double fx = sum[i].fx, fy = sum[i].fy, ft = sum[i].ft;
+    sum[i] = {0.0, 0.0, 0.0};
     for (auto k = static_cast<std::size_t>(rstart[i]); k < static_cast<std::size_t>(rstart[i + 1]); ++k) {
       const auto q = static_cast<std::size_t>(rpairs[k]);
-      fx -= pair_force_[q].fx;
-      fy -= pair_force_[q].fy;
-      ft += pair_force_[q].ft;
+      fx -= pair_fx[q];
+      fy -= pair_fy[q];
+      ft += pair_ft[q];
     }
-    std::array<double, 4>& wall_xi = wall_history_[i];
-    std::array<std::uint8_t, 4>& bridge = wall_bridge_[i];
-    for (int w = 0; w < 4; ++w) {
-      double& xi = wall_xi[static_cast<std::size_t>(w)];
-      std::uint8_t& wet = bridge[static_cast<std::size_t>(w)];
-      const double overlap = wall_overlap(w, x[i], y[i], rad[i], width, height);
-      if (overlap <= 0.0) {
-        xi = 0.0;
-        if (wall_law) {  // apart: the bridge pulls towards the wall until it ruptures
-          const bool acts = wet != 0 || !forms_on_contact;
-          const double f_coh = acts ? factor * wall_law->force(wall_radius * rad[i], -gap_ratio * overlap) : 0.0;
-          wet = f_coh > 0.0;
-          fx += f_coh * kWallNx[w];
-          fy += f_coh * kWallNy[w];
-        }
-        continue;
-      }
-      wet = 1;
-      const ContactForce f = law.force(wall_kinematics(w, overlap, vx[i], vy[i], om[i], lever[i]), law.eta(mass[i]), xi, dt_history);
-      const double f_n = wall_law ? f.normal - wall_contact_cohesion_ * rad[i] : f.normal;
-      fx += -f_n * kWallNx[w] - f.tangential * kWallNy[w];
-      fy += -f_n * kWallNy[w] + f.tangential * kWallNx[w];
-      ft += f.tangential;
-      xi = f.history;
-      max_ratio = std::max(max_ratio, overlap / rad[i]);
-    }
-    f_.fx[i] = fx + mass[i] * cfg_.gx + (external ? f_.fx[i] : 0.0);
-    f_.fy[i] = fy + mass[i] * cfg_.gy + (external ? f_.fy[i] : 0.0);
-    f_.torque[i] = lever[i] * ft + (external ? f_.torque[i] : 0.0);
-    p_.vx[i] += kick * f_.fx[i] * p_.inv_mass[i];
-    p_.vy[i] += kick * f_.fy[i] * p_.inv_mass[i];
-    p_.omega[i] += kick * f_.torque[i] * p_.inv_inertia[i];
+    // Most particles are clear of every wall: a dry wall then only forgets its spring.
+    double deepest = wall_overlap(0, x[i], y[i], rad[i], width, height);
+    for (int w = 1; w < 4; ++w) deepest = std::max(deepest, wall_overlap(w, x[i], y[i], rad[i], width, height));
+    if (wet_walls || deepest > 0.0)
+      too_deep += wall_forces(i, dt_history, fx, fy, ft);
+    else
+      wall_xi[i] = {0.0, 0.0, 0.0, 0.0};
+    f_x[i] = fx + mass[i] * gx + (external ? f_x[i] : 0.0);
+    f_y[i] = fy + mass[i] * gy + (external ? f_y[i] : 0.0);
+    torque[i] = lever[i] * ft + (external ? torque[i] : 0.0);
+    vx[i] += kick * f_x[i] * inv_mass[i];
+    vy[i] += kick * f_y[i] * inv_mass[i];
+    om[i] += kick * torque[i] * inv_inertia[i];
   }
-  max_overlap_ratio_ = max_ratio;
+  too_deep_ = too_deep;
+}
+
+int DemSystem::wall_forces(std::size_t i, double dt_history, double& fx, double& fy, double& ft) {
+  const double x = p_.x[i], y = p_.y[i], r = p_.radius[i];
+  const cohesion::CohesionLaw* wall_law = wall_law_.get();
+  const double factor = cfg_.cohesion.wall_force_factor, gap_ratio = cfg_.cohesion.gap_ratio;
+  int too_deep = 0;
+  for (int w = 0; w < 4; ++w) {
+    double& xi = wall_history_[i][static_cast<std::size_t>(w)];
+    std::uint8_t& wet = wall_bridge_[i][static_cast<std::size_t>(w)];
+    const double overlap = wall_overlap(w, x, y, r, cfg_.width, cfg_.height);
+    if (overlap <= 0.0) {
+      xi = 0.0;
+      if (wall_law) {  // apart: the bridge pulls towards the wall until it ruptures
+        const bool acts = wet != 0 || !cohesion_->forms_on_contact;
+        const double f_coh =
+            acts ? factor * wall_law->force(2.0 * cfg_.cohesion.radius_ratio * r, -gap_ratio * overlap) : 0.0;
+        wet = f_coh > 0.0;
+        fx += f_coh * kWallNx[w];
+        fy += f_coh * kWallNy[w];
+      }
+      continue;
+    }
+    wet = 1;
+    const ContactForce f = law_.force(wall_kinematics(w, overlap, v_pred_.vx[i], v_pred_.vy[i], v_pred_.omega[i], p_.lever[i]),
+                                      law_.eta(p_.mass[i]), xi, dt_history);
+    const double f_n = wall_law ? f.normal - wall_contact_cohesion_ * r : f.normal;
+    fx += -f_n * kWallNx[w] - f.tangential * kWallNy[w];
+    fy += -f_n * kWallNy[w] + f.tangential * kWallNx[w];
+    ft += f.tangential;
+    xi = f.history;
+    too_deep += overlap > kMaxOverlapOverRadius * r;
+  }
+  return too_deep;
 }
 
 bool DemSystem::healthy(std::size_t i) const {
-  const bool inside = p_.x[i] >= 0.0 && p_.x[i] <= cfg_.width && p_.y[i] >= 0.0 && p_.y[i] <= cfg_.height;
-  return inside && std::isfinite(p_.vx[i]) && std::isfinite(p_.vy[i]) && std::isfinite(p_.omega[i]);
+  return healthy_state(p_.x[i], p_.y[i], p_.vx[i], p_.vy[i], p_.omega[i], cfg_.width, cfg_.height);
 }
 
 void DemSystem::report_blow_up(std::int64_t n_bad) const {
@@ -411,13 +507,35 @@ void DemSystem::report_blow_up(std::int64_t n_bad) const {
   throw SimulationError(s.str());
 }
 
+template <class F>
+void DemSystem::for_each_listed_pair(F&& f) const {
+  const auto& start = list_.row_start();
+  const auto& nbr = list_.neighbors();
+  for (std::size_t i = 0; i + 1 < start.size(); ++i)
+    for (auto k = static_cast<std::size_t>(start[i]); k < static_cast<std::size_t>(start[i + 1]); ++k) {
+      const auto j = static_cast<std::size_t>(nbr[k]);
+      f(k, i, j, p_.radius[i] + p_.radius[j] - std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]));
+    }
+}
+
 void DemSystem::check_overlap() const {
-  if (max_overlap_ratio_ <= kMaxOverlapOverRadius) return;
+  if (too_deep_ == 0) return;
   std::ostringstream s;
-  s << "DEM blow-up at t = " << t_ << " s (step " << step_ << "): an overlap reached " << max_overlap_ratio_
+  s << "DEM blow-up at t = " << t_ << " s (step " << step_ << "): an overlap reached " << largest_overlap_ratio()
     << " of the particle radius (limit " << kMaxOverlapOverRadius << "); the spring k_n = " << law_.k_n
     << " N/m is too soft for the load or the impact speed.";
   throw SimulationError(s.str());
+}
+
+double DemSystem::largest_overlap_ratio() const {
+  double largest = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    for (int w = 0; w < 4; ++w)
+      largest = std::max(largest, wall_overlap(w, p_.x[i], p_.y[i], p_.radius[i], cfg_.width, cfg_.height) / p_.radius[i]);
+  for_each_listed_pair([&](std::size_t, std::size_t i, std::size_t j, double overlap) {
+    largest = std::max(largest, overlap / std::min(p_.radius[i], p_.radius[j]));
+  });
+  return largest;
 }
 
 void DemSystem::step() {
@@ -425,19 +543,25 @@ void DemSystem::step() {
   const double dt = cfg_.dt, half = 0.5 * cfg_.dt;
   const std::size_t n = p_.size();
 
-  // Half-kick, drift, predict; and catch a blow-up before it reaches the cell grid.
+  // Half-kick, drift, predict; and catch a blow-up before it reaches the cell grid. Local
+  // pointers, as the force passes have: through the members every store would reload them.
+  double *x = p_.x.data(), *y = p_.y.data(), *vx = p_.vx.data(), *vy = p_.vy.data(), *om = p_.omega.data();
+  double *vx_pred = v_pred_.vx.data(), *vy_pred = v_pred_.vy.data(), *om_pred = v_pred_.omega.data();
+  const double *fx = f_.fx.data(), *fy = f_.fy.data(), *torque = f_.torque.data();
+  const double *inv_mass = p_.inv_mass.data(), *inv_inertia = p_.inv_inertia.data();
+  const double width = cfg_.width, height = cfg_.height;
   std::int64_t n_bad = 0;
-#pragma omp parallel for schedule(static) reduction(+ : n_bad)
+#pragma omp parallel for simd schedule(static) reduction(+ : n_bad)
   for (std::size_t i = 0; i < n; ++i) {
-    p_.vx[i] += half * f_.fx[i] * p_.inv_mass[i];
-    p_.vy[i] += half * f_.fy[i] * p_.inv_mass[i];
-    p_.omega[i] += half * f_.torque[i] * p_.inv_inertia[i];
-    p_.x[i] += dt * p_.vx[i];
-    p_.y[i] += dt * p_.vy[i];
-    v_pred_.vx[i] = p_.vx[i] + half * f_.fx[i] * p_.inv_mass[i];
-    v_pred_.vy[i] = p_.vy[i] + half * f_.fy[i] * p_.inv_mass[i];
-    v_pred_.omega[i] = p_.omega[i] + half * f_.torque[i] * p_.inv_inertia[i];
-    n_bad += healthy(i) ? 0 : 1;
+    vx[i] += half * fx[i] * inv_mass[i];
+    vy[i] += half * fy[i] * inv_mass[i];
+    om[i] += half * torque[i] * inv_inertia[i];
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    vx_pred[i] = vx[i] + half * fx[i] * inv_mass[i];
+    vy_pred[i] = vy[i] + half * fy[i] * inv_mass[i];
+    om_pred[i] = om[i] + half * torque[i] * inv_inertia[i];
+    n_bad += !healthy_state(x[i], y[i], vx[i], vy[i], om[i], width, height);
   }
   if (n_bad > 0) report_blow_up(n_bad);
   if (list_.needs_rebuild(p_)) rebuild_neighbors();
@@ -462,14 +586,9 @@ Energy DemSystem::energy() const {
       if (overlap > 0.0) e.elastic += law_.elastic_energy(overlap, wall_history_[i][static_cast<std::size_t>(w)]);
     }
   }
-  const auto& start = list_.row_start();
-  const auto& nbr = list_.neighbors();
-  for (std::size_t i = 0; i + 1 < start.size(); ++i)
-    for (auto k = static_cast<std::size_t>(start[i]); k < static_cast<std::size_t>(start[i + 1]); ++k) {
-      const auto j = static_cast<std::size_t>(nbr[k]);
-      const double overlap = p_.radius[i] + p_.radius[j] - std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]);
-      if (overlap > 0.0) e.elastic += law_.elastic_energy(overlap, pair_history_[k]);
-    }
+  for_each_listed_pair([&](std::size_t k, std::size_t, std::size_t, double overlap) {
+    if (overlap > 0.0) e.elastic += law_.elastic_energy(overlap, pair_history_[k]);
+  });
   return e;
 }
 

@@ -13,9 +13,11 @@
 // head-on collision at e = 0.5, the restitution comes out 3.7% low at dt = t_c/20 with
 // v(t+dt/2) and 1.0% low with the prediction (0.16% at t_c/50).
 //
-// Determinism: contact forces are computed once per pair into per-pair slots and then
-// gathered per particle in a fixed order, so there are no atomics and the result is
-// bitwise the same for any number of OpenMP threads.
+// Determinism: contact forces are computed once per pair and summed into both partners
+// in a fixed order: in place where the partners share a block of the neighbour list
+// (neighbor_list.hpp's kBlock), through a per-pair slot and the reverse index where they
+// do not. Blocks are the unit of work of the threads, so there are no atomics and the
+// result is bitwise the same for any number of OpenMP threads.
 
 #include <array>
 #include <memory>
@@ -111,6 +113,11 @@ struct WallLoads {
   double vertical_total() const;       // sum of the y components on all walls, N (down negative)
 };
 
+// Force of a pair on its first partner (N), and the tangential force that turns both.
+struct PairForce {
+  double fx, fy, ft;
+};
+
 class DemSystem {
  public:
   explicit DemSystem(const DemConfig& cfg);
@@ -182,12 +189,20 @@ class DemSystem {
   // F(x(t+dt), v_pred) into f_, then v += kick F/M (kick = dt/2; 0 at set-up, which also
   // leaves the tangential springs as they are via dt_history = 0).
   void compute_forces(double dt_history, double kick);
+  // Particle i's four walls into (fx, fy, ft), springs and bridges advanced; returns how
+  // many it overlaps by more than kMaxOverlapOverRadius.
+  int wall_forces(std::size_t i, double dt_history, double& fx, double& fy, double& ft);
   template <bool Cohesive>
-  double pair_forces(double dt_history);
+  std::int64_t pair_forces(double dt_history);
   void check_spec(const ParticleSpec& s) const;  // ParameterError naming the bad field
   bool healthy(std::size_t i) const;  // inside the box with finite velocities
   [[noreturn]] void report_blow_up(std::int64_t n_bad) const;
   void check_overlap() const;  // throws when the last force pass saw a runaway overlap
+  double largest_overlap_ratio() const;  // overlap / smaller radius, over pairs and walls (for its message)
+  // f(k, i, j, overlap) for each listed pair k = (i, j) (overlap in m, negative when apart),
+  // for the diagnostics.
+  template <class F>
+  void for_each_listed_pair(F&& f) const;
 
   DemConfig cfg_;
   HookeContact law_;
@@ -201,12 +216,11 @@ class DemSystem {
   NeighborList list_;
   std::vector<double> pair_history_;  // ξ per list pair, m
   std::vector<std::uint8_t> pair_bridge_;  // 1 while a liquid bridge joins the pair
-  // Force on the first partner of each pair (N), packed so the gather's indirect reads
-  // of the reverse pairs touch one cache line per pair.
-  struct PairForce {
-    double fx, fy, ft;
-  };
-  std::vector<PairForce> pair_force_;
+  // By list pair: the force on its first partner (N) and the tangential force (N), as
+  // separate arrays so the pair loop stores them a vector at a time.
+  std::vector<double> pair_fx_, pair_fy_, pair_ft_;
+  std::vector<double> pair_gap_;  // cohesive: the gap of a pair apart within the law's reach, m (else -1)
+  std::vector<PairForce> contact_sum_;  // by particle: its pairs' forces so far in this pass (0 between passes)
   std::vector<double> pair_eta_;                     // η_n of the pair, N s/m
   std::vector<std::array<double, 4>> wall_history_;  // ξ per particle, per wall (Wall order), m
   std::vector<std::array<std::uint8_t, 4>> wall_bridge_;  // 1 while a bridge joins particle and wall
@@ -215,7 +229,7 @@ class DemSystem {
   double t_ = 0.0;
   std::int64_t step_ = 0;
   bool prepared_ = false;
-  double max_overlap_ratio_ = 0.0;  // largest overlap / radius in the last force pass
+  std::int64_t too_deep_ = 0;  // contacts of the last force pass deeper than kMaxOverlapOverRadius
 };
 
 }  // namespace spa

@@ -108,28 +108,38 @@ void NeighborList::build(const Particles& p) {
 
   x_ref_ = p.x;
   y_ref_ = p.y;
-  build_reverse(n);
+  build_indices(n);
   ++builds_;
 }
 
-void NeighborList::build_reverse(std::size_t n) {
+void NeighborList::build_indices(std::size_t n) {
+  first_.resize(neighbors_.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto p = row_start_[i]; p < row_start_[i + 1]; ++p) first_[static_cast<std::size_t>(p)] = static_cast<std::int32_t>(i);
+  // Pair p = (i, j) crosses blocks when j's block is not i's.
+  std::vector<std::int32_t> crossing;
+  for (std::size_t p = 0; p < neighbors_.size(); ++p)
+    if (static_cast<std::size_t>(neighbors_[p]) / kBlock != static_cast<std::size_t>(first_[p]) / kBlock)
+      crossing.push_back(static_cast<std::int32_t>(p));
   reverse_start_.assign(n + 1, 0);
-  for (std::int32_t j : neighbors_) ++reverse_start_[static_cast<std::size_t>(j) + 1];
+  for (std::int32_t p : crossing) ++reverse_start_[static_cast<std::size_t>(neighbors_[static_cast<std::size_t>(p)]) + 1];
   for (std::size_t i = 0; i < n; ++i) reverse_start_[i + 1] += reverse_start_[i];
-  reverse_pairs_.resize(neighbors_.size());
+  reverse_pairs_.resize(crossing.size());
   std::vector<std::int32_t> fill(reverse_start_.begin(), reverse_start_.end() - 1);
-  for (std::size_t pair = 0; pair < neighbors_.size(); ++pair)
-    reverse_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(neighbors_[pair])]++)] = static_cast<std::int32_t>(pair);
+  for (std::int32_t p : crossing)
+    reverse_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(neighbors_[static_cast<std::size_t>(p)])]++)] = p;
 }
 
 bool NeighborList::needs_rebuild(const Particles& p) const {
   const std::size_t n = p.size();
   if (x_ref_.size() != n) return true;
   const double limit2 = 0.25 * skin_ * skin_;
+  const double *x = p.x.data(), *y = p.y.data(), *x_ref = x_ref_.data(), *y_ref = y_ref_.data();
   double max2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max2)
+#pragma omp parallel for simd schedule(static) reduction(max : max2)
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = p.x[i] - x_ref_[i], dy = p.y[i] - y_ref_[i];
+    const double dx = x[i] - x_ref[i], dy = y[i] - y_ref[i];
     max2 = std::max(max2, dx * dx + dy * dy);
   }
   return max2 > limit2;
@@ -142,7 +152,7 @@ void NeighborList::restore(std::vector<double> x_ref, std::vector<double> y_ref,
   y_ref_ = std::move(y_ref);
   row_start_ = std::move(row_start);
   neighbors_ = std::move(neighbors);
-  build_reverse(n);
+  build_indices(n);
 }
 
 }  // namespace spa

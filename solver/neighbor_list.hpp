@@ -10,9 +10,14 @@
 //
 // Layout: a half list in compressed rows. Pair p = (i, j) with j > i lives in row i
 // (row_start[i] <= p < row_start[i+1], partner neighbors[p]); rows are ascending in j
-// when the particles are stored in cell order (see cell_order). The
-// reverse index lists, for each particle j, the pairs in which it is the second partner,
-// so forces can be gathered per particle without atomics and in a fixed order.
+// when the particles are stored in cell order (see cell_order).
+//
+// The force pass (dem.hpp) walks the rows in blocks of kBlock consecutive particles and
+// sums a pair's force into both partners in place when they share a block; the reverse
+// index lists, for each particle j, the pairs from other blocks in which j is the second
+// partner, so those are gathered afterwards without atomics and in a fixed order. Blocks
+// are fixed in size, not by thread, so the sums, and the bits, do not depend on the
+// number of threads.
 
 #include <cstdint>
 #include <vector>
@@ -20,6 +25,12 @@
 #include "particles.hpp"
 
 namespace spa {
+
+// Particles per block of the force pass. In cell order a particle's partners lie within
+// one cell row or so of it, ~150 particles in the nightly bed and ~600 in the paper's, so
+// at 1024 most pairs share a block; smaller blocks would send more pairs through the
+// reverse index, larger ones leave threads idle at the end of the pass.
+inline constexpr std::size_t kBlock = 1024;
 
 class NeighborList {
  public:
@@ -44,6 +55,9 @@ class NeighborList {
   std::size_t pair_count() const { return neighbors_.size(); }
   const std::vector<std::int32_t>& row_start() const { return row_start_; }
   const std::vector<std::int32_t>& neighbors() const { return neighbors_; }
+  // The first partner i of each pair.
+  const std::vector<std::int32_t>& first() const { return first_; }
+  // Pairs whose first partner lies in another block (kBlock), by second partner.
   const std::vector<std::int32_t>& reverse_start() const { return reverse_start_; }
   const std::vector<std::int32_t>& reverse_pairs() const { return reverse_pairs_; }
   const std::vector<double>& x_ref() const { return x_ref_; }
@@ -60,11 +74,11 @@ class NeighborList {
   Grid grid_for(const Particles& p) const;
   static int cell_of(const Grid& g, double x, double y);
   static std::vector<std::int32_t> cells_of(const Grid& g, const Particles& p);  // cell_of of each particle
-  void build_reverse(std::size_t n);
+  void build_indices(std::size_t n);  // first_ and the reverse index, from the rows
 
   double width_, height_, skin_, range_;
   std::vector<double> x_ref_, y_ref_;
-  std::vector<std::int32_t> row_start_, neighbors_;
+  std::vector<std::int32_t> row_start_, neighbors_, first_;
   std::vector<std::int32_t> reverse_start_, reverse_pairs_;
   std::int64_t builds_ = 0;
 };

@@ -386,6 +386,12 @@ RunReport run_locked(const RunPlan& p, const RunRequest& q, const RunProgress& p
 
 }  // namespace
 
+std::unique_ptr<CfdDem> starting_system(const RunRequest& q, const RunProgress& progress) {
+  const RunPlan p = plan_run(q);
+  PouredBed poured = poured_bed(p.setup, p.settings, q.build, fs::path(q.out_dir) / "beds", progress);
+  return std::make_unique<CfdDem>(std::move(poured.bed), p.setup.gas, p.setup.coupling);
+}
+
 RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {
   const RunPlan p = plan_run(q);
   fs::create_directories(p.dir);

@@ -22,10 +22,12 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "analysis/run_record.hpp"
+#include "solver/coupling/cfd_dem.hpp"
 #include "solver/spa/scaling.hpp"
 #include "studies/progress.hpp"
 
@@ -78,6 +80,11 @@ extern std::atomic<bool> g_stop_requested;
 using RunProgress = std::function<void(const RunState&)>;
 
 RunReport run_scenario(const RunRequest& request, const RunProgress& progress = {});
+
+// The coupled system a new run of the request starts from: its settled bed (poured into,
+// or taken from, <out_dir>/beds as run_scenario does) with its gas and coupling, at t = 0.
+// For the benchmark, which times the nightly's own beds. ParameterError as run_scenario.
+std::unique_ptr<CfdDem> starting_system(const RunRequest& request, const RunProgress& progress = {});
 
 // The matrix: every scenario file in scenario_dir (or those named in `scenarios`) x m in
 // `magnifications` x `seeds` (and its control arms, at `control_seeds`), run by `jobs` workers side by side (the OpenMP threads split among

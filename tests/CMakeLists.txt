@@ -28,6 +28,7 @@ spa_add_layer_tests(spa_solver_tests spa_solver
   solver/dem/test_input_errors.cpp
   solver/dem/test_external_force.cpp
   solver/dem/test_liquid_bridge.cpp
+  solver/dem/test_force_pass.cpp
   solver/fluid/test_gas_phase.cpp
   solver/fluid/test_coupling.cpp
   solver/fluid/test_fluctuation_relaxation.cpp
@@ -128,6 +129,9 @@ add_test(NAME ci.runs_the_readme_test_command
 add_test(NAME bench.writes_the_lammps_comparison_input
          COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:bench> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_lammps_test.cmake)
+add_test(NAME bench.times_the_rows_asked_for
+         COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:bench> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/app/bench_rows_test.cmake)
 
 function(spa_add_cli_test name status regex)
   add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:spa-validate> "-DARGS=${ARGN}"

@@ -83,16 +83,17 @@ struct HookeContact {
   // One step of the contact law. eta = eta(m_eff) is a constant of the pair, passed in so
   // the force loop need not recompute a square root per contact; xi is the history before
   // the step and dt the step (s).
+  // Both branches of the sliding test are computed and one is selected: no branch, so
+  // none to mispredict in the contact loop, where a contact slides or sticks at random.
   ContactForce force(const ContactKinematics& c, double eta_pair, double xi, double dt) const {
     const double f_n = k_n * c.overlap + eta_pair * c.overlap_rate;
-    double xi_new = xi + c.slip * dt;
-    double f_t = -k_t * xi_new - eta_pair * c.slip;
+    const double xi_stick = xi + c.slip * dt;
+    const double f_stick = -k_t * xi_stick - eta_pair * c.slip;
     const double f_max = mu * std::abs(f_n);
-    if (std::abs(f_t) > f_max) {
-      f_t = std::copysign(f_max, f_t);
-      xi_new = -f_t / k_t;
-    }
-    return {f_n, f_t, xi_new};
+    const double f_slide = std::copysign(f_max, f_stick);
+    const double xi_slide = -f_slide / k_t;
+    const bool slides = std::abs(f_stick) > f_max;
+    return {f_n, slides ? f_slide : f_stick, slides ? xi_slide : xi_stick};
   }
 
   // Elastic energy stored in a contact (J).

@@ -350,10 +350,14 @@ void CfdDem::GasForce::add_to(const Particles& p, Forces& f) {
     stale_ = false;
     gathered_at_ = builds;
   }
-#pragma omp parallel for schedule(static)
+  // Local pointers: through the vectors, each store would reload them.
+  const double *c = c_.data(), *ux = ux_.data(), *uy = uy_.data(), *fpx = fx_.data(), *fpy = fy_.data();
+  const double *vx = p.vx.data(), *vy = p.vy.data();
+  double *fx = f.fx.data(), *fy = f.fy.data();
+#pragma omp parallel for simd schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    f.fx[i] += c_[i] * (ux_[i] - p.vx[i]) + fx_[i];
-    f.fy[i] += c_[i] * (uy_[i] - p.vy[i]) + fy_[i];
+    fx[i] += c[i] * (ux[i] - vx[i]) + fpx[i];
+    fy[i] += c[i] * (uy[i] - vy[i]) + fpy[i];
   }
 }
 

@@ -32,11 +32,18 @@
 // can only be held to the bands, which catch a bed that no longer fluidizes or collapses,
 // not a 1% change of a drag law.
 //
-// Provenance: the `smoke` preset at m = 3, seed 1, run by `spa-validate run … --preset
-// smoke` from a build with -DSPA_NATIVE=OFF (x86-64, GCC 12, Release) at e87e2fd, whose
-// solver, analysis and studies are cdc541a's (2026-12-24, issue 29: the stored numbers
-// become the portable build's, the bands are added, and rows 4 are stored beside rows 2 and
-// 5); before that, from the development machine's -march=native build, at the commit after
+// Provenance: the `smoke` preset at m = 3, seed 1, run from the portable twin (baseline
+// x86-64, GCC 12, Release) of the commit after 16172fb (2026-12-24, issue 30: the contact
+// forces are summed in place within blocks of 1,024 particles and the dry pairs a vector at
+// a time, so each particle's forces are added in another order; the same physics to
+// round-off, which the beds amplify into another realization: against the numbers stored
+// before, the portable build's values moved by 0.0 to 1.6 of the ensemble's sd (dP at row
+// 2 -2.9%, sd 3.5%; the bed heights +0.3 to +0.7% and H_L at rows 4 and 5 -0.7 to -1.5% in
+// the Group D beds, which share one pour; every value within its band, native and
+// portable); before that, from a build with -DSPA_NATIVE=OFF at e87e2fd, whose solver,
+// analysis and studies are cdc541a's (2026-12-24, issue 29: the stored numbers become the
+// portable build's, the bands are added, and rows 4 are stored beside rows 2 and 5); before
+// that, from the development machine's -march=native build, at the commit after
 // 44421ef (2026-12-22: the bed's surface from its area-fraction profile, in place of the
 // mean of column tops, which a splashed particle lifted: bed heights 0.2-1.0% lower,
 // nothing else); before that, the commit after e760771 (2026-12-22: the pour ends when the
@@ -119,25 +126,26 @@ void expect_regression(const std::string& scenario, double dP_weight, const std:
   }
 }
 
-// Beside each row: the sd of dP, H_L and bed height over the nearby runs; then how far the
-// farthest of them, or the native build's run, strays from the stored value.
+// Beside each row: the sd of dP, H_L and bed height over the nearby runs; how far the
+// farthest of them, or the native build's run, strayed from the values stored at cdc541a;
+// and how far the native build's run strays from the values stored now (issue 30).
 TEST(Regression, GroupDDrySmokeAtM3) {
   expect_regression("group_d_dry", 734.7147438737271,
-                    {{2, 0.02008704084, 1.2, 1006.140818, 0.01332422556, 0.0530028575, 0.21, 0.07, 0.10},  // 3.5 1.0 1.6%; 7.6 2.5 3.7%
-                     {4, 0.04008151466, 0.793478827, 439.6152021, 0.01412325101, 0.05342787916, 0.08, 0.05, 0.07},  // 1.3 0.8 1.1%; 3.7 2.6 2.5%
-                     {5, 0.05007875158, 0, 4.705301303, 0.01429463163, 0.05332469855, 0, 0.07, 0.06}});  // 39 1.1 1.0%; 101 3.2 2.0%
+                    {{2, 0.02008704084, 1.2, 976.6120952, 0.01336277016, 0.05316378383, 0.21, 0.07, 0.10},  // 3.5 1.0 1.6%; 7.6 2.5 3.7%; 4.7 1.5 0.1%
+                     {4, 0.04008151466, 0.793478827, 436.7235308, 0.01403063514, 0.05364696554, 0.08, 0.05, 0.07},  // 1.3 0.8 1.1%; 3.7 2.6 2.5%; 1.3 0.6 0.2%
+                     {5, 0.05007875158, 0, 6.954944719, 0.01411589383, 0.05369688917, 0, 0.07, 0.06}});  // 39 1.1 1.0%; 101 3.2 2.0%; 25 0.1 0.3%
 }
 
 TEST(Regression, GroupDWetSmokeAtM3) {
   expect_regression("group_d_wet", 734.7147438737271,
-                    {{4, 0.04008151466, 0.793478827, 438.8165583, 0.01404172203, 0.05334149914, 0.16, 0.05, 0.06},  // 2.6 0.8 1.0%; 10 2.9 1.7%
-                     {5, 0.05007875158, 0, 4.904367639, 0.01418003476, 0.05346751653, 0, 0.08, 0.08}});  // 35 1.2 1.2%; 210 4.6 2.4%
+                    {{4, 0.04008151466, 0.793478827, 440.5154631, 0.01393759169, 0.05365953275, 0.16, 0.05, 0.06},  // 2.6 0.8 1.0%; 10 2.9 1.7%; 0.4 0.0 0.3%
+                     {5, 0.05007875158, 0, 7.592434769, 0.01396655825, 0.05368238081, 0, 0.08, 0.08}});  // 35 1.2 1.2%; 210 4.6 2.4%; 45 1.1 0.4%
 }
 
 TEST(Regression, GroupABubblingSmokeAtM3) {
   expect_regression("group_a_bubbling", 22.15779954106628,
-                    {{4, 0.04013538949, 0.01479691576, 18.44424278, 0.001972827359, 0.005916434368, 0.08, 0.03, 0.04},  // 1.2 0.4 0.6%; 2.9 1.0 1.3%
-                     {5, 0.05006134603, 0, 17.84386008, 0.00192906054, 0.005916017846, 0.08, 0.03, 0.04}});  // 1.2 0.4 0.6%; 3.3 0.9 1.2%
+                    {{4, 0.04013538949, 0.01479691576, 18.50631329, 0.001975255354, 0.005907886085, 0.08, 0.03, 0.04},  // 1.2 0.4 0.6%; 2.9 1.0 1.3%; 0.9 0.4 0.8%
+                     {5, 0.05006134603, 0, 17.91130276, 0.00193156665, 0.005905908732, 0.08, 0.03, 0.04}});  // 1.2 0.4 0.6%; 3.3 0.9 1.2%; 1.7 0.3 0.8%
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // The Verlet list against an O(N²) brute force: on random polydisperse configurations
 // filling a walled box (particles against walls and in corners), in any storage order,
 // the list holds exactly the pairs within the cutoff, and after moves below skin/2 it
-// still holds every touching pair.
+// still holds every touching pair; the force pass's reverse index holds the pairs across
+// its blocks.
 
 #include <gtest/gtest.h>
 
@@ -74,16 +75,35 @@ TEST_P(AgainstBruteForce, ListEqualsAllPairsWithinCutoff) {
   for (std::size_t i = 0; i + 1 < list.row_start().size(); ++i)
     EXPECT_TRUE(std::is_sorted(list.neighbors().begin() + list.row_start()[i], list.neighbors().begin() + list.row_start()[i + 1]))
         << "rows ascend in cell order";
+}
 
-  // Reverse index: every pair appears once, under its second partner.
-  std::size_t total = 0;
+// The force pass's indices on a bed of several blocks (kBlock particles each): first()
+// names each pair's first partner, and the reverse index holds exactly the pairs whose
+// partners lie in different blocks, each once, under its second partner.
+TEST_P(AgainstBruteForce, TheReverseIndexHoldsThePairsAcrossBlocks) {
+  const double w = 0.12, h = 0.08;
+  Particles p = random_particles(GetParam(), 3 * static_cast<int>(kBlock) + 100, w, h);
+  NeighborList list(w, h);
+  list.set_cutoff(0.4e-3, 0.0);
+  p.permute(list.cell_order(p));
+  list.build(p);
+  const auto& start = list.row_start();
+  const auto& nbr = list.neighbors();
+  std::set<std::int32_t> across;
+  for (std::size_t i = 0; i + 1 < start.size(); ++i)
+    for (auto k = start[i]; k < start[i + 1]; ++k) {
+      EXPECT_EQ(list.first()[static_cast<std::size_t>(k)], static_cast<std::int32_t>(i));
+      if (static_cast<std::size_t>(nbr[static_cast<std::size_t>(k)]) / kBlock != i / kBlock) across.insert(k);
+    }
+  ASSERT_GT(across.size(), 100u) << "the bed must have pairs across blocks to test them";
+  std::multiset<std::int32_t> reversed;
   for (std::size_t j = 0; j + 1 < list.reverse_start().size(); ++j)
     for (auto k = list.reverse_start()[j]; k < list.reverse_start()[j + 1]; ++k) {
-      EXPECT_EQ(list.neighbors()[static_cast<std::size_t>(list.reverse_pairs()[static_cast<std::size_t>(k)])],
-                static_cast<std::int32_t>(j));
-      ++total;
+      const std::int32_t pair = list.reverse_pairs()[static_cast<std::size_t>(k)];
+      EXPECT_EQ(nbr[static_cast<std::size_t>(pair)], static_cast<std::int32_t>(j)) << "filed under its second partner";
+      reversed.insert(pair);
     }
-  EXPECT_EQ(total, list.pair_count());
+  EXPECT_EQ(reversed, std::multiset<std::int32_t>(across.begin(), across.end()));
 }
 
 TEST_P(AgainstBruteForce, StaysCompleteForMovesBelowHalfTheSkin) {
