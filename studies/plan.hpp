@@ -17,9 +17,11 @@
 
 namespace spa::studies {
 
-// particle-steps/s on one thread: the 16 runs of the nightly at 103231e measured
-// 0.88e7–1.27e7 (pours included), 21,600 to 600 particles.
-inline constexpr double kDefaultRate = 1.0e7;
+// particle-steps/s on one thread: the 40 complete runs of the three-seed nightly at
+// 9b8f757 (issue 30's force pass), two side by side on 2 cores, 21,600 to 600 particles,
+// measured 2.69e7 together, pours included (`plan --out` of that folder); the 16 runs at
+// 103231e, before it, 0.88e7–1.27e7.
+inline constexpr double kDefaultRate = 2.7e7;
 // The serial share f of a coupled step, from its measured speed-up S₂ on 2 threads,
 // f = 2/S₂ − 1: the 270,000-particle bench bed (the paper preset's m = 1 size, 7 mm gas
 // grid) gave S₂ = 1.87 (median of three interleaved 1/2-thread pairs, 0130265), so

@@ -83,8 +83,8 @@ struct HookeContact {
   // One step of the contact law. eta = eta(m_eff) is a constant of the pair, passed in so
   // the force loop need not recompute a square root per contact; xi is the history before
   // the step and dt the step (s).
-  // Both branches of the sliding test are computed and one is selected: no branch, so
-  // none to mispredict in the contact loop, where a contact slides or sticks at random.
+  // Both outcomes of the sliding test are computed and one is selected: without a branch
+  // the contact loop runs a vector of pairs at a time (dem.cpp's PairLaw).
   ContactForce force(const ContactKinematics& c, double eta_pair, double xi, double dt) const {
     const double f_n = k_n * c.overlap + eta_pair * c.overlap_rate;
     const double xi_stick = xi + c.slip * dt;
