@@ -90,6 +90,20 @@ std::vector<Bubble> find_bubbles(const ScalarField& eps, double eps_bcl, const B
   return out;
 }
 
+double sample_bin_width(std::vector<double> x) {
+  if (x.empty()) return 0.0;
+  std::sort(x.begin(), x.end());
+  const auto quantile = [&](double q) {
+    const double at = q * static_cast<double>(x.size() - 1);
+    const auto lo = static_cast<std::size_t>(at);
+    const double frac = at - static_cast<double>(lo);
+    return lo + 1 < x.size() ? x[lo] + frac * (x[lo + 1] - x[lo]) : x[lo];
+  };
+  const double iqr = quantile(0.75) - quantile(0.25);
+  if (x.size() < 4 || iqr <= 0.0) return 0.1 * (x.back() - x.front());
+  return 2.0 * iqr / std::cbrt(static_cast<double>(x.size()));
+}
+
 Histogram histogram(const std::vector<double>& D_b, double bin_width, double max) {
   require_in("bin_width", bin_width, "m", positive());
   require_in("max", max, "m", positive());

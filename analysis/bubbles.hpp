@@ -94,6 +94,13 @@ struct Histogram {
 Histogram histogram(const std::vector<double>& D_b, double bin_width = kDefaultBinWidthGroupD,
                     double max = kDefaultHistogramMax);
 
+// A bin width the sample supports (Freedman and Diaconis): 2 IQR / n^(1/3), quartiles by
+// linear interpolation between order statistics. Where the sample is dense a bin then
+// holds about n^(1/3) values, so a hundred bubbles fill a handful of bins instead of a comb
+// of ones and twos. With fewer than 4 values, or no spread between the quartiles: a tenth
+// of the range; 0 for an empty or constant sample.
+double sample_bin_width(std::vector<double> x);
+
 struct TrackOptions {
   double max_distance = 1.0;  // gate radius around the prediction, in D_b of the track's last bubble
   int max_gap = 1;            // snapshots a track may miss and still continue

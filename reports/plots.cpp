@@ -350,16 +350,30 @@ std::optional<Figure> bubble_size_plot(const std::vector<Source>& sources, const
   f.width = 450 * grid_cols(levels.size()) + 100;
   f.height = (450 + 25 * static_cast<int>(cs.size())) * grid_rows(levels.size()) + 60;
   f.body = multiplot(grid_rows(levels.size()), grid_cols(levels.size()), f.title);
-  // Clustered boxes: bin k holds one box per curve, side by side in curve order.
+  // Clustered boxes: bin k holds one box per curve, side by side in curve order. The bins
+  // are one width for every curve of a panel, the width the panel's pooled sample supports.
   const double slots = static_cast<double>(cs.size());
+  const auto D_b_of = [](const analysis::BubbleLevel& l) {
+    std::vector<double> d;
+    for (const analysis::TrackedBubble& b : l.bubbles) d.push_back(b.D_b);
+    return d;
+  };
   for (std::size_t p = 0; p < levels.size(); ++p) {
+    std::vector<double> pooled;
+    for (const Curve& c : cs)
+      if (const analysis::BubbleLevel* level = c.run->level(levels[p]))
+        for (double d : D_b_of(*level)) pooled.push_back(d);
+    const double width = analysis::sample_bin_width(pooled);
+    const double top = pooled.empty() ? 0.0 : *std::max_element(pooled.begin(), pooled.end()) + width;
     std::vector<std::string> elements;
     double x_max = 0.0;
+    int n_max = 1;
     for (std::size_t slot = 0; slot < cs.size(); ++slot) {
       const Curve& c = cs[slot];
       const analysis::BubbleLevel* level = c.run->level(levels[p]);
       if (!level || !has_histogram(*level)) continue;
-      const analysis::Histogram& h = level->histogram;
+      const analysis::Histogram h = width > 0.0 ? analysis::histogram(D_b_of(*level), width, top) : level->histogram;
+      for (int count : h.counts) n_max = std::max(n_max, count);
       const int k = f.data.block(label(sources, c, m_text(c)) + ", eps_bcl = " + num(levels[p]) +
                                  ": box centre D_b (mm), N_b, box width (mm)");
       for (std::size_t b = 0; b < h.counts.size(); ++b) {
@@ -374,9 +388,16 @@ std::optional<Figure> bubble_size_plot(const std::vector<Source>& sources, const
       elements.push_back(element(k, "1:2:3", "with boxes " + fill + " " + line_style(c, m_colour(c.m)),
                                  label(sources, c, m_text(c)) + over));
     }
+    const std::string bins =
+        width > 0.0 ? ": " + num(width * 1e3, 2) + " mm bins, " + std::to_string(pooled.size()) + " bubbles" : "";
+    // Counts are whole: a tick step of 1, 2 or 5 times a power of ten, at most eight ticks.
+    int tick = 1;
+    for (int scale = 1; tick * 8 < n_max; scale *= 10)
+      for (int f : {1, 2, 5})
+        if (tick * 8 < n_max) tick = f * scale;
     f.body += "set grid ytics\nset key below Left reverse\nset xlabel 'D_b (mm)'\nset ylabel 'N_b (-)'\nset title " +
-              quote("ε_bcl = " + num(levels[p])) + "\nset xrange [0:" + num(x_max) +
-              "]\nset yrange [0:*]\n" + plot_command(elements);
+              quote("ε_bcl = " + num(levels[p]) + bins) + "\nset xrange [0:" + num(x_max) +
+              "]\nset yrange [0:*]\nset ytics " + std::to_string(tick) + "\n" + plot_command(elements);
   }
   f.body += "unset multiplot\n";
   return f;
@@ -656,7 +677,8 @@ constexpr Caption kCaptions[] = {
     {"bubble_sizes_",
      "How many bubbles of each equivalent diameter D_b over all snapshots, a panel per contour voidage ε_bcl "
      "(Figs 6 and 7). SPA reproduces the bubbles when the m = 3 bars match m = 1's; the paper expects m = 6 to miss "
-     "the small ones."},
+     "the small ones. A panel's bins are one width for every m, the width its pooled bubbles support "
+     "(Freedman and Diaconis: twice their interquartile range over the cube root of their number)."},
     {"bubble_cdf_",
      "The share of bubbles at or below each D_b, every seed of an m pooled, a panel per ε_bcl: the KS bands test "
      "the largest vertical gap between m = 3's curve and m = 1's, the W1 bands the area between them. The legend "

@@ -205,6 +205,21 @@ TEST(Histogram, BinsEdgesAndOverflow) {
   EXPECT_THROW(histogram({std::nan("")}, 0.01, 0.05), ParameterError);
 }
 
+// 0, 1, …, 99: quartiles 24.75 and 74.25 (linear interpolation), so 2 · 49.5 / 100^(1/3).
+TEST(Histogram, TheSampleSetsTheBinWidth) {
+  std::vector<double> x;
+  for (int k = 99; k >= 0; --k) x.push_back(k);  // the order does not matter
+  EXPECT_NEAR(sample_bin_width(x), 99.0 / std::cbrt(100.0), 1e-12);
+  // Eight times the sample, the same spread: bins half as wide.
+  std::vector<double> many;
+  for (int r = 0; r < 8; ++r) many.insert(many.end(), x.begin(), x.end());
+  EXPECT_NEAR(sample_bin_width(many), 0.5 * sample_bin_width(x), 1e-3 * sample_bin_width(x));
+  EXPECT_DOUBLE_EQ(sample_bin_width({1.0, 2.0, 4.0}), 0.3);            // fewer than 4: a tenth of the range
+  EXPECT_DOUBLE_EQ(sample_bin_width({1.0, 1.0, 1.0, 1.0, 1.0, 3.0}), 0.2);  // no spread between the quartiles
+  EXPECT_EQ(sample_bin_width({}), 0.0);
+  EXPECT_EQ(sample_bin_width({2.0, 2.0, 2.0, 2.0}), 0.0);
+}
+
 constexpr double kDt = 0.0256;  // s
 
 // Snapshot s of bubbles moving straight up (or down) at constant speed.
