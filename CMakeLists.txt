@@ -16,8 +16,8 @@ option(SPA_WERROR "Treat warnings as errors" OFF)
 option(SPA_WITH_VTK "Read VTK XML and unstructured voidage fields with VTK (libvtk9-dev); off: legacy STRUCTURED_POINTS only" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
-# sqrt never sets errno, so the contact loop carries no branch for it (results unchanged:
-# sqrt is correctly rounded either way).
+# sqrt never sets errno, so the contact loop has no branch for it and GCC runs it a vector
+# at a time (results unchanged: sqrt is correctly rounded either way).
 add_compile_options(-fno-math-errno)
 if(SPA_WERROR)
   add_compile_options(-Werror)

@@ -10,6 +10,7 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <filesystem>
 #include <sstream>
 
@@ -248,6 +249,14 @@ void start_protocol(const RunPlan& p, RunProgressState& st) {
   st.sim->replace_inlet(st.stepped->inlet());
 }
 
+// A new run's coupled system at t = 0, on its settled bed (poured, or from the cache), and
+// that bed's packing.
+std::pair<std::unique_ptr<CfdDem>, analysis::BedPacking> fresh_system(const RunPlan& p, const RunRequest& q,
+                                                                      const RunProgress& progress) {
+  PouredBed poured = poured_bed(p.setup, p.settings, q.build, fs::path(q.out_dir) / "beds", progress);
+  return {std::make_unique<CfdDem>(std::move(poured.bed), p.setup.gas, p.setup.coupling), std::move(poured.packing)};
+}
+
 // From the run folder's checkpoint when it has this input hash, else from a poured bed. A
 // checkpoint of other inputs (the folder's earlier run) is replaced, and an unreadable one
 // removed; either is said in `notices`, never passed over in silence.
@@ -285,9 +294,9 @@ RunProgressState resume_or_start(const RunPlan& p, const RunRequest& q, const Ru
       notices.push_back(ckpt.string() + ": unreadable (" + e.what() + "), removed; the run starts afresh");
     }
   }
-  PouredBed poured = poured_bed(p.setup, p.settings, q.build, fs::path(q.out_dir) / "beds", progress);
-  st.sim = std::make_unique<CfdDem>(std::move(poured.bed), p.setup.gas, p.setup.coupling);
-  st.packing = poured.packing;
+  auto [sim, packing] = fresh_system(p, q, progress);
+  st.sim = std::move(sim);
+  st.packing = packing;
   start_protocol(p, st);
   return st;
 }
@@ -387,9 +396,7 @@ RunReport run_locked(const RunPlan& p, const RunRequest& q, const RunProgress& p
 }  // namespace
 
 std::unique_ptr<CfdDem> starting_system(const RunRequest& q, const RunProgress& progress) {
-  const RunPlan p = plan_run(q);
-  PouredBed poured = poured_bed(p.setup, p.settings, q.build, fs::path(q.out_dir) / "beds", progress);
-  return std::make_unique<CfdDem>(std::move(poured.bed), p.setup.gas, p.setup.coupling);
+  return fresh_system(plan_run(q), q, progress).first;
 }
 
 RunReport run_scenario(const RunRequest& q, const RunProgress& progress) {

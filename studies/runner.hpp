@@ -82,8 +82,10 @@ using RunProgress = std::function<void(const RunState&)>;
 RunReport run_scenario(const RunRequest& request, const RunProgress& progress = {});
 
 // The coupled system a new run of the request starts from: its settled bed (poured into,
-// or taken from, <out_dir>/beds as run_scenario does) with its gas and coupling, at t = 0.
-// For the benchmark, which times the nightly's own beds. ParameterError as run_scenario.
+// or taken from, <out_dir>/beds as run_scenario does) with its gas and coupling, at t = 0,
+// under the scenario's inlet table (a stepped defluidization's controller is the run's,
+// not here). For the benchmark, which times the nightly's own beds. ParameterError as
+// run_scenario.
 std::unique_ptr<CfdDem> starting_system(const RunRequest& request, const RunProgress& progress = {});
 
 // The matrix: every scenario file in scenario_dir (or those named in `scenarios`) x m in

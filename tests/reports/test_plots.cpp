@@ -197,6 +197,22 @@ TEST(Plots, DrawsEveryPlotOfASyntheticStudy) {
   const std::string cdf = read_text(dir / "plots" / "bubble_cdf_group_d_dry.gp");
   EXPECT_NE(cdf.find("with steps"), std::string::npos) << cdf;
   EXPECT_NE(cdf.find("'m = 3 (seeds 1: "), std::string::npos) << cdf;
+  // The histograms bin by the width the panel's pooled bubbles support, one for every m:
+  // at eps_bcl 0.7 the three runs' 12 bubbles, D_b 12, 14.8, 17.6 and 20.4 mm each, give
+  // 2 IQR / 12^(1/3) = 2 (18.3 - 14.1) / 2.289 = 3.7 mm, in three boxes side by side.
+  const std::string sizes_gp = read_text(dir / "plots" / "bubble_sizes_group_d_dry.gp");
+  EXPECT_NE(sizes_gp.find("ε_bcl = 0.7: 3.7 mm bins, 12 bubbles"), std::string::npos) << sizes_gp;
+  std::istringstream sizes(read_text(dir / "plots" / "bubble_sizes_group_d_dry.dat"));
+  int in_block = 0, counted = 0;
+  for (std::string line; std::getline(sizes, line);) {
+    if (line.find("# ") == 0) in_block = line.find("m = 1, eps_bcl = 0.7:") != std::string::npos;
+    if (!in_block || line.empty() || line[0] == '#') continue;
+    double centre = 0.0, n_b = 0.0, width = 0.0;
+    std::istringstream(line) >> centre >> n_b >> width;
+    EXPECT_NEAR(width, 2.0 * 0.0042 / std::cbrt(12.0) * 1e3 / 3.0, 1e-9) << line;
+    counted += static_cast<int>(n_b);
+  }
+  EXPECT_EQ(counted, 4) << "every bubble of the m = 1 run in a bin";
   // The bed at 2.36 s shows the nearest snapshot, 1.3 s, and says so in the panels and in
   // the title (issue 32); the bed at 0.79 s has its snapshot at 0.8 s and names the paper's time.
   const std::string bed = read_text(dir / "plots" / "bed_group_d_dry_2.gp");
