@@ -155,10 +155,19 @@ void DemSystem::set_list_cutoff() {
   list_.set_cutoff(cfg_.skin_over_d * d_max, cohesion_law_->range(coh.radius_ratio * 0.5 * d_max) / coh.gap_ratio);
 }
 
+void DemSystem::set_wall_reach() {
+  const double d_max = 2.0 * *std::max_element(p_.radius.begin(), p_.radius.end());
+  const CohesionConfig& coh = cfg_.cohesion;
+  // A wall bridge acts at the law's radius 2 ratio r, up to its range; 1% further, so that a
+  // particle passed over is beyond the rupture gap by more than the law's round-off.
+  wall_reach_ = wall_law_ ? 1.01 * wall_law_->range(coh.radius_ratio * d_max) / coh.gap_ratio : 0.0;
+}
+
 void DemSystem::prepare() {
   if (prepared_) return;
   timestep_report();
   set_list_cutoff();
+  set_wall_reach();
   f_.resize(p_.size());
   v_pred_ = {p_.vx, p_.vy, p_.omega};  // at t = 0 the prediction is the velocity itself
   if (wall_history_.size() != p_.size()) {  // else continued_with brought them
@@ -311,18 +320,35 @@ struct PairLaw {
 
   // The pairs apart but within the cohesion law's reach: the bridge's pull, while it
   // holds (one that ruptures, or never formed, is gone until the pair touches again).
-  // Apart from the contact loop, as the law is a virtual call the compiler cannot vectorize.
+  // A chunk of pairs at a time: those with a bridge are picked without a branch (they lie
+  // at random through the list, and a branch on each mispredicts), then the law pulls them
+  // all in one call, as the law's virtual call would stop the compiler inlining it.
   void bridge_forces(std::size_t k0, std::size_t k1) const {
-    for (std::size_t k = k0; k < k1; ++k) {
-      // Not within reach, or no bridge to pull (the contact loop left such a pair at zero).
-      if (gap[k] < 0.0 || (bridge[k] == 0 && forms_on_contact)) continue;
-      const auto i = static_cast<std::size_t>(first[k]), j = static_cast<std::size_t>(nbr[k]);
-      const double f_coh = factor * coh->force(ratio * std::sqrt(rad[i] * rad[j]), gap_ratio * gap[k]);
-      if (f_coh == 0.0) bridge[k] = 0;
-      const double dx = x[j] - x[i], dy = y[j] - y[i];
-      const double inv_dist = 1.0 / std::sqrt(dx * dx + dy * dy);
-      fx[k] = f_coh * (dx * inv_dist);
-      fy[k] = f_coh * (dy * inv_dist);
+    constexpr std::size_t kChunk = 256;
+    std::array<std::size_t, kChunk> pulled;
+    std::array<double, kChunk> r_law, gap_law, f_law;
+    for (std::size_t c0 = k0; c0 < k1; c0 += kChunk) {
+      std::size_t n = 0;
+      for (std::size_t k = c0; k < std::min(k1, c0 + kChunk); ++k) {
+        pulled[n] = k;  // kept when in reach (gap >= 0) with a bridge to pull
+        n += static_cast<std::size_t>((gap[k] >= 0.0) & ((bridge[k] != 0) | !forms_on_contact));
+      }
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::size_t k = pulled[q];
+        r_law[q] = ratio * std::sqrt(rad[first[k]] * rad[nbr[k]]);
+        gap_law[q] = gap_ratio * gap[k];
+      }
+      coh->forces({r_law.data(), n}, {gap_law.data(), n}, {f_law.data(), n});
+      for (std::size_t q = 0; q < n; ++q) {
+        const std::size_t k = pulled[q];
+        const auto i = static_cast<std::size_t>(first[k]), j = static_cast<std::size_t>(nbr[k]);
+        const double f_coh = factor * f_law[q];
+        if (f_coh == 0.0) bridge[k] = 0;
+        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        const double inv_dist = 1.0 / std::sqrt(dx * dx + dy * dy);
+        fx[k] = f_coh * (dx * inv_dist);
+        fy[k] = f_coh * (dy * inv_dist);
+      }
     }
   }
 };
@@ -430,6 +456,8 @@ void DemSystem::compute_forces(double dt_history, double kick) {
   std::array<double, 4>* wall_xi = wall_history_.data();
   const double width = cfg_.width, height = cfg_.height, gx = cfg_.gx, gy = cfg_.gy;
   const bool wet_walls = wall_law_ != nullptr;
+  std::array<std::uint8_t, 4>* wall_wet = wall_bridge_.data();
+  const double wall_reach = wall_reach_;
 #pragma omp parallel for schedule(static) reduction(+ : too_deep)
   for (std::size_t i = 0; i < n; ++i) {
     double fx = sum[i].fx, fy = sum[i].fy, ft = sum[i].ft;
@@ -440,13 +468,18 @@ void DemSystem::compute_forces(double dt_history, double kick) {
       fy -= pair_fy[q];
       ft += pair_ft[q];
     }
-    // Most particles are clear of every wall: a dry wall then only forgets its spring.
+    // Most particles are clear of every wall by more than a wall bridge reaches: a wall
+    // then only forgets its spring and its bridge.
     double deepest = wall_overlap(0, x[i], y[i], rad[i], width, height);
     for (int w = 1; w < 4; ++w) deepest = std::max(deepest, wall_overlap(w, x[i], y[i], rad[i], width, height));
-    if (wet_walls || deepest > 0.0)
+    if (deepest > -wall_reach) {
       too_deep += wall_forces(i, dt_history, fx, fy, ft);
-    else
-      wall_xi[i] = {0.0, 0.0, 0.0, 0.0};
+    } else {
+      // Stored only when a spring is left: most particles never meet a wall, and their
+      // lines then stay clean instead of going back to memory every step.
+      if (wall_xi[i] != std::array<double, 4>{}) wall_xi[i] = {};
+      if (wet_walls) wall_wet[i] = {0, 0, 0, 0};
+    }
     f_x[i] = fx + mass[i] * gx + (external ? f_x[i] : 0.0);
     f_y[i] = fy + mass[i] * gy + (external ? f_y[i] : 0.0);
     torque[i] = lever[i] * ft + (external ? torque[i] : 0.0);

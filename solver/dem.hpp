@@ -185,6 +185,7 @@ class DemSystem {
 
   void rebuild_neighbors();
   void set_list_cutoff();  // skin and the cohesion law's reach, for the current particles
+  void set_wall_reach();   // wall_reach_, for the current particles
   void size_scratch();  // per-step work arrays: pair forces and damping, predicted velocities
   // F(x(t+dt), v_pred) into f_, then v += kick F/M (kick = dt/2; 0 at set-up, which also
   // leaves the tangential springs as they are via dt_history = 0).
@@ -211,6 +212,7 @@ class DemSystem {
   double contact_cohesion_;  // cohesive force at contact per contact radius (with SPA scaling), N/m
   std::shared_ptr<const cohesion::CohesionLaw> wall_law_;  // null: dry walls
   double wall_contact_cohesion_;  // as contact_cohesion_, for a particle touching a wall
+  double wall_reach_ = 0.0;       // a particle farther than this from every wall feels none, m
   Particles p_;
   Forces f_;
   NeighborList list_;

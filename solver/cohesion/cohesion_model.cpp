@@ -10,10 +10,10 @@ namespace spa::cohesion {
 
 namespace {
 
-class NoCohesion final : public CohesionLaw {
+class NoCohesion final : public BatchedLaw<NoCohesion> {
  public:
   explicit NoCohesion(const CohesionParams&) {}
-  double force(double, double) const override { return 0.0; }
+  double force(double, double) const final { return 0.0; }
   double range(double) const override { return 0.0; }
   double contact_force_per_radius() const override { return 0.0; }
 };

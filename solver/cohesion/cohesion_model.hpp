@@ -10,7 +10,7 @@
 // per pair. Under the SPA model the law sees the ORIGINAL radius and its force is scaled by
 // m³ (spa/scaling.hpp); the gap is the representative particles' gap.
 //
-// Adding a law: one header with a CohesionLaw subclass that declares its parameters
+// Adding a law: one header with a BatchedLaw<Law> subclass that declares its parameters
 // (kParams: name, unit, range, meaning), one line in the table in cohesion_model.cpp, and
 // its parameters with their defaults in CohesionParams. The scenario schema's [cohesion]
 // section is built from the laws' declarations.
@@ -40,8 +40,22 @@ class CohesionLaw {
  public:
   virtual ~CohesionLaw() = default;
   virtual double force(double r, double gap) const = 0;  // attraction, N, >= 0
-  virtual double range(double r) const = 0;              // largest gap with a force, m
-  virtual double contact_force_per_radius() const = 0;   // force(r, 0) / r, N/m (both laws are linear in r)
+  // f[q] = force(r[q], gap[q]) for every q: one virtual call for a batch of pairs, so that
+  // the DEM's bridge loop runs the law inline (BatchedLaw below gives it).
+  virtual void forces(std::span<const double> r, std::span<const double> gap, std::span<double> f) const = 0;
+  virtual double range(double r) const = 0;             // largest gap with a force, m
+  virtual double contact_force_per_radius() const = 0;  // force(r, 0) / r, N/m (both laws are linear in r)
+};
+
+// The base of every law: its batch calls the law's own force() by name, past the virtual
+// dispatch, so a law is written once, pair by pair, and inlined in the batch loop.
+template <class Law>
+class BatchedLaw : public CohesionLaw {
+ public:
+  void forces(std::span<const double> r, std::span<const double> gap, std::span<double> f) const final {
+    const Law& law = static_cast<const Law&>(*this);
+    for (std::size_t q = 0; q < f.size(); ++q) f[q] = law.Law::force(r[q], gap[q]);
+  }
 };
 
 struct CohesionModel {

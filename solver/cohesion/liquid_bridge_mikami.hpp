@@ -25,7 +25,7 @@
 
 namespace spa::cohesion {
 
-class LiquidBridgeMikami final : public CohesionLaw {
+class LiquidBridgeMikami final : public BatchedLaw<LiquidBridgeMikami> {
  public:
   explicit LiquidBridgeMikami(const CohesionParams& p)
       : pi_gamma_(std::numbers::pi * p.gamma),
@@ -55,7 +55,7 @@ class LiquidBridgeMikami final : public CohesionLaw {
     return w;
   }
 
-  double force(double r, double gap) const override {
+  double force(double r, double gap) const final {
     const double h_hat = gap / r;
     return h_hat > h_c_hat_ ? 0.0 : pi_gamma_ * r * hat(h_hat);
   }

@@ -14,7 +14,7 @@
 
 namespace spa::cohesion {
 
-class VanDerWaals final : public CohesionLaw {
+class VanDerWaals final : public BatchedLaw<VanDerWaals> {
  public:
   explicit VanDerWaals(const CohesionParams& p) : a12_(p.hamaker / 12.0), h_min_(p.h_min), h_max_over_r_(p.h_max_over_r) {}
 
@@ -32,7 +32,7 @@ class VanDerWaals final : public CohesionLaw {
     return w;
   }
 
-  double force(double r, double gap) const override {
+  double force(double r, double gap) const final {
     if (gap > h_max_over_r_ * r) return 0.0;
     const double h = std::max(gap, h_min_);
     return a12_ * r / (h * h);

@@ -134,6 +134,7 @@ DemSystem DemSystem::from_blocks(const io::BlockReader& r) {
       static_cast<std::size_t>(row_start.back()) != neighbors.size())
     throw std::runtime_error("'" + path + "': neighbour list does not match the particles");
   s.list_.restore(r.get<double>("list.x_ref"), r.get<double>("list.y_ref"), std::move(row_start), std::move(neighbors));
+  s.set_wall_reach();
   s.size_scratch();
   s.prepared_ = true;
   return s;
