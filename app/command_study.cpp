@@ -393,6 +393,16 @@ std::string command_output(const std::string& command) {
   return out;
 }
 
+// The partition's largest node, when sinfo is at hand and answers; else nothing known.
+SlurmNodes partition_nodes(const std::string& partition) {
+  if (std::system("command -v sinfo >/dev/null 2>&1") != 0) return {};
+  try {
+    return parse_sinfo(command_output("sinfo -h -N -o '%c %m'" + (partition.empty() ? "" : " -p " + shell_quote(partition))));
+  } catch (const std::runtime_error&) {
+    return {};  // no controller to ask: a dry run on a login node without one, say
+  }
+}
+
 // sbatch --parsable prints "JOBID" or "JOBID;CLUSTER".
 std::string sbatch(const std::string& args) {
   const std::string out = command_output("sbatch --parsable " + args);
@@ -422,7 +432,7 @@ int run_status(const std::vector<std::string>& args) {
   // Submitted to Slurm: what the queue says of each task, when squeue is at hand.
   std::map<std::string, std::string> slurm;
   if (std::filesystem::exists(std::filesystem::path(dir) / "slurm/jobs") && std::system("command -v squeue >/dev/null 2>&1") == 0)
-    slurm = slurm_states(dir, command_output("squeue -h -r -o '%i %T'"));
+    slurm = slurm_states(dir, command_output("squeue -h -r -o '%i %T %r'"));
   if (json) {
     std::fputs(studies::plan_json(plan).c_str(), stdout);
   } else {
@@ -442,7 +452,8 @@ int run_submit(const std::vector<std::string>& args) {
   bool dry_run = false;
   po::options_description opts(
       "spa-validate submit --engine slurm: the runs of the matrix that are not complete in --out, as Slurm job\n"
-      "arrays (one per m: the tasks of an array share -c and --time), each task one `spa-validate run`, and a\n"
+      "arrays (one per m and time class: the tasks of an array share -c, --time and --mem), each task one\n"
+      "`spa-validate run`, and a\n"
       "report job after them all (afterany). Scripts and task lists go to OUT/slurm/. A task stopped at its time\n"
       "limit checkpoints and requeues itself; submitting again submits only what is still not complete.\n"
       "Then: spa-validate status OUT (app/slurm.hpp says how the scripts work)");
@@ -453,7 +464,8 @@ int run_submit(const std::vector<std::string>& args) {
       ("partition", po::value(&o.partition), "Slurm partition (default: the cluster's)")
       ("account", po::value(&o.account), "Slurm account (default: yours)")
       ("cpus-per-task", po::value(&o.cpus_per_task)->default_value(o.cpus_per_task),
-       "threads of an m = 1 run; m > 1 runs get this / m^2 (at least 1)")
+       "threads of an m = 1 run, at most the CPUs of the partition's largest node (sinfo; the default is capped "
+       "there, a larger value asked for is refused); m > 1 runs get this / m^2 (at least 1)")
       ("time-factor", po::value(&o.time_factor)->default_value(o.time_factor, "1.5"),
        "--time of an array: its longest estimate (spa-validate plan) times this, plus 10 min")
       ("max-time", po::value(&max_time_h)->default_value(24.0, "24"),
@@ -480,7 +492,11 @@ int run_submit(const std::vector<std::string>& args) {
   resolve_matrix_options(vm, matrix, q);
   o.executable = std::filesystem::read_symlink("/proc/self/exe").string();
   o.preset = matrix.preset;
+  o.cpus_given = !vm["cpus-per-task"].defaulted();
+  o.nodes = partition_nodes(o.partition);
   const SlurmSubmission sub = slurm_submission(q, o);
+  if (o.nodes.cpus == 0) std::printf("note: sinfo lists no node here: -c and --mem are not checked against the cluster\n");
+  for (const std::string& note : sub.notes) std::printf("note: %s\n", note.c_str());
   if (sub.arrays.empty()) {
     std::printf("every run of the matrix is complete in %s: nothing to submit (spa-validate report %s)\n", q.out_dir.c_str(),
                 q.out_dir.c_str());
@@ -507,8 +523,8 @@ int run_submit(const std::vector<std::string>& args) {
     io::write_file_atomically(a.runs_file, a.runs);
     io::write_file_atomically(a.script_file, a.script);
     const std::string id = sbatch(shell_quote(a.script_file));
-    std::printf("submitted %s: job array %s, %d tasks, -c %d, --time %s\n", a.name.c_str(), id.c_str(), a.tasks, a.cpus,
-                slurm_time(a.time_limit_s).c_str());
+    std::printf("submitted %s: job array %s, %d tasks, -c %d, --time %s, --mem %.0fM\n", a.name.c_str(), id.c_str(), a.tasks,
+                a.cpus, slurm_time(a.time_limit_s).c_str(), a.memory_mb);
     dependency += ":" + id;
     jobs += a.name + " " + id + "\n";
   }

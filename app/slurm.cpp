@@ -42,12 +42,15 @@ std::string run_command(const studies::RunRequest& q, const std::string& executa
   return line;
 }
 
-std::string header(const std::string& name, const SlurmOptions& o, const fs::path& log) {
+// The #SBATCH block: ours, then the site's lines, which sbatch reads last, so that a site's
+// --mem or --time overrides ours.
+std::string header(const std::string& name, const SlurmOptions& o, const fs::path& log, const std::string& own) {
   std::ostringstream s;
   s << "#!/bin/bash\n# Written by `spa-validate submit`; submit again rather than edit (app/slurm.hpp).\n"
     << "#SBATCH --job-name=spa-" << name << "\n#SBATCH --output=" << log.string() << "\n#SBATCH --open-mode=append\n";
   if (!o.partition.empty()) s << "#SBATCH --partition=" << o.partition << "\n";
   if (!o.account.empty()) s << "#SBATCH --account=" << o.account << "\n";
+  s << own;
   for (const std::string& line : o.sbatch_lines) s << "#SBATCH " << line << "\n";
   return s.str();
 }
@@ -62,10 +65,11 @@ std::string setup_block(const SlurmOptions& o) {
 // The task: its line of the .runs file, run in the background so that the shell can pass
 // on Slurm's SIGTERM; a run stopped that way (exit 130, checkpoint written) is requeued.
 std::string array_script(const SlurmArray& a, const SlurmOptions& o, const fs::path& slurm_dir) {
-  std::ostringstream s;
-  s << header(a.name, o, slurm_dir / (a.name + "_%a.log")) << "#SBATCH --array=0-" << a.tasks - 1
-    << "\n#SBATCH --cpus-per-task=" << a.cpus << "\n#SBATCH --time=" << slurm_time(a.time_limit_s)
-    << "\n#SBATCH --signal=B:TERM@" << o.signal_margin_s << "\n#SBATCH --requeue\n" << setup_block(o)
+  std::ostringstream own, s;
+  own << "#SBATCH --array=0-" << a.tasks - 1 << "\n#SBATCH --cpus-per-task=" << a.cpus << "\n#SBATCH --time="
+      << slurm_time(a.time_limit_s) << "\n#SBATCH --mem=" << a.memory_mb << "M\n#SBATCH --signal=B:TERM@" << o.signal_margin_s
+      << "\n#SBATCH --requeue\n";
+  s << header(a.name, o, slurm_dir / (a.name + "_%a.log"), own.str()) << setup_block(o)
     << "set -u\nexport OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n"
     << "line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " << shell_quote(a.runs_file) << ")\n"
     << "eval \"set -- $line\"\n"
@@ -84,7 +88,13 @@ std::map<std::string, std::string> slurm_states(const std::string& out_dir, cons
   const fs::path slurm_dir = fs::path(out_dir) / "slurm";
   std::map<std::string, std::string> job_state;  // "15_0" or "16" -> "RUNNING"
   std::istringstream queue(squeue_output);
-  for (std::string id, state; queue >> id >> state;) job_state[id] = state;
+  for (std::string line; std::getline(queue, line);) {
+    std::istringstream words(line);
+    std::string id, state, reason;
+    if (!(words >> id >> state)) continue;
+    std::getline(words >> std::ws, reason);
+    job_state[id] = state == "PENDING" && !reason.empty() && reason != "None" ? state + " (" + reason + ")" : state;
+  }
   std::map<std::string, std::string> states;
   std::ifstream jobs(slurm_dir / "jobs");
   for (std::string name, id; jobs >> name >> id;) {
@@ -131,12 +141,52 @@ void check_site_lines(const SlurmOptions& o) {
     if (line.find('\n') != std::string::npos) throw ParameterError("--setup: one shell line each, without a newline");
 }
 
+SlurmNodes parse_sinfo(const std::string& sinfo_output) {
+  SlurmNodes largest;
+  std::istringstream lines(sinfo_output);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    int cpus = 0;
+    double memory_mb = 0.0;
+    if (!(words >> cpus >> memory_mb)) continue;
+    largest.cpus = std::max(largest.cpus, cpus);
+    largest.memory_mb = std::max(largest.memory_mb, memory_mb);
+  }
+  return largest;
+}
+
+namespace {
+
+// Threads of an m = 1 task: cpus_per_task, capped at the largest node's CPUs (said in a
+// note), or refused where it was asked for.
+int m1_cpus(const SlurmOptions& o, std::vector<std::string>& notes) {
+  if (o.nodes.cpus <= 0 || o.cpus_per_task <= o.nodes.cpus) return o.cpus_per_task;
+  const std::string node = "the largest node of " + (o.partition.empty() ? std::string("the default partition") : "partition " + o.partition) +
+                           " has " + std::to_string(o.nodes.cpus) + " CPUs (sinfo)";
+  if (o.cpus_given)
+    throw ParameterError("--cpus-per-task " + std::to_string(o.cpus_per_task) + ": " + node +
+                         ", so such a task could never start; give at most " + std::to_string(o.nodes.cpus));
+  notes.push_back("-c of the m = 1 tasks is " + std::to_string(o.nodes.cpus) + ", not the default " +
+                  std::to_string(o.cpus_per_task) + ": " + node);
+  return o.nodes.cpus;
+}
+
+// The hours of a time limit's class: the smallest power of two at or above it, at least 1.
+int class_hours(double time_limit_s) {
+  int hours = 1;
+  while (hours * 3600.0 < time_limit_s) hours *= 2;
+  return hours;
+}
+
+}  // namespace
+
 SlurmSubmission slurm_submission(const studies::MatrixRequest& q, const SlurmOptions& o) {
   const studies::MatrixPlan plan = studies::plan_matrix(q, 1);
   const fs::path slurm_dir = fs::absolute(q.out_dir) / "slurm";
   SlurmSubmission out;
+  const int cpus_m1 = m1_cpus(o, out.notes);
   const std::vector<studies::RunRequest> runs = studies::matrix_runs(q);  // the plan's order
-  std::map<int, SlurmArray> by_m;
+  std::map<std::pair<int, int>, SlurmArray> by_class;  // (m, hours)
   for (std::size_t k = 0; k < plan.runs.size(); ++k) {
     const studies::PlannedRun& p = plan.runs[k];
     if (p.outline.state == studies::FolderState::complete) {
@@ -144,23 +194,33 @@ SlurmSubmission slurm_submission(const studies::MatrixRequest& q, const SlurmOpt
       continue;
     }
     const int m = p.outline.id.m;
-    SlurmArray& a = by_m[m];
-    a.name = std::string("m").append(std::to_string(m));
-    a.cpus = std::max(1, (o.cpus_per_task + m * m / 2) / (m * m));
-    const double wall = p.particle_steps / (plan.rate * studies::amdahl_speedup(a.cpus));
-    a.time_limit_s = std::min(o.max_time_s, std::max(a.time_limit_s, o.time_factor * wall + kTimeAllowance));
+    const int cpus = std::max(1, (cpus_m1 + m * m / 2) / (m * m));
+    const double wall = p.particle_steps / (plan.rate * studies::amdahl_speedup(cpus));
+    const double limit = std::min(o.max_time_s, o.time_factor * wall + kTimeAllowance);
+    const int hours = class_hours(limit);
+    SlurmArray& a = by_class[{m, hours}];
+    a.name = "m" + std::to_string(m) + "_" + std::to_string(hours) + "h";
+    a.cpus = cpus;
+    a.time_limit_s = std::max(a.time_limit_s, limit);
+    // MB as Slurm counts them (its M, 2^20 bytes), as sinfo lists a node's memory.
+    const double needed_mb = p.memory_bytes / (1 << 20), asked_mb = 64.0 * std::ceil(2.0 * needed_mb / 64.0);
+    if (o.nodes.memory_mb > 0.0 && needed_mb > o.nodes.memory_mb)
+      throw ParameterError(p.outline.id.path() + " needs about " + std::to_string(std::lround(needed_mb)) +
+                           " MB, more than the partition's largest node has (" + std::to_string(std::lround(o.nodes.memory_mb)) +
+                           " MB, sinfo)");
+    a.memory_mb = std::max(a.memory_mb, o.nodes.memory_mb > 0.0 ? std::min(asked_mb, o.nodes.memory_mb) : asked_mb);
     // The trailing comment names the run for `status` (bash's eval drops it).
     a.runs += run_command(runs[k], o.executable) + "  # " + p.outline.id.path() + "\n";
     ++a.tasks;
   }
-  for (auto& [m, a] : by_m) {
+  for (auto& [m_hours, a] : by_class) {
     a.script_file = (slurm_dir / (a.name + ".sbatch")).string();
     a.runs_file = (slurm_dir / (a.name + ".runs")).string();
     a.script = array_script(a, o, slurm_dir);
     out.arrays.push_back(a);
   }
   out.report_file = (slurm_dir / "report.sbatch").string();
-  out.report_script = header("report", o, slurm_dir / "report.log") + "#SBATCH --cpus-per-task=1\n#SBATCH --time=01:00:00\n" +
+  out.report_script = header("report", o, slurm_dir / "report.log", "#SBATCH --cpus-per-task=1\n#SBATCH --time=01:00:00\n") +
                       setup_block(o) + shell_quote(o.executable) + " report " + shell_quote(fs::absolute(q.out_dir).string()) +
                       (o.junit.empty() ? "" : " --junit " + shell_quote(fs::absolute(o.junit).string())) + "\n";
   return out;

@@ -29,6 +29,8 @@ double left_fraction(const RunOutline& o) {
 
 double amdahl_speedup(int threads) { return 1.0 / (kSerialShare + (1.0 - kSerialShare) / threads); }
 
+double memory_estimate_bytes(std::int64_t particles) { return 32.0 * (1 << 20) + 1024.0 * static_cast<double>(particles); }
+
 MatrixPlan plan_matrix(const MatrixRequest& q, int threads, int jobs) {
   MatrixPlan plan;
   plan.threads = threads;
@@ -37,6 +39,7 @@ MatrixPlan plan_matrix(const MatrixRequest& q, int threads, int jobs) {
   for (const RunRequest& r : matrix_runs(q)) {
     PlannedRun p{.outline = outline_run(r)};
     p.particle_steps = static_cast<double>(p.outline.particles) * static_cast<double>(p.outline.dem_steps);
+    p.memory_bytes = memory_estimate_bytes(p.outline.particles);
     if (p.outline.state == FolderState::complete)
       p.wall_s = analysis::read_meta((fs::path(p.outline.dir) / "meta.json").string()).wall_s;
     plan.runs.push_back(p);

@@ -31,11 +31,18 @@ inline constexpr double kSerialShare = 0.07;
 
 double amdahl_speedup(int threads);
 
+// A run's resident memory, bytes: 32 MiB + 1 KiB a particle. Measured here (VmHWM of
+// `spa-validate run`, one thread): 26.5 MB fluidizing 2,400 particles, 45.9 MB fluidizing
+// 21,600, 80.7 MB pouring 270,000 (the nightly's Group D m = 3 and 1, the paper's m = 1):
+// about 25 MB of code, libraries and grids, and under 1 kB a particle.
+double memory_estimate_bytes(std::int64_t particles);
+
 struct PlannedRun {
   RunOutline outline;
   double particle_steps = 0.0;  // particles × DEM steps of the fluidization
   double wall_estimate_s = 0.0; // estimated, on the plan's threads, from scratch
   double wall_s = 0.0;          // measured (meta.json) when complete; 0 otherwise
+  double memory_bytes = 0.0;    // estimated resident memory (memory_estimate_bytes)
 };
 
 struct MatrixPlan {

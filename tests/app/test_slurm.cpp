@@ -1,5 +1,5 @@
-// The Slurm submission (app/slurm.hpp) without a cluster: one array per m with its -c and
-// --time; a task's line runs the run exactly as `all` would (the plan then finds it
+// The Slurm submission (app/slurm.hpp) without a cluster: one array per m and time class
+// with its -c, --time and --mem, capped at what the partition's nodes have; a task's line runs the run exactly as `all` would (the plan then finds it
 // complete, by its input hash) and complete runs are not submitted again; the batch script
 // passes Slurm's SIGTERM to the run, which checkpoints, and requeues its own task (a fake
 // scontrol on the PATH records the call). The real cluster is the `slurm` test's.
@@ -65,10 +65,12 @@ TEST(Slurm, OneArrayPerMagnificationEachTaskTheRunAllWouldStart) {
     EXPECT_NE(a.script.find("#SBATCH --array=0-1\n"), std::string::npos) << a.script;
     EXPECT_NE(a.script.find("#SBATCH --cpus-per-task=" + std::to_string(cpus[k]) + "\n"), std::string::npos);
     EXPECT_NE(a.script.find("#SBATCH --time=" + slurm_time(a.time_limit_s) + "\n"), std::string::npos);
+    EXPECT_GE(a.memory_mb, 2.0 * 32.0) << "twice the estimate: 32 MB and 1 kB a particle";
+    EXPECT_NE(a.script.find("#SBATCH --mem=" + std::to_string(static_cast<long>(a.memory_mb)) + "M\n"), std::string::npos);
     EXPECT_NE(a.script.find("#SBATCH --signal=B:TERM@300\n"), std::string::npos);
     EXPECT_EQ(a.script_file, (base / "slurm" / (a.name + ".sbatch")).string());
   }
-  EXPECT_EQ(sub.arrays[0].name, "m1");
+  EXPECT_EQ(sub.arrays[0].name, "m1_1h");
   EXPECT_EQ(slurm_time(61.0), "00:02:00");
   EXPECT_EQ(slurm_time(3 * 3600.0), "03:00:00");
   o.cpus_per_task = 16;
@@ -94,6 +96,64 @@ TEST(Slurm, OneArrayPerMagnificationEachTaskTheRunAllWouldStart) {
   fs::remove_all(base);
 }
 
+// The partition's largest node bounds what a task asks for: the default -c is capped at its
+// CPUs and said so, an explicit -c it cannot meet is refused (a task asking for more than
+// any node has stays PENDING for ever), --mem is at most its memory.
+TEST(Slurm, TasksAskForNoMoreThanTheLargestNodeHas) {
+  const fs::path base = fs::temp_directory_path() / ("spa_slurm_nodes_" + std::to_string(::getpid()));
+  const studies::MatrixRequest q = smoke_matrix(base);
+  EXPECT_EQ(parse_sinfo("2 23000\n8 4000\n").cpus, 8);
+  EXPECT_EQ(parse_sinfo("2 23000\n8 4000\n").memory_mb, 23000.0);
+  EXPECT_EQ(parse_sinfo("sinfo: error: no controller\n").cpus, 0) << "nothing known";
+  SlurmOptions o;
+  o.executable = SPA_CLI_PATH;
+  o.nodes = parse_sinfo("2 100\n");
+  const SlurmSubmission capped = slurm_submission(q, o);
+  EXPECT_EQ(capped.arrays[0].cpus, 2) << "the default 16, capped";
+  ASSERT_EQ(capped.notes.size(), 1u);
+  EXPECT_NE(capped.notes[0].find("has 2 CPUs (sinfo)"), std::string::npos) << capped.notes[0];
+  for (const SlurmArray& a : capped.arrays) EXPECT_LE(a.memory_mb, 100.0) << a.name;
+  o.cpus_given = true;
+  try {
+    slurm_submission(q, o);
+    ADD_FAILURE() << "an explicit --cpus-per-task 16 on 2-CPU nodes must be refused";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("--cpus-per-task 16: the largest node of the default partition has 2 CPUs"),
+              std::string::npos)
+        << e.what();
+  }
+  o.cpus_per_task = 2;
+  EXPECT_NO_THROW(slurm_submission(q, o));
+  o.nodes.memory_mb = 10.0;
+  EXPECT_THROW(slurm_submission(q, o), ParameterError) << "a run needs about 33 MB";
+  fs::remove_all(base);
+}
+
+// Tasks of one m whose limits differ by more than 2x go to separate arrays, each with its
+// own --time: a 30-min task does not get the 24-h limit of the longest one.
+TEST(Slurm, EachArrayIsOneTimeClass) {
+  const fs::path base = fs::temp_directory_path() / ("spa_slurm_classes_" + std::to_string(::getpid()));
+  studies::MatrixRequest q = smoke_matrix(base);
+  q.scenarios = {"group_a_bubbling", "group_d_dry"};  // 1.55x the particle-steps
+  q.magnifications = {1};
+  SlurmOptions o;
+  o.executable = SPA_CLI_PATH;
+  const studies::MatrixPlan plan = studies::plan_matrix(q, 1);
+  ASSERT_EQ(plan.runs[0].outline.id.scenario, "group_a_bubbling");
+  const double wall_a = plan.runs[0].particle_steps / (plan.rate * studies::amdahl_speedup(16));
+  o.time_factor = (1.5 * 3600.0 - 600.0) / wall_a;  // Group A's limit 1.5 h, Group D's 2.2 h
+  const SlurmSubmission sub = slurm_submission(q, o);
+  ASSERT_EQ(sub.arrays.size(), 2u);
+  EXPECT_EQ(sub.arrays[0].name, "m1_2h");
+  EXPECT_NEAR(sub.arrays[0].time_limit_s, 1.5 * 3600.0, 1.0);
+  EXPECT_NE(sub.arrays[0].runs.find("# group_a_bubbling/"), std::string::npos);
+  EXPECT_EQ(sub.arrays[0].runs.find("# group_d_dry/"), std::string::npos);
+  EXPECT_EQ(sub.arrays[1].name, "m1_4h");
+  EXPECT_GT(sub.arrays[1].time_limit_s, 2.0 * 3600.0);
+  EXPECT_NE(sub.arrays[1].runs.find("# group_d_dry/"), std::string::npos);
+  fs::remove_all(base);
+}
+
 // status reads what Slurm says of each task: the job ids submit recorded, the run named at
 // the end of each task's line, one squeue line per array task.
 TEST(Slurm, EachRunHasTheStateOfItsTask) {
@@ -105,11 +165,11 @@ TEST(Slurm, EachRunHasTheStateOfItsTask) {
                                            "spa-validate run b  # group_d_dry/spa_m1_seed2\n";
   std::ofstream(base / "slurm/m6.runs") << "spa-validate run c  # group_d_dry/naive_m6_seed1\n";
   const std::map<std::string, std::string> states =
-      slurm_states(base.string(), "15_0 RUNNING\n15_1 PENDING\n17 PENDING\n");
+      slurm_states(base.string(), "15_0 RUNNING None\n15_1 PENDING Resources\n17 PENDING Dependency\n");
   EXPECT_EQ(states.at("group_d_dry/spa_m1_seed1"), "15_0 RUNNING");
-  EXPECT_EQ(states.at("group_d_dry/spa_m1_seed2"), "15_1 PENDING");
+  EXPECT_EQ(states.at("group_d_dry/spa_m1_seed2"), "15_1 PENDING (Resources)") << "why it waits";
   EXPECT_EQ(states.at("group_d_dry/naive_m6_seed1"), "16_0 not in the queue");
-  EXPECT_EQ(states.at("report"), "17 PENDING");
+  EXPECT_EQ(states.at("report"), "17 PENDING (Dependency)");
   fs::remove_all(base);
 }
 
