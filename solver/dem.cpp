@@ -314,7 +314,6 @@ struct PairLaw {
       ft[k] = f_t;
       too_deep += touching & (c.overlap > kMaxOverlapOverRadius * std::min(rad[i], rad[j]));
     }
-    if constexpr (Cohesive) bridge_forces(k0, k1);
     return too_deep;
   }
 
@@ -322,8 +321,17 @@ struct PairLaw {
   // holds (one that ruptures, or never formed, is gone until the pair touches again).
   // A chunk of pairs at a time: those with a bridge are picked without a branch (they lie
   // at random through the list, and a branch on each mispredicts), then the law pulls them
-  // all in one call, as the law's virtual call would stop the compiler inlining it.
+  // all in one call, as the law's virtual call would stop the compiler inlining it. Called
+  // apart from the contact loop and reading the fields into locals: folded into
+  // operator(), it made that too big to inline, and a loop reading the struct through
+  // `this` reloads every field after each store of a force (the wet step ran 0.78x).
   void bridge_forces(std::size_t k0, std::size_t k1) const {
+    const std::int32_t *first = this->first, *nbr = this->nbr;
+    const double *x = this->x, *y = this->y, *rad = this->rad, *gap = this->gap;
+    double *fx = this->fx, *fy = this->fy;
+    std::uint8_t* bridge = this->bridge;
+    const double ratio = this->ratio, gap_ratio = this->gap_ratio, factor = this->factor;
+    const bool forms_on_contact = this->forms_on_contact;
     constexpr std::size_t kChunk = 256;
     std::array<std::size_t, kChunk> pulled;
     std::array<double, kChunk> r_law, gap_law, f_law;
@@ -402,7 +410,9 @@ std::int64_t DemSystem::pair_forces(double dt_history) {
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < n_blocks; ++b) {
       const std::size_t begin = b * kBlock, end = std::min(n, begin + kBlock);
-      too_deep += pair(static_cast<std::size_t>(start[begin]), static_cast<std::size_t>(start[end]));
+      const auto k0 = static_cast<std::size_t>(start[begin]), k1 = static_cast<std::size_t>(start[end]);
+      too_deep += pair(k0, k1);
+      if constexpr (Cohesive) pair.bridge_forces(k0, k1);
       for (std::size_t i = begin; i < end; ++i) {
         PairForce on_i{0.0, 0.0, 0.0};
         for (auto k = static_cast<std::size_t>(start[i]); k < static_cast<std::size_t>(start[i + 1]); ++k) {
