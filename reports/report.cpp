@@ -68,6 +68,7 @@ pre { background: #f6f6f6; padding: 0.5em; font-size: 0.8em; overflow-x: auto; }
 .stamp td:first-child { font-weight: bold; }
 .grid { font-size: 0.8em; } .grid td, .grid th { padding: 0.1em 0.4em; white-space: nowrap; }
 .grid th { font-weight: normal; text-align: left; } .grid details[open] { white-space: normal; max-width: 40em; }
+.grid tr > th:first-child { white-space: normal; min-width: 16em; max-width: 24em; }
 .grid td.none { background: #fff; } summary { cursor: pointer; }
 td.change { min-width: 22em; } td.arm { white-space: nowrap; }
 </style>

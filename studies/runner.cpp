@@ -426,7 +426,10 @@ namespace {
 // Who runs the folder now, by the holder its run.lock names ("pid N on HOST"): on this
 // host, while /proc says that pid is a spa-validate process (a lock file outlives its
 // process, and pids are reused); on another host unchecked. Reads only: taking the lock to
-// test it could refuse a run that starts in that instant.
+// test it could refuse a run that starts in that instant. A holder that is this process is
+// not running the folder now: a process reads the folders before it starts its runs and
+// after they have ended (the report of `all`), when the lock files of its own runs still
+// name it (the nightly's page called its four failed control runs "running").
 std::string running_holder(const fs::path& lock) {
   if (!fs::exists(lock)) return "";
   const std::string who = io::FileLock::holder(lock.string());
@@ -436,6 +439,7 @@ std::string running_holder(const fs::path& lock) {
   char here[256] = "";
   ::gethostname(here, sizeof here - 1);
   if (std::string(host) != here) return who + " (another host: not checked)";
+  if (pid == static_cast<long>(::getpid())) return "";
   std::ifstream cmdline("/proc/" + std::to_string(pid) + "/cmdline");
   std::string argv0;
   std::getline(cmdline, argv0, '\0');

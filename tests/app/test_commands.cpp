@@ -304,5 +304,24 @@ TEST(BubblesCommand, AFileVtkCannotReadSaysSoInOneLine) {
   fs::remove_all(dir);
 }
 
+// A run.lock naming the very process that reads it is what that process's own finished
+// run left (the report at the end of `all`), not a run in progress: the nightly's page
+// called its failed control runs "running (pid … on …)". The CLI is exec'ed into the pid
+// the lock names.
+TEST(PlanCommand, ALockNamingTheReaderItselfIsNotARunInProgress) {
+  const spa::testing::ScratchDir dir("spa_cmd_own_lock");
+  const fs::path run = dir.path() / "group_d_dry" / "spa_m1_seed1", out = dir.path() / "plan.txt";
+  fs::create_directories(run);
+  const std::string plan = std::string(SPA_CLI_PATH) + " plan --preset smoke --scenarios group_d_dry --magnifications 1 --seeds 1 --out " +
+                           dir.path().string();
+  const std::string script = "echo \"pid $$ on $(hostname)\" > " + (run / "run.lock").string() + "; exec " + plan + " > " + out.string();
+  ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("group_d_dry/spa_m1_seed1"), std::string::npos) << text;
+  EXPECT_EQ(text.find("running (pid"), std::string::npos) << text;
+  EXPECT_NE(text.find("0 running"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace spa::app
