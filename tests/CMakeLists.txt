@@ -178,7 +178,7 @@ endforeach()
 spa_add_cli_test(cli.status_needs_a_results_folder_of_all 2 "cli_no_results has no study.json: not a results folder"
                  status cli_no_results)
 spa_add_cli_test(cli.submit_dry_run_prints_the_arrays_and_the_report_after_them 0
-                 "m1.sbatch \\(4 tasks\\).*#SBATCH --cpus-per-task=16.*--grid-m 6.*m6.sbatch.*sbatch --parsable --dependency=afterany:<m1>:<m3>:<m6> .*report.sbatch.*dry run: 12 runs to submit, 0 complete; nothing submitted"
+                 "m1_1h.sbatch \\(4 tasks\\).*#SBATCH --cpus-per-task=16.*#SBATCH --mem=[0-9]+M.*--grid-m 6.*m6_1h.sbatch.*sbatch --parsable --dependency=afterany:<m1_1h>:<m3_1h>:<m6_1h> .*report.sbatch.*dry run: 12 runs to submit, 0 complete; nothing submitted"
                  submit --engine slurm --preset smoke --out cli_submit_unused --dry-run)
 spa_add_cli_test(cli.submit_needs_an_engine 2 "--engine: give slurm" submit --preset smoke --out cli_submit_unused)
 spa_add_cli_test(cli.report_refuses_a_missing_mesh_study 2
