@@ -453,9 +453,9 @@ int run_submit(const std::vector<std::string>& args) {
   po::options_description opts(
       "spa-validate submit --engine slurm: the runs of the matrix that are not complete in --out, as Slurm job\n"
       "arrays (one per m and time class: the tasks of an array share -c, --time and --mem), each task one\n"
-      "`spa-validate run`, and a\n"
-      "report job after them all (afterany). Scripts and task lists go to OUT/slurm/. A task stopped at its time\n"
-      "limit checkpoints and requeues itself; submitting again submits only what is still not complete.\n"
+      "`spa-validate run`, and a report job after them all (afterany). Scripts and task lists go to OUT/slurm/.\n"
+      "A task stopped at its time limit checkpoints and requeues itself; submitting again submits only what is\n"
+      "still not complete.\n"
       "Then: spa-validate status OUT (app/slurm.hpp says how the scripts work)");
   opts.add_options()("help,h", "show this help")("engine", po::value(&engine), "the scheduler: slurm");
   MatrixOptions matrix;

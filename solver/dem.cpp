@@ -148,19 +148,20 @@ void DemSystem::remove_external_force(const ExternalForce& f) {
   external_.erase(std::remove(external_.begin(), external_.end(), &f), external_.end());
 }
 
+double DemSystem::largest_diameter() const { return 2.0 * *std::max_element(p_.radius.begin(), p_.radius.end()); }
+
 void DemSystem::set_list_cutoff() {
-  const double d_max = 2.0 * *std::max_element(p_.radius.begin(), p_.radius.end());
+  const double d_max = largest_diameter();
   // The list reaches as far as the cohesion law acts (0 when dry), in the pair's own gap.
   const CohesionConfig& coh = cfg_.cohesion;
   list_.set_cutoff(cfg_.skin_over_d * d_max, cohesion_law_->range(coh.radius_ratio * 0.5 * d_max) / coh.gap_ratio);
 }
 
 void DemSystem::set_wall_reach() {
-  const double d_max = 2.0 * *std::max_element(p_.radius.begin(), p_.radius.end());
   const CohesionConfig& coh = cfg_.cohesion;
   // A wall bridge acts at the law's radius 2 ratio r, up to its range; 1% further, so that a
   // particle passed over is beyond the rupture gap by more than the law's round-off.
-  wall_reach_ = wall_law_ ? 1.01 * wall_law_->range(coh.radius_ratio * d_max) / coh.gap_ratio : 0.0;
+  wall_reach_ = wall_law_ ? 1.01 * wall_law_->range(coh.radius_ratio * largest_diameter()) / coh.gap_ratio : 0.0;
 }
 
 void DemSystem::prepare() {
@@ -485,9 +486,7 @@ void DemSystem::compute_forces(double dt_history, double kick) {
     if (deepest > -wall_reach) {
       too_deep += wall_forces(i, dt_history, fx, fy, ft);
     } else {
-      // Stored only when a spring is left: most particles never meet a wall, and their
-      // lines then stay clean instead of going back to memory every step.
-      if (wall_xi[i] != std::array<double, 4>{}) wall_xi[i] = {};
+      wall_xi[i] = {0.0, 0.0, 0.0, 0.0};
       if (wet_walls) wall_wet[i] = {0, 0, 0, 0};
     }
     f_x[i] = fx + mass[i] * gx + (external ? f_x[i] : 0.0);

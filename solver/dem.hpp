@@ -184,6 +184,7 @@ class DemSystem {
   };
 
   void rebuild_neighbors();
+  double largest_diameter() const;  // of the current particles, m
   void set_list_cutoff();  // skin and the cohesion law's reach, for the current particles
   void set_wall_reach();   // wall_reach_, for the current particles
   void size_scratch();  // per-step work arrays: pair forces and damping, predicted velocities
